@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.22)
+project(avis VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(AVIS_TESTS "Build the Catch2 test suite" ON)
+option(AVIS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(AVIS_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+
+# CGAL relies on correct IEEE rounding for its interval filters: never -ffast-math.
+add_compile_options(-Wall -Wextra -frounding-math)
+if(AVIS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(CGAL REQUIRED)
+# CGAL's CMake modules ship a FindOpenMesh that shadows OpenMesh's own config: ask for CONFIG.
+find_package(OpenMesh CONFIG REQUIRED)
+find_package(glm CONFIG REQUIRED)
+find_package(TBB CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
+
+# Algorithm folders: each is one library target; cli -> {bsp, scanline, shadowvol} -> core.
+add_subdirectory(core)
+foreach(algo bsp scanline shadowvol)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${algo}/CMakeLists.txt)
+    add_subdirectory(${algo})
+  endif()
+endforeach()
+add_subdirectory(cli)
+add_subdirectory(bench)
+
+if(AVIS_TESTS)
+  find_package(Catch2 REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

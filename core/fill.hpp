@@ -1,0 +1,86 @@
+// Polygon fill of the classic course: an edge table keyed by first scanline and an active edge
+// list holding, per edge, x, dx, the attributes and their increments and the count of lines
+// left. Samples are pixel centres (i + 0.5, j + 0.5); rings are filled by the even-odd rule.
+// The top-left rule: an edge covers the scanlines whose centre y satisfies ymin <= y < ymax, and
+// a span covers the centres x with xl <= x < xr. Edges are evaluated from their canonical end
+// (the one with the smaller (y, x)), so two facets sharing an edge compute bit-identical
+// crossings and every pixel centre on the shared edge belongs to exactly one of them: a closed
+// mesh is watertight. Depth (ndc z) is interpolated linearly in raster space, the attributes
+// perspective-correctly (attr/w and 1/w linearly).
+#pragma once
+
+#include "core/project.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace avis {
+
+struct FillEdge {
+    double x, dx;      // crossing at the current scanline centre, increment per line
+    double z, dz;      // ndc depth at the crossing
+    double iw, diw;    // 1/w
+    Attr a, da;        // attr/w
+    int lines;         // scanlines left
+    int first;         // first scanline
+};
+
+// Builds the edge table of a facet: edges bucketed by first scanline, clamped to [y0, y1).
+void build_edges(const ScreenFacet& f, int y0, int y1, std::vector<FillEdge>& edges);
+
+// Calls pixel(i, j, z, attr) for every pixel centre of rows [y0, y1) and columns [0, width)
+// inside `f` by the even-odd rule. `attr` is the perspective-correct interpolated attribute.
+// `interpolate` = false skips attribute work (depth and coverage only): attr is then zero.
+template <class PixelFn>
+void fill(const ScreenFacet& f, int width, int y0, int y1, PixelFn&& pixel, bool interpolate = true) {
+    thread_local std::vector<FillEdge> edges;
+    thread_local std::vector<FillEdge*> active;
+    build_edges(f, y0, y1, edges);
+    if (edges.empty()) return;
+    std::sort(edges.begin(), edges.end(), [](const FillEdge& a, const FillEdge& b) { return a.first < b.first; });
+    active.clear();
+    size_t next = 0;
+    int j = edges.front().first;
+    while (j < y1 && (next < edges.size() || !active.empty())) {
+        if (active.empty() && next < edges.size() && edges[next].first > j) j = edges[next].first;
+        while (next < edges.size() && edges[next].first == j) active.push_back(&edges[next++]);
+        // Active edge list sorted by x at this scanline (insertion sort: nearly sorted already).
+        for (size_t a = 1; a < active.size(); ++a)
+            for (size_t b = a; b > 0 && active[b]->x < active[b - 1]->x; --b) std::swap(active[b], active[b - 1]);
+        for (size_t k = 0; k + 1 < active.size(); k += 2) {
+            const FillEdge& L = *active[k];
+            const FillEdge& R = *active[k + 1];
+            int i0 = std::max(0, (int)std::ceil(L.x - 0.5));
+            int i1 = std::min(width, (int)std::ceil(R.x - 0.5));
+            if (i0 >= i1) continue;
+            const double span = R.x - L.x;
+            const double t0 = (i0 + 0.5 - L.x) / span, dt = 1.0 / span;
+            double z = L.z + (R.z - L.z) * t0, dz = (R.z - L.z) * dt;
+            if (!interpolate) {
+                Attr zero;
+                for (int i = i0; i < i1; ++i, z += dz) pixel(i, j, z, zero);
+                continue;
+            }
+            double iw = L.iw + (R.iw - L.iw) * t0, diw = (R.iw - L.iw) * dt;
+            Attr a = L.a + (R.a - L.a) * t0, da = (R.a - L.a) * dt;
+            for (int i = i0; i < i1; ++i, z += dz, iw += diw, a += da) pixel(i, j, z, a * (1.0 / iw));
+        }
+        // Next scanline: advance, drop finished edges.
+        ++j;
+        size_t w = 0;
+        for (FillEdge* e : active) {
+            if (--e->lines <= 0) continue;
+            e->x += e->dx;
+            e->z += e->dz;
+            if (interpolate) {
+                e->iw += e->diw;
+                e->a += e->da;
+            }
+            active[w++] = e;
+        }
+        active.resize(w);
+    }
+}
+
+}  // namespace avis

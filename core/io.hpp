@@ -1,0 +1,40 @@
+// Scene input: meshes through OpenMesh (OBJ, OFF, PLY, STL, OM) read as a polygon soup, so that
+// every face of the file is a facet, in file order, manifold or not; and JSON scene files.
+#pragma once
+
+#include "core/error.hpp"
+#include "core/scene.hpp"
+
+#include <string>
+
+namespace avis {
+
+// Limits that keep a hostile header from exhausting memory.
+constexpr size_t kMaxElements = size_t(1) << 28;
+
+// Reads a mesh file by extension (.obj .off .ply .stl .om). Faces become facets with id = the
+// 0-based face index in the file. Non-planar faces are triangulated (ear clipping on their
+// best-fit plane), each piece keeping the face's id; faces with fewer than 3 distinct vertices
+// are counted in the report and skipped. Errors name the file (and line where known).
+Result<Scene> load_mesh(const std::string& path);
+
+// Reads a JSON scene file (see README: objects, transforms, materials, lights, camera).
+Result<Scene> load_scene_file(const std::string& path);
+
+// By extension: .json is a scene file, anything else a mesh.
+Result<Scene> load_input(const std::string& path);
+
+// Adds a face (rings with holes) to `scene` as one or more facets with id `id`, applying the
+// planarity rule above and updating the report. Shared by the mesh reader, the scene reader and
+// the generators.
+void add_face(Scene& scene, int id, std::vector<Ring3> rings, int material = 0, int object = 0,
+              std::vector<std::vector<Vec3>> normals = {}, std::vector<std::vector<Vec2>> uvs = {});
+
+// Writes the scene's facets as an OFF (outer rings only; holes are bridged); for round trips.
+Status write_off(const Scene& scene, const std::string& path);
+
+// The built-in demo scene: a concave facet with a hole, facets that pierce each other,
+// several objects, a transparent facet, Phong highlights.
+Scene demo_scene();
+
+}  // namespace avis

@@ -1,0 +1,63 @@
+// From world-space facets to raster-space polygons: transform to homogeneous clip space,
+// Sutherland-Hodgman clipping against the six planes of the view volume ring by ring, then the
+// pinned raster transform. Attributes are carried divided by w, for perspective-correct
+// interpolation.
+#pragma once
+
+#include "core/camera.hpp"
+#include "core/geometry.hpp"
+#include "core/scene.hpp"
+
+#include <vector>
+
+namespace avis {
+
+// What is interpolated across a facet.
+struct Attr {
+    Vec3 world{0};   // world position
+    Vec3 normal{0};  // shading normal (world space, not normalised after interpolation)
+    Vec3 color{0};   // Gouraud intensity
+    Vec2 uv{0};
+
+    Attr& operator+=(const Attr& o) { world += o.world; normal += o.normal; color += o.color; uv += o.uv; return *this; }
+    Attr& operator-=(const Attr& o) { world -= o.world; normal -= o.normal; color -= o.color; uv -= o.uv; return *this; }
+    Attr& operator*=(double s) { world *= s; normal *= s; color *= s; uv *= s; return *this; }
+    friend Attr operator+(Attr a, const Attr& b) { return a += b; }
+    friend Attr operator-(Attr a, const Attr& b) { return a -= b; }
+    friend Attr operator*(Attr a, double s) { return a *= s; }
+};
+
+// A vertex in homogeneous clip space with its attributes (not divided).
+struct ClipVertex {
+    Vec4 clip;
+    Attr attr;
+};
+using ClipRing = std::vector<ClipVertex>;
+
+// A vertex in raster space: p = (x, y, z_ndc); inv_w = 1/w; attr_w = attr / w.
+struct ScreenVertex {
+    Vec3 p;
+    double inv_w = 1;
+    Attr attr_w;
+
+    Attr attr() const { return attr_w * (1.0 / inv_w); }
+};
+using ScreenRing = std::vector<ScreenVertex>;
+
+// A clipped, projected facet. `facet` indexes Scene::facets; `id` is the facet id (pinned).
+struct ScreenFacet {
+    int facet = 0;
+    int id = 0;
+    std::vector<ScreenRing> rings;
+};
+
+// Sutherland-Hodgman: clips one ring against the six planes -w <= x, y, z <= w.
+// A ring partly behind the eye is cut at the near plane, never wrapped around.
+ClipRing clip_ring(const ClipRing& ring);
+
+// Projects `facet` with `cam`: clip ring by ring, drop rings with fewer than 3 vertices.
+// Returns false when nothing of the facet is inside the view volume.
+bool project_facet(const Camera& cam, const std::vector<ClipRing>& rings, int facet_index, int id,
+                   ScreenFacet& out);
+
+}  // namespace avis

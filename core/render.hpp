@@ -1,0 +1,67 @@
+// The frame: what every visibility algorithm produces per sample, and how samples become
+// pixels (box or Bartlett filter over n x n samples per pixel), with the pinned --alpha and
+// --ids layers.
+#pragma once
+
+#include "core/camera.hpp"
+#include "core/error.hpp"
+#include "core/image.hpp"
+#include "core/scene.hpp"
+#include "core/shading.hpp"
+#include "core/stats.hpp"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace avis {
+
+enum class AAMode { none, ssaa, bartlett, exact };
+struct AntiAlias {
+    AAMode mode = AAMode::none;
+    int n = 1;  // samples per pixel side
+    static Result<AntiAlias> parse(const std::string& s);  // none | ssaa:N | bartlett:N | exact
+    std::string str() const;
+};
+
+struct RenderOptions {
+    ShadingMode shading = ShadingMode::phong;
+    AntiAlias aa;
+    int threads = 0;  // 0: all cores; the output is the same for any value
+};
+
+// One value per sample of the sample grid (the camera's raster).
+struct SampleImage {
+    int width = 0, height = 0;
+    std::vector<Vec3> color;   // shaded, transparency composited, background where uncovered
+    std::vector<float> cover;  // 1 where a facet covers the sample, else 0
+    std::vector<int> id;       // facet id of the nearest facet (transparent or not), or -1
+
+    SampleImage() = default;
+    SampleImage(int w, int h, const Vec3& background)
+        : width(w), height(h), color(size_t(w) * h, background), cover(size_t(w) * h, 0.f), id(size_t(w) * h, -1) {}
+};
+
+// The final pixels.
+struct Frame {
+    Image color;  // linear RGB
+    Image alpha;  // covered fraction
+    Image ids;    // facet id at the pixel centre, or -1
+    Stats stats;
+};
+
+// A visibility algorithm: renders the scene at the camera's raster resolution.
+using SampleRenderer = std::function<SampleImage(const Shader& shader, Stats& stats)>;
+
+// Renders through `algo` at n x n samples per pixel and filters: box for ssaa, tent weights
+// w(i) = min(i + 1, n - i) per axis for bartlett (the course's filter: the largest weight at
+// the centre). The ids are those of the sample at the pixel centre (an extra 1-spp pass when n
+// is even).
+Frame render_samples(const Scene& scene, const Camera& cam, const RenderOptions& opt, const SampleRenderer& algo);
+
+// Runs `body(row_begin, row_end)` over [0, height) in fixed blocks of rows, in parallel. Blocks
+// do not depend on the thread count, so neither does the output.
+void parallel_rows(int height, int threads, const std::function<void(int, int)>& body);
+constexpr int kRowBlock = 16;
+
+}  // namespace avis

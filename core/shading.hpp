@@ -1,0 +1,60 @@
+// Illumination of the classic course: I = Ka Ia Iobj + Kd sum <N,Lj> Iobj Ij + Ks sum <Rj,V>^n Ij,
+// with flat (one intensity per facet), Gouraud (intensities interpolated) or Phong (normals
+// interpolated) shading. Lighting is two-sided: a facet seen from its back is lit as if its
+// normal faced the eye, decided once per facet.
+#pragma once
+
+#include "core/camera.hpp"
+#include "core/project.hpp"
+#include "core/scene.hpp"
+
+#include <vector>
+
+namespace avis {
+
+enum class ShadingMode { flat, gouraud, phong };
+
+// Intensity at a point with normal `n` (unit, facing the viewer) seen along `to_eye` (unit).
+// `ambient` is Ia; point lights have no distance attenuation.
+Vec3 illuminate(const std::vector<Light>& lights, const Vec3& ambient, const Material& m, const Vec3& p,
+                const Vec3& n, const Vec3& to_eye);
+
+// Sets up the per-vertex attributes of facets for a camera and shades their samples.
+class Shader {
+public:
+    Shader(const Scene& scene, const Camera& cam, ShadingMode mode);
+
+    // The facet's rings in clip space with their attributes (world position, normal facing the
+    // eye, uv, and the Gouraud intensity when the mode is gouraud).
+    std::vector<ClipRing> clip_rings(int facet) const;
+    // The same for a piece of the facet (points on its plane, e.g. a BSP fragment): the
+    // attributes at the piece's vertices are interpolated from the facet's vertices
+    // (barycentric on triangles, mean value coordinates on polygons with holes).
+    std::vector<ClipRing> clip_rings(int facet, const std::vector<Ring3>& piece) const;
+    // Projects and clips facet `facet`: false when none of it is in the view volume.
+    bool project(int facet, ScreenFacet& out) const;
+    // The colour of a sample of facet `facet` with interpolated attributes `a`.
+    Vec3 color(int facet, const Attr& a) const;
+
+    const Scene& scene() const { return scene_; }
+    const Camera& camera() const { return cam_; }
+    ShadingMode mode() const { return mode_; }
+    const std::vector<Light>& lights() const { return lights_; }
+
+private:
+    const Scene& scene_;
+    const Camera& cam_;
+    ShadingMode mode_;
+    std::vector<Light> lights_;      // the scene's, or a headlight
+    std::vector<double> side_;       // +1 front face towards the eye, -1 back face
+    std::vector<Vec3> flat_;         // flat intensity per facet (flat mode)
+};
+
+// The geometric unit normal of a facet (Newell's, of its outer ring); 0 for a zero-area facet.
+Vec3 facet_normal(const Facet& f);
+
+// Fills Facet::normals where a facet has none: the average of the unit normals of the facets
+// that share the vertex position (area-independent, as in the course).
+void compute_vertex_normals(Scene& scene);
+
+}  // namespace avis
