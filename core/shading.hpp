@@ -33,6 +33,10 @@ public:
     std::vector<ClipRing> clip_rings(int facet, const std::vector<Ring3>& piece) const;
     // Projects and clips facet `facet`: false when none of it is in the view volume.
     bool project(int facet, ScreenFacet& out) const;
+    // The attributes of facet `facet` at the point of its plane seen at raster point (x, y):
+    // the ray through (x, y) meets the plane at the world point, whose attributes are
+    // interpolated as for clip_rings(facet, piece). For region shading (exact coverage).
+    Attr attr_at(int facet, const Vec2& raster) const;
     // The colour of a sample of facet `facet` with interpolated attributes `a`.
     Vec3 color(int facet, const Attr& a) const;
 
