@@ -45,13 +45,22 @@ public:
     ShadingMode mode() const { return mode_; }
     const std::vector<Light>& lights() const { return lights_; }
 
+    // The facet's material (the default one for an index out of range).
+    const Material& material(int facet) const;
+    // Attributes of facet `facet` at a point `x` of its plane (see clip_rings(facet, piece)).
+    Attr interpolate(int facet, const Vec3& x) const;
+
 private:
+    Attr vertex_attr(int facet, size_t ring, size_t i) const;
+
     const Scene& scene_;
     const Camera& cam_;
     ShadingMode mode_;
     std::vector<Light> lights_;      // the scene's, or a headlight
     std::vector<double> side_;       // +1 front face towards the eye, -1 back face
+    std::vector<Vec3> normal_;       // geometric unit normal per facet
     std::vector<Vec3> flat_;         // flat intensity per facet (flat mode)
+    Mat4 inv_viewproj_{1.0};
 };
 
 // The geometric unit normal of a facet (Newell's, of its outer ring); 0 for a zero-area facet.

@@ -1,0 +1,88 @@
+// Sutherland & Hodgman 1974, "Reentrant polygon clipping", in homogeneous clip space (the
+// course's "découpage"): a ring is clipped against each of the six planes of the view volume in
+// turn. The intersection on an edge is computed from its endpoints in a canonical order, so an
+// edge shared by two facets is cut at the same point for both.
+#include "core/project.hpp"
+
+namespace avis {
+
+namespace {
+
+// Signed distance-like value of a clip-space point to plane k (inside when >= 0).
+inline double plane_value(const Vec4& c, int k) {
+    switch (k) {
+        case 0: return c.w + c.x;
+        case 1: return c.w - c.x;
+        case 2: return c.w + c.y;
+        case 3: return c.w - c.y;
+        case 4: return c.w + c.z;
+        default: return c.w - c.z;
+    }
+}
+
+inline bool before(const Vec4& a, const Vec4& b) {
+    if (a.x != b.x) return a.x < b.x;
+    if (a.y != b.y) return a.y < b.y;
+    if (a.z != b.z) return a.z < b.z;
+    return a.w < b.w;
+}
+
+ClipVertex intersect(const ClipVertex& p, double dp, const ClipVertex& q, double dq) {
+    // Canonical order: the same edge yields the same point whichever facet it belongs to.
+    const bool swap = before(q.clip, p.clip);
+    const ClipVertex& a = swap ? q : p;
+    const ClipVertex& b = swap ? p : q;
+    const double da = swap ? dq : dp, db = swap ? dp : dq;
+    const double t = da / (da - db);
+    ClipVertex r;
+    r.clip = a.clip + (b.clip - a.clip) * t;
+    r.attr = a.attr + (b.attr - a.attr) * t;
+    return r;
+}
+
+}  // namespace
+
+ClipRing clip_ring(const ClipRing& ring) {
+    ClipRing in = ring, out;
+    for (int k = 0; k < 6 && !in.empty(); ++k) {
+        out.clear();
+        const size_t n = in.size();
+        for (size_t i = 0; i < n; ++i) {
+            const ClipVertex& a = in[(i + n - 1) % n];
+            const ClipVertex& b = in[i];
+            const double da = plane_value(a.clip, k), db = plane_value(b.clip, k);
+            const bool ia = da >= 0, ib = db >= 0;
+            if (ia != ib) out.push_back(intersect(a, da, b, db));
+            if (ib) out.push_back(b);
+        }
+        std::swap(in, out);
+    }
+    return in;
+}
+
+bool project_facet(const Camera& cam, const std::vector<ClipRing>& rings, int facet_index, int id, ScreenFacet& out) {
+    out.facet = facet_index;
+    out.id = id;
+    out.rings.clear();
+    for (const ClipRing& r : rings) {
+        // Fast path: a ring entirely inside the view volume needs no clipping.
+        bool inside = true;
+        for (const ClipVertex& v : r)
+            for (int k = 0; k < 6 && inside; ++k) inside = plane_value(v.clip, k) >= 0;
+        const ClipRing clipped = inside ? r : clip_ring(r);
+        if (clipped.size() < 3) continue;
+        ScreenRing s;
+        s.reserve(clipped.size());
+        for (const ClipVertex& v : clipped) {
+            ScreenVertex sv;
+            sv.p = cam.raster(v.clip);
+            sv.inv_w = 1.0 / v.clip.w;
+            sv.attr_w = v.attr * sv.inv_w;
+            s.push_back(sv);
+        }
+        out.rings.push_back(std::move(s));
+    }
+    return !out.rings.empty();
+}
+
+}  // namespace avis

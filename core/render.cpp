@@ -1,0 +1,109 @@
+// Supersampling of the course ("anticrénelage"): n x n sub-pixels per pixel, filtered with
+// C = (1 / sum Hij) sum Hij Cij; box weights (ssaa) or Bartlett's tent (largest at the centre).
+#include "core/render.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <charconv>
+
+namespace avis {
+
+Result<AntiAlias> AntiAlias::parse(const std::string& s) {
+    AntiAlias aa;
+    if (s == "none") return aa;
+    if (s == "exact") {
+        aa.mode = AAMode::exact;
+        return aa;
+    }
+    const auto colon = s.find(':');
+    const std::string kind = s.substr(0, colon);
+    if ((kind == "ssaa" || kind == "bartlett") && colon != std::string::npos) {
+        int n = 0;
+        const char* b = s.data() + colon + 1;
+        const char* e = s.data() + s.size();
+        const auto r = std::from_chars(b, e, n);
+        if (r.ec == std::errc() && r.ptr == e && n >= 1 && n <= 16) {
+            aa.mode = kind == "ssaa" ? AAMode::ssaa : AAMode::bartlett;
+            aa.n = n;
+            return aa;
+        }
+    }
+    return Error{"", 0, "--aa '" + s + "': expected none, exact, ssaa:N or bartlett:N with N in 1..16"};
+}
+
+std::string AntiAlias::str() const {
+    switch (mode) {
+        case AAMode::none: return "none";
+        case AAMode::exact: return "exact";
+        case AAMode::ssaa: return "ssaa:" + std::to_string(n);
+        case AAMode::bartlett: return "bartlett:" + std::to_string(n);
+    }
+    return "none";
+}
+
+void parallel_rows(int height, int threads, const std::function<void(int, int)>& body) {
+    const int blocks = (height + kRowBlock - 1) / kRowBlock;
+    auto run = [&] {
+        tbb::parallel_for(tbb::blocked_range<int>(0, blocks, 1), [&](const tbb::blocked_range<int>& r) {
+            for (int b = r.begin(); b < r.end(); ++b) body(b * kRowBlock, std::min(height, (b + 1) * kRowBlock));
+        });
+    };
+    if (threads == 1) {
+        for (int b = 0; b < blocks; ++b) body(b * kRowBlock, std::min(height, (b + 1) * kRowBlock));
+    } else if (threads > 1) {
+        tbb::task_arena arena(threads);
+        arena.execute(run);
+    } else {
+        run();
+    }
+}
+
+Frame render_samples(const Scene& scene, const Camera& cam, const RenderOptions& opt, const SampleRenderer& algo) {
+    Frame fr;
+    const int n = (opt.aa.mode == AAMode::ssaa || opt.aa.mode == AAMode::bartlett) ? opt.aa.n : 1;
+    const Camera sc = cam.scaled(n);
+    SampleImage s;
+    {
+        Shader shader(scene, sc, opt.shading);
+        s = algo(shader, fr.stats);
+    }
+    const int W = cam.width, H = cam.height;
+    fr.color = Image(W, H, 3);
+    fr.alpha = Image(W, H, 1);
+    fr.ids = Image(W, H, 1, -1.f);
+    std::vector<double> w(n);
+    double wsum = 0;
+    for (int i = 0; i < n; ++i) w[i] = opt.aa.mode == AAMode::bartlett ? std::min(i + 1, n - i) : 1;
+    for (double a : w)
+        for (double b : w) wsum += a * b;
+    parallel_rows(H, opt.threads, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y)
+            for (int x = 0; x < W; ++x) {
+                Vec3 c(0);
+                double a = 0;
+                for (int j = 0; j < n; ++j)
+                    for (int i = 0; i < n; ++i) {
+                        const size_t k = size_t(y * n + j) * s.width + (x * n + i);
+                        c += s.color[k] * (w[i] * w[j]);
+                        a += s.cover[k] * (w[i] * w[j]);
+                    }
+                float* p = fr.color.at(x, y);
+                for (int ch = 0; ch < 3; ++ch) p[ch] = float(c[ch] / wsum);
+                *fr.alpha.at(x, y) = float(a / wsum);
+                if (n % 2 == 1) *fr.ids.at(x, y) = float(s.id[size_t(y * n + n / 2) * s.width + (x * n + n / 2)]);
+            }
+    });
+    if (n % 2 == 0) {  // no sample at the pixel centre: one more pass at one sample per pixel
+        Shader shader(scene, cam, opt.shading);
+        Stats ignored;
+        const SampleImage one = algo(shader, ignored);
+        for (size_t k = 0; k < one.id.size(); ++k) fr.ids.data[k] = float(one.id[k]);
+        fr.stats["ids_pass"] = ignored["time"];
+    }
+    fr.stats["samples_per_pixel"] = n * n;
+    return fr;
+}
+
+}  // namespace avis
