@@ -2,6 +2,8 @@
 // C = (1 / sum Hij) sum Hij Cij; box weights (ssaa) or Bartlett's tent (largest at the centre).
 #include "core/render.hpp"
 
+#include "core/progress.hpp"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -43,15 +45,26 @@ std::string AntiAlias::str() const {
     return "none";
 }
 
+Progress& progress() {
+    static Progress p;
+    return p;
+}
+
 void parallel_rows(int height, int threads, const std::function<void(int, int)>& body) {
     const int blocks = (height + kRowBlock - 1) / kRowBlock;
+    Progress& pr = progress();
+    pr.total += blocks;
+    auto block = [&](int b) {
+        body(b * kRowBlock, std::min(height, (b + 1) * kRowBlock));
+        pr.done.fetch_add(1, std::memory_order_relaxed);
+    };
     auto run = [&] {
         tbb::parallel_for(tbb::blocked_range<int>(0, blocks, 1), [&](const tbb::blocked_range<int>& r) {
-            for (int b = r.begin(); b < r.end(); ++b) body(b * kRowBlock, std::min(height, (b + 1) * kRowBlock));
+            for (int b = r.begin(); b < r.end(); ++b) block(b);
         });
     };
     if (threads == 1) {
-        for (int b = 0; b < blocks; ++b) body(b * kRowBlock, std::min(height, (b + 1) * kRowBlock));
+        for (int b = 0; b < blocks; ++b) block(b);
     } else if (threads > 1) {
         tbb::task_arena arena(threads);
         arena.execute(run);

@@ -1,0 +1,88 @@
+#include "core/samples.hpp"
+
+#include "core/fill.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <limits>
+
+namespace avis {
+
+ProjectedScene project_scene(const Shader& shader) {
+    const Scene& scene = shader.scene();
+    const int H = shader.camera().height;
+    const int F = int(scene.facets.size());
+    ProjectedScene ps;
+    ps.facets.resize(F);
+    ps.ylo.assign(F, 0);
+    ps.yhi.assign(F, -1);
+    tbb::parallel_for(0, F, [&](int f) {
+        if (!shader.project(f, ps.facets[f])) return;
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (const ScreenRing& r : ps.facets[f].rings)
+            for (const ScreenVertex& v : r) {
+                lo = std::min(lo, v.p.y);
+                hi = std::max(hi, v.p.y);
+            }
+        ps.ylo[f] = std::max(0, int(std::floor(lo)) - 1);
+        ps.yhi[f] = std::min(H - 1, int(std::ceil(hi)) + 1);
+    });
+    for (int f = 0; f < F; ++f)
+        if (ps.ylo[f] <= ps.yhi[f] && !ps.facets[f].rings.empty())
+            (shader.material(f).transparent() ? ps.transparent : ps.opaque).push_back(f);
+    return ps;
+}
+
+namespace {
+struct Layer {
+    size_t pixel;
+    double z;
+    int facet;
+    Vec3 color;
+};
+}  // namespace
+
+long long shade_visible(const Shader& shader, const ProjectedScene& proj, const std::vector<int>& winner,
+                        const std::vector<double>& depth, SampleImage& img, int threads) {
+    const int W = img.width;
+    std::atomic<long long> layers{0};
+    parallel_rows(img.height, threads, [&](int y0, int y1) {
+        for (int f : proj.opaque) {
+            if (!proj.in_rows(f, y0, y1)) continue;
+            const int id = proj.facets[f].id;
+            fill(proj.facets[f], W, y0, y1, [&](int i, int j, double, const Attr& a) {
+                const size_t k = size_t(j) * W + i;
+                if (winner[k] != f) return;
+                img.color[k] = shader.color(f, a);
+                img.id[k] = id;
+                img.cover[k] = 1;
+            });
+        }
+        if (proj.transparent.empty()) return;
+        std::vector<Layer> list;
+        for (int f : proj.transparent) {
+            if (!proj.in_rows(f, y0, y1)) continue;
+            fill(proj.facets[f], W, y0, y1, [&](int i, int j, double z, const Attr& a) {
+                const size_t k = size_t(j) * W + i;
+                if (z < depth[k]) list.push_back({k, z, f, shader.color(f, a)});
+            });
+        }
+        std::sort(list.begin(), list.end(), [](const Layer& a, const Layer& b) {
+            if (a.pixel != b.pixel) return a.pixel < b.pixel;
+            if (a.z != b.z) return a.z > b.z;
+            return a.facet > b.facet;
+        });
+        for (const Layer& l : list) {
+            const double kt = shader.material(l.facet).kt;
+            img.color[l.pixel] = kt * l.color + (1 - kt) * img.color[l.pixel];
+            img.id[l.pixel] = proj.facets[l.facet].id;
+            img.cover[l.pixel] = 1;
+        }
+        layers += (long long)list.size();
+    });
+    return layers.load();
+}
+
+}  // namespace avis
