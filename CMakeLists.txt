@@ -14,6 +14,10 @@ option(AVIS_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 
 # CGAL relies on correct IEEE rounding for its interval filters: never -ffast-math.
 add_compile_options(-Wall -Wextra -frounding-math)
+# GCC 12 reports -Wrestrict false positives inside std::string's operator+ (GCC PR 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(AVIS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -1,1 +1,68 @@
-int main() { return 0; }
+// avis: the command line. A thin layer: parse flags, call the libraries, print errors.
+#include "cli/commands.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <tbb/global_control.h>
+
+#include <iostream>
+#include <memory>
+
+using namespace avis::cli;
+
+int main(int argc, char** argv) {
+    CLI::App app{"avis: exact hidden-surface rendering (z-buffer, BSP, scanline, shadow volumes, exact coverage)"};
+    app.require_subcommand(0, 1);
+    app.set_version_flag("--version", std::string("avis ") + AVIS_VERSION);
+
+    RenderArgs r;
+    CLI::App* render = app.add_subcommand("render", "Render a mesh or scene file (no INPUT: the built-in demo)");
+    render->add_option("input", r.input, "Mesh (.obj .off .ply .stl .om) or scene file (.json)");
+    render->add_option("-o,--output", r.output, "Output image: .png (8-bit sRGB) or .pfm (linear float)")->capture_default_str();
+    std::string algos;
+    for (const auto& n : algorithm_names()) algos += (algos.empty() ? "" : "|") + n;
+    render->add_option("--algo", r.algo, "Visibility algorithm: " + algos)->capture_default_str();
+    render->add_option("--aa", r.aa, "Antialiasing: none | ssaa:N | bartlett:N | exact")->capture_default_str();
+    render->add_option("--shading", r.shading, "flat | gouraud | phong")->capture_default_str();
+    render->add_option("--eye", r.eye, "Eye position X,Y,Z (default: fitted to the scene)");
+    render->add_option("--target", r.target, "Point looked at X,Y,Z (default: the scene's centre)");
+    render->add_option("--up", r.up, "Up vector X,Y,Z")->capture_default_str();
+    render->add_option("--fov", r.fov, "Vertical field of view in degrees")->capture_default_str()->each([&](const std::string&) { r.fov_set = true; });
+    render->add_flag("--ortho", r.ortho, "Parallel projection of the same view");
+    render->add_option("--light", r.lights, "Point light X,Y,Z[,I] (repeatable; replaces the scene's lights)");
+    render->add_option("--size", r.size, "Image size WxH (default: the scene file's, else 800x600)");
+    render->add_option("--alpha", r.alpha, "Write the covered fraction per pixel (.pfm)");
+    render->add_option("--ids", r.ids, "Write the facet id at each pixel centre, or -1 (.pfm)");
+    render->add_option("--stats", r.stats, "Write what the run did and the time of each phase (.json)");
+    render->add_option("--threads", r.threads, "Worker threads (0: all cores); the output does not depend on it")->capture_default_str();
+    render->add_flag("-q,--quiet", r.quiet, "No progress bar, no camera line");
+    render->add_option("--bsp-heuristic", r.algo_options.bsp_heuristic, "BSP partition choice: first | random | minsplit:K | balanced");
+    render->add_option("--views", r.views, "Render N views orbiting the target from one prepared scene (out-000.png, ...)");
+    render->add_option("--shadow-mask", r.shadow_mask, "Write the shadowed fraction of each pixel (.pfm)");
+    render->add_option("--seed", r.algo_options.seed, "Seed of the randomised heuristics")->capture_default_str();
+
+    std::string info_input;
+    CLI::App* info = app.add_subcommand("info", "Print what a mesh or scene file holds");
+    info->add_option("input", info_input, "Mesh or scene file")->required();
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        return fail(e.what(), 2);
+    }
+    if (render->parsed()) {
+        if (r.threads < 0) return fail("--threads must be >= 0", 2);
+        std::unique_ptr<tbb::global_control> gc;
+        if (r.threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, r.threads);
+        return cmd_render(r);
+    }
+    if (info->parsed()) return cmd_info(info_input);
+    std::cout << app.help();
+    return 0;
+}

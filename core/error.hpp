@@ -15,9 +15,13 @@ struct Error {
 
     std::string what() const {
         std::string s = file;
-        if (line > 0) s += ":" + std::to_string(line);
+        if (line > 0) {
+            s += ':';
+            s += std::to_string(line);
+        }
         if (!s.empty()) s += ": ";
-        return s + message;
+        s += message;
+        return s;
     }
 };
 

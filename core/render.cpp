@@ -82,6 +82,7 @@ Frame render_samples(const Scene& scene, const Camera& cam, const RenderOptions&
         Shader shader(scene, sc, opt.shading);
         s = algo(shader, fr.stats);
     }
+    PhaseTimer timer(fr.stats, "resolve");
     const int W = cam.width, H = cam.height;
     fr.color = Image(W, H, 3);
     fr.alpha = Image(W, H, 1);

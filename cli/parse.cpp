@@ -1,0 +1,71 @@
+#include "cli/parse.hpp"
+
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <vector>
+
+namespace avis::cli {
+
+namespace {
+
+// Splits on commas and parses each part as a finite double.
+bool numbers(const std::string& s, std::vector<double>& out) {
+    out.clear();
+    size_t start = 0;
+    while (true) {
+        const size_t comma = s.find(',', start);
+        const std::string part = s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        if (part.empty()) return false;
+        char* end = nullptr;
+        const double v = std::strtod(part.c_str(), &end);
+        if (end != part.c_str() + part.size() || !std::isfinite(v)) return false;
+        out.push_back(v);
+        if (comma == std::string::npos) return true;
+        start = comma + 1;
+    }
+}
+
+}  // namespace
+
+Result<Vec3> parse_vec3(const std::string& flag, const std::string& s) {
+    std::vector<double> v;
+    if (!numbers(s, v) || v.size() != 3) return Error{"", 0, flag + " '" + s + "': expected three finite numbers X,Y,Z"};
+    return Vec3(v[0], v[1], v[2]);
+}
+
+Result<std::pair<int, int>> parse_size(const std::string& flag, const std::string& s) {
+    const size_t x = s.find('x');
+    int w = 0, h = 0;
+    if (x != std::string::npos) {
+        const auto a = std::from_chars(s.data(), s.data() + x, w);
+        const auto b = std::from_chars(s.data() + x + 1, s.data() + s.size(), h);
+        if (a.ec == std::errc() && a.ptr == s.data() + x && b.ec == std::errc() && b.ptr == s.data() + s.size() &&
+            w >= 1 && h >= 1 && w <= 65536 && h <= 65536)
+            return std::make_pair(w, h);
+    }
+    return Error{"", 0, flag + " '" + s + "': expected WxH with 1 <= W, H <= 65536"};
+}
+
+Result<Light> parse_light(const std::string& flag, const std::string& s) {
+    std::vector<double> v;
+    if (!numbers(s, v) || (v.size() != 3 && v.size() != 4) || (v.size() == 4 && v[3] < 0))
+        return Error{"", 0, flag + " '" + s + "': expected X,Y,Z or X,Y,Z,I (I >= 0)"};
+    Light l;
+    l.kind = Light::Kind::point;
+    l.position = Vec3(v[0], v[1], v[2]);
+    l.intensity = Vec3(v.size() == 4 ? v[3] : 1.0);
+    return l;
+}
+
+std::string extension(const std::string& path) {
+    const size_t slash = path.find_last_of('/');
+    const size_t dot = path.rfind('.');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+    std::string e = path.substr(dot + 1);
+    for (char& c : e) c = char(std::tolower((unsigned char)c));
+    return e;
+}
+
+}  // namespace avis::cli

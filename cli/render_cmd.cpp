@@ -1,0 +1,235 @@
+#include "cli/commands.hpp"
+#include "cli/parse.hpp"
+#include "cli/progress_bar.hpp"
+
+#include "core/io.hpp"
+#include "core/render.hpp"
+#include "core/shading.hpp"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+namespace avis::cli {
+
+int fail(const std::string& what, int code) {
+    std::fprintf(stderr, "avis: error: %s\n", what.c_str());
+    return code;
+}
+
+namespace {
+
+// The file an output goes to for view v of n (n == 0: a single view, the name as given).
+std::string view_name(const std::string& path, int v, int n) {
+    if (n <= 0) return path;
+    const std::string ext = extension(path);
+    const std::string stem = ext.empty() ? path : path.substr(0, path.size() - ext.size() - 1);
+    char num[16];
+    std::snprintf(num, sizeof num, "-%03d", v);
+    return stem + num + (ext.empty() ? "" : "." + ext);
+}
+
+// An output flag's file must have the right extension and a directory that exists: checked
+// before any work, so that a bad flag costs nothing and leaves nothing behind.
+std::string check_output(const std::string& flag, const std::string& path, std::initializer_list<const char*> exts) {
+    if (path.empty()) return "";
+    const std::string e = extension(path);
+    bool ok = false;
+    std::string list;
+    for (const char* x : exts) {
+        ok = ok || e == x;
+        list += std::string(list.empty() ? "." : ", .") + x;
+    }
+    if (!ok) return flag + " '" + path + "': unsupported extension (use " + list + ")";
+    const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+    if (!dir.empty() && !std::filesystem::is_directory(dir)) return flag + " '" + path + "': no such directory";
+    return "";
+}
+
+Result<ShadingMode> parse_shading(const std::string& s) {
+    if (s == "flat") return ShadingMode::flat;
+    if (s == "gouraud") return ShadingMode::gouraud;
+    if (s == "phong") return ShadingMode::phong;
+    return Error{"", 0, "--shading '" + s + "': expected flat, gouraud or phong"};
+}
+
+Status write_json(const std::string& path, const Stats& j) { return write_file_atomic(path, j.dump(2) + "\n"); }
+
+}  // namespace
+
+int cmd_render(const RenderArgs& a) {
+    const auto t0 = std::chrono::steady_clock::now();
+    // 1. Every flag is checked before any work.
+    auto aa = AntiAlias::parse(a.aa);
+    if (!aa) return fail(aa.error().what(), 2);
+    auto shading = parse_shading(a.shading);
+    if (!shading) return fail(shading.error().what(), 2);
+    for (const std::string& e : {check_output("-o", a.output, {"png", "pfm"}), check_output("--alpha", a.alpha, {"pfm"}),
+                                 check_output("--ids", a.ids, {"pfm"}), check_output("--shadow-mask", a.shadow_mask, {"pfm"}),
+                                 check_output("--stats", a.stats, {"json"})})
+        if (!e.empty()) return fail(e, 2);
+    if (!a.shadow_mask.empty()) return fail("--shadow-mask: shadows are not implemented yet in this build", 2);
+    if (a.views < 0 || a.views > 10000) return fail("--views must be in 0..10000", 2);
+    std::vector<Light> lights;
+    for (const std::string& s : a.lights) {
+        auto l = parse_light("--light", s);
+        if (!l) return fail(l.error().what(), 2);
+        lights.push_back(*l);
+    }
+    std::optional<std::pair<int, int>> size;
+    if (!a.size.empty()) {
+        auto s = parse_size("--size", a.size);
+        if (!s) return fail(s.error().what(), 2);
+        size = *s;
+    }
+    std::optional<Vec3> eye, target;
+    if (!a.eye.empty()) {
+        auto v = parse_vec3("--eye", a.eye);
+        if (!v) return fail(v.error().what(), 2);
+        eye = *v;
+    }
+    if (!a.target.empty()) {
+        auto v = parse_vec3("--target", a.target);
+        if (!v) return fail(v.error().what(), 2);
+        target = *v;
+    }
+    auto up = parse_vec3("--up", a.up);
+    if (!up) return fail(up.error().what(), 2);
+    if (!(a.fov > 0 && a.fov < 180)) return fail("--fov must be in (0, 180) degrees", 2);
+    {
+        std::vector<std::string> names = algorithm_names();
+        if (std::find(names.begin(), names.end(), a.algo) == names.end()) {
+            Stats ignored;
+            Scene empty;
+            return fail(prepare_algorithm(a.algo, empty, a.algo_options, a.threads, ignored).error().what(), 2);
+        }
+    }
+    if (aa->mode == AAMode::exact) return fail("--aa exact: exact coverage is not available in this build yet", 2);
+
+    Stats stats;
+    stats["avis_version"] = AVIS_VERSION;
+    stats["input"] = a.input.empty() ? "(demo scene)" : a.input;
+    stats["algorithm"] = a.algo;
+    stats["aa"] = aa->str();
+    stats["shading"] = a.shading;
+    stats["threads"] = a.threads;
+    stats["time"] = Stats::object();
+
+    // 2. Load.
+    Scene scene;
+    {
+        PhaseTimer t(stats, "load");
+        if (a.input.empty()) {
+            scene = demo_scene();
+        } else {
+            auto s = load_input(a.input);
+            if (!s) return fail(s.error().what());
+            scene = std::move(*s);
+        }
+        if (!lights.empty()) scene.lights = lights;
+        if (*shading != ShadingMode::flat) compute_vertex_normals(scene);
+    }
+    const Bounds bounds = scene.bounds();
+    for (const std::string& w : scene.report.warnings)
+        if (!a.quiet) std::fprintf(stderr, "avis: warning: %s\n", w.c_str());
+
+    // 3. The camera: flags, else the scene file's, else fitted to the bounding box.
+    CameraSpec spec;
+    bool fitted = false;
+    if (eye) {
+        spec.eye = *eye;
+        spec.target = target ? *target : bounds.center();
+        spec.up = *up;
+        spec.fov_deg = a.fov;
+        spec.ortho = a.ortho;
+        if (scene.camera) {
+            spec.width = scene.camera->width;
+            spec.height = scene.camera->height;
+        }
+    } else if (scene.camera) {
+        spec = *scene.camera;
+        if (a.fov_set) spec.fov_deg = a.fov;
+        if (a.ortho) spec.ortho = true;
+        if (target) spec.target = *target;
+    } else {
+        const int W = size ? size->first : 800, H = size ? size->second : 600;
+        spec = fit_camera(bounds, W, H, a.fov, a.ortho);
+        if (target) spec.target = *target;
+        fitted = true;
+    }
+    if (size) {
+        spec.width = size->first;
+        spec.height = size->second;
+    }
+    if (fitted && !a.quiet) std::printf("camera: %s\n", spec.flags().c_str());
+
+    RenderOptions opt;
+    opt.aa = *aa;
+    opt.shading = *shading;
+    opt.threads = a.threads;
+
+    // 4. View-independent preparation (e.g. the BSP tree), once for all views.
+    ProgressBar bar(!a.quiet);
+    Stats algo_stats;
+    auto prepared = [&] {
+        PhaseTimer t(stats, "build");
+        return prepare_algorithm(a.algo, scene, a.algo_options, a.threads, algo_stats);
+    }();
+    if (!prepared) return fail(prepared.error().what());
+
+    const int nviews = a.views;
+    for (int v = 0; v < std::max(1, nviews); ++v) {
+        CameraSpec vs = spec;
+        if (nviews > 0 && !vs.classic) {  // orbit the target about the up axis
+            const Mat4 rot = glm::rotate(Mat4(1.0), 2.0 * glm::pi<double>() * v / nviews, vs.up);
+            vs.eye = vs.target + Vec3(rot * Vec4(vs.eye - vs.target, 0.0));
+        }
+        auto cam = make_camera(vs, bounds);
+        if (!cam) return fail(cam.error().what(), 2);
+        Frame frame = render_samples(scene, *cam, opt, prepared->render);
+
+        // 5. Output: every file through a temporary file and a rename.
+        {
+            PhaseTimer t(stats, "output");
+            for (auto [path, img] : {std::pair{a.output, &frame.color}, std::pair{a.alpha, &frame.alpha}, std::pair{a.ids, &frame.ids}}) {
+                if (path.empty()) continue;
+                const Status s = write_image(view_name(path, v, nviews), *img);
+                if (!s) return fail(s.error().what());
+            }
+        }
+        for (auto& [k, val] : frame.stats.items()) {
+            if (k == "time") {
+                for (auto& [tk, tv] : val.items()) stats["time"][tk] = (stats["time"].contains(tk) ? stats["time"][tk].get<double>() : 0.0) + tv.get<double>();
+            } else {
+                stats["render"][k] = val;
+            }
+        }
+        if (nviews == 0) stats["camera"] = vs.flags();
+    }
+    for (auto& [k, val] : algo_stats.items()) {
+        if (k == "time")
+            for (auto& [tk, tv] : val.items()) stats["time"]["build_" + tk] = tv;
+        else
+            stats["build"][k] = val;
+    }
+    const SceneReport& rep = scene.report;
+    stats["scene"] = {{"facets", scene.facets.size()},     {"input_faces", rep.input_faces},
+                      {"vertices", rep.input_vertices},    {"rings", rep.rings},
+                      {"non_planar", rep.non_planar},      {"triangulated_pieces", rep.triangulated_pieces},
+                      {"zero_area", rep.zero_area},        {"duplicate", rep.duplicate},
+                      {"degenerate_dropped", rep.degenerate_dropped}};
+    stats["size"] = {spec.width, spec.height};
+    stats["pixels"] = (long long)spec.width * spec.height * std::max(1, nviews);
+    stats["views"] = std::max(1, nviews);
+    stats["time"]["total"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!a.stats.empty()) {
+        const Status s = write_json(a.stats, stats);
+        if (!s) return fail(s.error().what());
+    }
+    return 0;
+}
+
+}  // namespace avis::cli
