@@ -1,0 +1,25 @@
+// Internal to scanline/: the preprocessing of the course's scanline algorithm ("on associe à
+// chaque ligne une liste d'arêtes commençant à cette ligne"): the opaque facets bucketed by row
+// block, and per block an edge table keyed by first scanline.
+#pragma once
+
+#include "core/samples.hpp"
+#include "scanline/sweep.hpp"
+
+#include <vector>
+
+namespace avis::scan {
+
+// Per block of kRowBlock rows: the opaque facets of `proj` whose rows meet it, in scene order.
+std::vector<std::vector<int>> facets_by_block(const ProjectedScene& proj, int height);
+
+// The edge table of rows [y0, y1): core build_edges of each facet clamped to the block (so that
+// crossings are bit-identical to core fill's over the same blocks), bucketed by first scanline;
+// within a row, edges keep the scene order of their facets.
+struct EdgeTable {
+    std::vector<ScanEdge> edges;
+    std::vector<int> row_start;  // edges of row y0 + r are [row_start[r], row_start[r + 1])
+};
+void build_edge_table(const ProjectedScene& proj, const std::vector<int>& facets, int y0, int y1, EdgeTable& et);
+
+}  // namespace avis::scan

@@ -1,0 +1,116 @@
+// The scanline hidden-surface algorithm over all facets of the scene at once (Watkins 1970; the
+// course's "algorithme à balayage de lignes"): the edge table by first scanline, the active edge
+// list (laa) with x, dx, z, dz and the count of lines left, updated incrementally from line to
+// line (edges enter when they start, leave when their count reaches 0); per line the crossings
+// sorted, paired facet by facet (even-odd) and visibility resolved, by span coherence or by a
+// one-line z-buffer. The visible samples are then shaded by core's deferred shading, which also
+// composites the transparent facets, exactly as for the z-buffer.
+//
+// Incremental accumulation restarts at every block of kRowBlock rows, exactly as core fill does
+// under parallel_rows, so crossings are bit-identical to the z-buffer's and the output does not
+// depend on the thread count.
+#include "scanline/scanline.hpp"
+
+#include "core/samples.hpp"
+#include "scanline/edge_table.hpp"
+#include "scanline/sweep.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <mutex>
+
+namespace avis {
+
+namespace {
+
+// Rows [y0, y1): one edge table, one active edge list.
+void render_block(const ProjectedScene& proj, const std::vector<int>& facets, ScanlineMode mode, int width, int y0,
+                  int y1, std::vector<int>& winner, std::vector<double>& depth, scan::Counters& cnt) {
+    thread_local scan::EdgeTable et;
+    thread_local scan::Line line;
+    thread_local std::vector<scan::ScanEdge*> active;
+    scan::build_edge_table(proj, facets, y0, y1, et);
+    if (line.open.size() != proj.facets.size()) line.open.assign(proj.facets.size(), -1);
+    line.width = width;
+    active.clear();
+    for (int j = y0; j < y1; ++j) {
+        // Sorted by x: an insertion sort of the edges kept from the last line (their order barely
+        // changes), then the edges that start on this line, sorted, merged in.
+        for (size_t a = 1; a < active.size(); ++a)
+            for (size_t c = a; c > 0 && active[c]->e.x < active[c - 1]->e.x; --c) std::swap(active[c], active[c - 1]);
+        const size_t kept = active.size();
+        for (int k = et.row_start[j - y0]; k < et.row_start[j - y0 + 1]; ++k) active.push_back(&et.edges[k]);
+        const auto by_x = [](const scan::ScanEdge* a, const scan::ScanEdge* b) { return a->e.x < b->e.x; };
+        if (active.size() > kept) {
+            std::stable_sort(active.begin() + kept, active.end(), by_x);
+            std::inplace_merge(active.begin(), active.begin() + kept, active.end(), by_x);
+        }
+        ++cnt.lines;
+        cnt.active_sum += active.size();
+        cnt.active_max = std::max<uint64_t>(cnt.active_max, active.size());
+        line.crossings.assign(active.begin(), active.end());
+        line.winner = winner.data() + size_t(j) * width;
+        line.depth = depth.data() + size_t(j) * width;
+        scan::pair_crossings(line);
+        if (mode == ScanlineMode::span) scan::resolve_spans(line, cnt);
+        else scan::resolve_line_zbuffer(line, cnt);
+        // Next line: as core fill, decrement the count, drop finished edges, step the others.
+        size_t w = 0;
+        for (scan::ScanEdge* se : active) {
+            FillEdge& e = se->e;
+            if (--e.lines <= 0) continue;
+            e.x += e.dx;
+            e.z += e.dz;
+            active[w++] = se;
+        }
+        active.resize(w);
+    }
+}
+
+}  // namespace
+
+SampleImage render_scanline(const Shader& shader, Stats& stats, ScanlineMode mode, int threads) {
+    const Scene& scene = shader.scene();
+    const Camera& cam = shader.camera();
+    const int W = cam.width, H = cam.height;
+    SampleImage img(W, H, scene.background);
+    ProjectedScene proj;
+    {
+        PhaseTimer t(stats, "project");
+        proj = project_scene(shader);
+    }
+    std::vector<int> winner(size_t(W) * H, -1);
+    std::vector<double> depth(size_t(W) * H, std::numeric_limits<double>::infinity());
+    scan::Counters total;
+    {
+        PhaseTimer t(stats, "visibility");
+        const std::vector<std::vector<int>> blocks = scan::facets_by_block(proj, H);
+        std::mutex m;
+        parallel_rows(H, threads, [&](int y0, int y1) {
+            scan::Counters c;
+            render_block(proj, blocks[y0 / kRowBlock], mode, W, y0, y1, winner, depth, c);
+            std::lock_guard<std::mutex> lock(m);
+            total.add(c);
+        });
+    }
+    long long layers;
+    {
+        PhaseTimer t(stats, "shading");
+        layers = shade_visible(shader, proj, winner, depth, img, threads);
+    }
+    stats["algorithm"] = mode == ScanlineMode::span ? "scanline" : "scanline-zbuf";
+    stats["facets_in_view"] = proj.opaque.size() + proj.transparent.size();
+    stats["facets_culled"] = scene.facets.size() - (proj.opaque.size() + proj.transparent.size());
+    stats["transparent_facets"] = proj.transparent.size();
+    stats["transparent_layers"] = layers;
+    Stats& s = stats["scanline"];
+    s["lines"] = total.lines;
+    s["active_edges"] = {{"max", total.active_max},
+                         {"mean", total.lines ? double(total.active_sum) / double(total.lines) : 0.0}};
+    s["spans"] = total.spans;  // span: spans between crossings resolved; zbuf: facet spans filled
+    s["depth_comparisons"] = total.comparisons;
+    s["crossings_found"] = total.crossings;
+    return img;
+}
+
+}  // namespace avis

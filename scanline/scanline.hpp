@@ -1,0 +1,26 @@
+// The scanline hidden-surface algorithm (Watkins 1970; the course's "algorithme à balayage de
+// lignes"): all facets at once, an edge table keyed by first scanline, an active edge list
+// updated incrementally from line to line, and per scanline the spans between the crossings.
+#pragma once
+
+#include "core/render.hpp"
+
+namespace avis {
+
+enum class ScanlineMode {
+    span,   // --algo scanline: visibility resolved per span (depths at span ends and where two
+            // facets' depth lines cross), not per pixel
+    zbuf,   // --algo scanline-zbuf: the course's simple variant, a one-line z-buffer per scanline
+};
+
+// Renders the shader's scene at the camera's raster resolution, one sample per pixel centre.
+// Coverage is exactly core/fill.hpp's (pixel centres, top-left rule, even-odd per facet), so the
+// ids equal render_zbuffer's at every sample except at depth ties. Tie rule: on equal depth the
+// facet earlier in the scene wins (the z-buffer keeps the first facet drawn). Transparent
+// facets in front of the nearest opaque one are composited back to front with
+// I = Kt Ir + (1 - Kt) I_behind; the id is that of the nearest facet, transparent or not.
+// Writes stats["scanline"] (active edges max/mean, spans, depth comparisons, crossings found)
+// and stats["time"]. The output does not depend on `threads` (0: all cores).
+SampleImage render_scanline(const Shader& shader, Stats& stats, ScanlineMode mode, int threads = 0);
+
+}  // namespace avis
