@@ -1,1 +1,6 @@
 # Benchmark programs: each prints JSON with the machine and build it ran on.
+
+if(TARGET avis_bsp)
+  add_executable(bsp_bench bsp_bench.cpp)
+  target_link_libraries(bsp_bench PRIVATE avis_bsp avis_core)
+endif()

@@ -1,0 +1,145 @@
+// BSP benchmark (issue 3): build time and fragment growth (fragments / facets) per partition
+// heuristic on the libcgal demo meshes and on random triangle soups, with the fitted scaling
+// exponent of build time and fragments against the facet count. Prints JSON.
+//
+//   bsp_bench [--meshes DIR] [--max-soup N] [--heuristics h1,h2,...] [--quick]
+#include "bsp/bsp.hpp"
+#include "core/io.hpp"
+
+#include <nlohmann/json.hpp>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <sstream>
+#include <thread>
+
+using namespace avis;
+
+namespace {
+
+std::string cpu_model() {
+    std::ifstream in("/proc/cpuinfo");
+    std::string line;
+    while (std::getline(in, line))
+        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+    return "unknown";
+}
+
+// n random triangles in the unit cube, each of size ~ s: a soup with piercing triangles.
+Scene soup(size_t n, uint64_t seed) {
+    Scene s;
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0, 1), d(-1, 1);
+    const double size = 2.0 / std::cbrt(double(n));  // a constant expected number of neighbours
+    for (size_t i = 0; i < n; ++i) {
+        Facet f;
+        f.id = int(i);
+        const Vec3 c(u(rng), u(rng), u(rng));
+        Ring3 r;
+        for (int k = 0; k < 3; ++k) r.push_back(c + size * Vec3(d(rng), d(rng), d(rng)));
+        f.rings.push_back(r);
+        s.facets.push_back(f);
+    }
+    return s;
+}
+
+nlohmann::ordered_json run(const Scene& scene, const BspOptions& o, int repeats) {
+    nlohmann::ordered_json j;
+    double best = 1e300;
+    for (int i = 0; i < repeats; ++i) {
+        auto t = build_bsp(scene, o);
+        if (!t) {
+            j["error"] = t.error().what();
+            return j;
+        }
+        const double time = t->stats.time_prepare + t->stats.time_build + t->stats.time_round;
+        if (time < best) {
+            best = time;
+            j = bsp_tree_stats(*t);
+            j["time_total"] = time;
+        }
+    }
+    return j;
+}
+
+// Least squares slope of log(y) against log(x).
+double slope(const std::vector<double>& x, const std::vector<double>& y) {
+    const size_t n = x.size();
+    if (n < 2) return 0;
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (size_t i = 0; i < n; ++i) {
+        const double lx = std::log(x[i]), ly = std::log(y[i]);
+        sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly;
+    }
+    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::string dir = "/tmp/cgaldata/data/meshes";
+    size_t max_soup = 1000000;
+    bool quick = false;
+    std::vector<std::string> heuristics{"first", "random", "minsplit:1", "minsplit:3", "minsplit:5", "minsplit:10", "balanced:5"};
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--meshes" && i + 1 < argc) dir = argv[++i];
+        else if (a == "--max-soup" && i + 1 < argc) max_soup = std::stoull(argv[++i]);
+        else if (a == "--quick") quick = true;
+        else if (a == "--heuristics" && i + 1 < argc) {
+            heuristics.clear();
+            std::stringstream ss(argv[++i]);
+            for (std::string h; std::getline(ss, h, ',');) heuristics.push_back(h);
+        } else {
+            std::fprintf(stderr, "usage: bsp_bench [--meshes DIR] [--max-soup N] [--heuristics h,...] [--quick]\n");
+            return 2;
+        }
+    }
+    tbb::global_control one_core(tbb::global_control::max_allowed_parallelism, 1);  // the target is one core
+
+    nlohmann::ordered_json out;
+    out["machine"] = {{"cpu", cpu_model()}, {"nproc", std::thread::hardware_concurrency()}, {"threads_used", 1}};
+#ifdef NDEBUG
+    out["build_type"] = "Release";
+#else
+    out["build_type"] = "Debug";
+#endif
+    for (const char* m : {"bunny00", "armadillo", "ChineseDragon-10kv", "elephant", "fandisk"}) {
+        auto scene = load_mesh(dir + "/" + m + ".off");
+        if (!scene) {
+            out["meshes"][m]["error"] = scene.error().what();
+            continue;
+        }
+        for (const std::string& h : heuristics) {
+            auto o = BspOptions::parse(h);
+            if (!o) return std::fprintf(stderr, "%s\n", o.error().what().c_str()), 2;
+            auto j = run(*scene, *o, quick ? 1 : 3);
+            std::fprintf(stderr, "%-20s %-12s facets %7zu fragments/facet %.3f  %.3f s\n", m, h.c_str(),
+                         scene->facets.size(), j.value("fragments_per_facet", 0.0), j.value("time_total", 0.0));
+            out["meshes"][m][h] = j;
+        }
+    }
+    const BspOptions def;
+    std::vector<double> ns, times, frags;
+    for (size_t n = 1000; n <= max_soup; n *= 10) {
+        const Scene s = soup(n, 7);
+        auto j = run(s, def, 1);
+        std::fprintf(stderr, "soup %-9zu %-12s fragments/facet %.3f  %.3f s\n", n, def.str().c_str(),
+                     j.value("fragments_per_facet", 0.0), j.value("time_total", 0.0));
+        out["soups"][std::to_string(n)] = j;
+        if (!j.contains("error")) {
+            ns.push_back(double(n));
+            times.push_back(j["time_total"].get<double>());
+            frags.push_back(double(j["fragments"].get<size_t>()));
+        }
+        if (quick && n >= 100000) break;
+    }
+    out["soup_scaling"] = {{"heuristic", def.str()}, {"time_exponent", slope(ns, times)},
+                           {"fragments_exponent", slope(ns, frags)}};
+    std::cout << out.dump(2) << "\n";
+    return 0;
+}

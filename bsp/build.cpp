@@ -1,0 +1,354 @@
+// The BSP build of the classic course (Fuchs, Kedem & Naylor 1980; course notes, "Création du
+// BSP", Créer_BSP): choose a partition polygon, cut the others by its plane into a front and a back
+// list, keep the coplanar ones at the node, and repeat on both lists. Recursion is replaced by an
+// explicit stack of tasks. Cutting follows the plane-based representation (Bernstein & Fussell
+// 2009): a fragment is its supporting plane plus, per edge, the carrier of the edge (an input
+// segment's line, or the line where a partition plane meets the supporting plane); a cut adds the
+// partition plane as a carrier and creates vertices only from carriers and planes, never from
+// other constructed vertices.
+#include "bsp/bsp.hpp"
+
+#include "bsp/kernel.hpp"
+#include "bsp/prepare.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <random>
+#include <unordered_map>
+
+namespace avis {
+namespace {
+
+using bsp::Kernel;
+using bsp::Vertex;
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+struct VertexKey {
+    int32_t kind, a, b, c;
+    bool operator==(const VertexKey&) const = default;
+};
+struct VertexKeyHash {
+    size_t operator()(const VertexKey& k) const {
+        uint64_t h = (uint64_t(uint32_t(k.a)) << 32 | uint32_t(k.b)) * 0x9E3779B97F4A7C15ull;
+        h ^= (uint64_t(uint32_t(k.c)) << 2 | uint32_t(k.kind)) * 0xBF58476D1CE4E5B9ull + (h >> 29);
+        return size_t(h ^ (h >> 32));
+    }
+};
+
+class Builder {
+public:
+    Builder(BspTree& t, const BspOptions& opt) : t_(t), k_(t), opt_(opt), rng_(opt.seed) {}
+
+    void add_piece(const bsp::Piece& p) {
+        Frag f{p.facet, p.plane, uint32_t(fv_.size()), uint32_t(p.ring.size())};
+        for (size_t i = 0; i < p.ring.size(); ++i) {
+            fv_.push_back(uint32_t(p.ring[i]));  // input points are vertices with the same index
+            fc_.push_back(line(p.ring[i], p.ring[(i + 1) % p.ring.size()]));
+        }
+        frags_.push_back(f);
+    }
+
+    Status build() {
+        if (frags_.empty()) return Ok{};
+        struct Task {
+            int node;
+            std::vector<uint32_t> list;
+        };
+        std::vector<Task> stack;
+        std::vector<uint32_t> all(frags_.size());
+        for (uint32_t i = 0; i < all.size(); ++i) all[i] = i;
+        t_.nodes.push_back(BspNode{});
+        stack.push_back({0, std::move(all)});
+        std::vector<uint32_t> front, back, same, opposite;
+        while (!stack.empty()) {
+            Task task = std::move(stack.back());
+            stack.pop_back();
+            const uint32_t chosen = task.list[choose(task.list)];
+            const int32_t P = frags_[chosen].plane;
+            front.clear(), back.clear(), same.clear(), opposite.clear();
+            ++stamp_;
+            for (uint32_t f : task.list) {
+                if (f == chosen || frags_[f].plane == P) {
+                    same.push_back(f);
+                    continue;
+                }
+                int pos = 0, neg = 0;
+                const Frag& F = frags_[f];
+                for (uint32_t i = 0; i < F.count; ++i) {
+                    const int s = side(fv_[F.first + i], P);
+                    pos += s > 0;
+                    neg += s < 0;
+                }
+                if (!pos && !neg) (k_.orientation(F.plane, P) > 0 ? same : opposite).push_back(f);
+                else if (!neg) front.push_back(f);
+                else if (!pos) back.push_back(f);
+                else {
+                    auto [a, b] = split(f, P);
+                    front.push_back(a);
+                    back.push_back(b);
+                    ++t_.stats.splits;
+                }
+            }
+            if (t_.vertices.size() >= (size_t(1) << 31)) return Error{"", 0, "too many vertices for the BSP"};
+            BspNode& node = t_.nodes[task.node];
+            node.plane = P;
+            node.first = uint32_t(t_.fragments.size());
+            node.same = uint32_t(same.size());
+            node.opposite = uint32_t(opposite.size());
+            for (const auto* l : {&same, &opposite})
+                for (uint32_t f : *l) emit(f, task.node);
+            const int depth = node.depth;
+            task.list.clear();
+            task.list.shrink_to_fit();
+            for (auto* l : {&back, &front}) {
+                if (l->empty()) continue;
+                const int child = int(t_.nodes.size());
+                t_.nodes.push_back(BspNode{});
+                t_.nodes[child].depth = depth + 1;
+                (l == &front ? t_.nodes[task.node].front : t_.nodes[task.node].back) = child;
+                stack.push_back({child, *l});
+            }
+        }
+        return Ok{};
+    }
+
+private:
+    struct Frag {
+        int facet;
+        int32_t plane;
+        uint32_t first, count;
+    };
+
+    int32_t line(int32_t a, int32_t b) {
+        const uint64_t key = uint64_t(uint32_t(std::min(a, b))) << 32 | uint32_t(std::max(a, b));
+        auto [it, fresh] = line_ids_.try_emplace(key, int32_t(lines_.size()));
+        if (fresh) lines_.push_back({a, b});
+        return -1 - it->second;  // carriers: >= 0 a plane, < 0 a line
+    }
+
+    int side(uint32_t v, int32_t P) {
+        if (v >= stamps_.size()) {
+            stamps_.resize(t_.vertices.size(), 0);
+            signs_.resize(t_.vertices.size(), 0);
+        }
+        if (stamps_[v] == stamp_) return signs_[v];
+        const int s = k_.side(v, P);
+        stamps_[v] = stamp_;
+        signs_[v] = int8_t(s);
+        return s;
+    }
+
+    // The vertex where the edge with carrier c of a fragment on plane S meets plane P.
+    uint32_t cut_vertex(int32_t c, int32_t S, int32_t P) {
+        Vertex v;
+        VertexKey key;
+        if (c < 0) {
+            const auto& l = lines_[-1 - c];
+            v = {Vertex::edge, l[0], l[1], P};
+            key = {Vertex::edge, std::min(l[0], l[1]), std::max(l[0], l[1]), P};
+        } else {
+            v = {Vertex::triple, S, c, P};
+            key = {Vertex::triple, S, std::min(c, P), std::max(c, P)};
+        }
+        auto [it, fresh] = vertex_ids_.try_emplace(key, uint32_t(t_.vertices.size()));
+        if (fresh) {
+            t_.vertices.push_back(v);
+            t_.vfilters.push_back(k_.box(v));
+        }
+        return it->second;
+    }
+
+    // Sutherland-Hodgman on a convex fragment with exact signs; returns (front, back).
+    std::pair<uint32_t, uint32_t> split(uint32_t f, int32_t P) {
+        const Frag F = frags_[f];
+        const uint32_t n = F.count;
+        V_.assign(fv_.begin() + F.first, fv_.begin() + F.first + n);
+        C_.assign(fc_.begin() + F.first, fc_.begin() + F.first + n);
+        S_.resize(n);
+        for (uint32_t i = 0; i < n; ++i) S_[i] = side(V_[i], P);
+        Frag out[2] = {{F.facet, F.plane, 0, 0}, {F.facet, F.plane, 0, 0}};
+        std::vector<uint32_t> rv[2];
+        std::vector<int32_t> rc[2];
+        for (uint32_t i = 0; i < n; ++i) {
+            const uint32_t j = (i + 1) % n;
+            const int si = S_[i], sj = S_[j];
+            if (si >= 0) rv[0].push_back(V_[i]), rc[0].push_back(si == 0 && sj < 0 ? P : C_[i]);
+            if (si <= 0) rv[1].push_back(V_[i]), rc[1].push_back(si == 0 && sj > 0 ? P : C_[i]);
+            if (si * sj < 0) {
+                const uint32_t x = cut_vertex(C_[i], F.plane, P);
+                const int exit = si > 0 ? 0 : 1;  // the side that leaves through x along P
+                rv[exit].push_back(x), rc[exit].push_back(P);
+                rv[1 - exit].push_back(x), rc[1 - exit].push_back(C_[i]);
+            }
+        }
+        uint32_t ids[2];
+        for (int s = 0; s < 2; ++s) {
+            out[s].first = uint32_t(fv_.size());
+            out[s].count = uint32_t(rv[s].size());
+            fv_.insert(fv_.end(), rv[s].begin(), rv[s].end());
+            fc_.insert(fc_.end(), rc[s].begin(), rc[s].end());
+            ids[s] = uint32_t(frags_.size());
+            frags_.push_back(out[s]);
+        }
+        return {ids[0], ids[1]};
+    }
+
+    void emit(uint32_t f, int node) {
+        const Frag& F = frags_[f];
+        t_.fragments.push_back({F.facet, F.plane, uint32_t(t_.ring.size()), F.count, node});
+        t_.ring.insert(t_.ring.end(), fv_.begin() + F.first, fv_.begin() + F.first + F.count);
+    }
+
+    struct Score {
+        size_t splits = 0;
+        long imbalance = 0;
+    };
+
+    // The fragments of `list` a candidate is scored on: all, or an evenly spaced sample.
+    const std::vector<uint32_t>& sample(const std::vector<uint32_t>& list) {
+        if (list.size() <= opt_.sample) return list;
+        sample_.clear();
+        const size_t n = list.size(), m = opt_.sample, start = rng_() % n;
+        for (size_t i = 0; i < m; ++i) sample_.push_back(list[(start + i * n / m) % n]);
+        return sample_;
+    }
+
+    // Splits and |front - back| of plane P over `frags`; gives up once splits exceed `bound`.
+    Score score(int32_t P, const std::vector<uint32_t>& frags, size_t bound) {
+        Score s;
+        long front = 0, back = 0;
+        for (uint32_t f : frags) {
+            const Frag& F = frags_[f];
+            if (F.plane == P) continue;
+            int pos = 0, neg = 0;
+            for (uint32_t i = 0; i < F.count && !(pos && neg); ++i) {
+                const int x = k_.side(fv_[F.first + i], P);
+                pos += x > 0;
+                neg += x < 0;
+            }
+            if (pos && neg) {
+                if (++s.splits > bound) break;
+            } else if (pos) ++front;
+            else if (neg) ++back;
+        }
+        s.imbalance = std::abs(front - back);
+        return s;
+    }
+
+    // minsplit: fewest splits, then the smaller imbalance. balanced: the smallest
+    // |front - back| + 8 splits (balance, without paying for it with many fragments).
+    static bool better(const Score& a, const Score& b, bool by_splits) {
+        if (by_splits) return a.splits < b.splits || (a.splits == b.splits && a.imbalance < b.imbalance);
+        const long sa = a.imbalance + 8 * long(a.splits), sb = b.imbalance + 8 * long(b.splits);
+        return sa < sb || (sa == sb && a.splits < b.splits);
+    }
+
+    // Index in `list` of the partition fragment.
+    size_t choose(const std::vector<uint32_t>& list) {
+        const size_t n = list.size();
+        using H = BspOptions::Heuristic;
+        if (n == 1 || opt_.heuristic == H::first) return 0;
+        if (opt_.heuristic == H::random) return rng_() % n;
+        const bool by_splits = opt_.heuristic == H::minsplit;
+        const size_t k = std::min<size_t>(std::max(opt_.k, 1), n);
+        std::vector<size_t> cand(k);
+        for (size_t i = 0; i < k; ++i) cand[i] = k == n ? i : rng_() % n;
+        const std::vector<uint32_t>& on = sample(list);
+        size_t best = cand[0];
+        Score best_s{~size_t(0), 0};
+        for (size_t c : cand) {
+            const Score s = score(frags_[list[c]].plane, on, best_s.splits);
+            if (c == cand[0] || better(s, best_s, by_splits)) best = c, best_s = s;
+        }
+        return best;
+    }
+
+    BspTree& t_;
+    Kernel k_;
+    BspOptions opt_;
+    std::mt19937_64 rng_;
+    std::vector<Frag> frags_;
+    std::vector<uint32_t> fv_;  // fragments' vertices
+    std::vector<int32_t> fc_;   // carrier of the edge from each vertex to the next
+    std::vector<std::array<int32_t, 2>> lines_;
+    std::unordered_map<uint64_t, int32_t> line_ids_;
+    std::unordered_map<VertexKey, uint32_t, VertexKeyHash> vertex_ids_;
+    std::vector<uint32_t> stamps_;
+    std::vector<int8_t> signs_;
+    uint32_t stamp_ = 0;
+    std::vector<uint32_t> V_, sample_;
+    std::vector<int32_t> C_;
+    std::vector<int> S_;
+};
+
+}  // namespace
+
+Result<BspTree> build_bsp(const Scene& scene, const BspOptions& options) {
+    BspTree t;
+    t.options = options;
+    auto t0 = std::chrono::steady_clock::now();
+    std::vector<bsp::Piece> pieces;
+    if (Status s = bsp::prepare_pieces(scene, t, pieces); !s) return s.error();
+    for (uint32_t i = 0; i < t.points.size(); ++i) {
+        t.vertices.push_back({Vertex::input, int32_t(i), 0, 0});
+        t.vfilters.push_back({t.points[i], Vec3(0)});
+    }
+    t.stats.time_prepare = seconds_since(t0);
+
+    t0 = std::chrono::steady_clock::now();
+    {
+        Builder b(t, options);
+        for (const bsp::Piece& p : pieces) b.add_piece(p);
+        pieces.clear();
+        if (Status s = b.build(); !s) return s.error();
+    }
+    t.stats.time_build = seconds_since(t0);
+
+    // Doubles for drawing. A vertex whose filter box meets no other vertex's box is the only
+    // vertex at its exact point: the box centre is its double. Vertices whose boxes meet (possibly
+    // one exact point reached by two constructions) are rounded from their exact rational value,
+    // so equal points get equal doubles.
+    t0 = std::chrono::steady_clock::now();
+    t.rounded.resize(t.vertices.size());
+    std::vector<char> exact(t.vertices.size(), 0);
+    {
+        std::vector<uint32_t> by_x(t.vertices.size());
+        for (uint32_t i = 0; i < by_x.size(); ++i) by_x[i] = i;
+        auto lo = [&](uint32_t v) { return t.vfilters[v].c - t.vfilters[v].r; };
+        auto hi = [&](uint32_t v) { return t.vfilters[v].c + t.vfilters[v].r; };
+        std::sort(by_x.begin(), by_x.end(), [&](uint32_t a, uint32_t b) { return lo(a).x < lo(b).x || (lo(a).x == lo(b).x && a < b); });
+        for (size_t i = 0; i < by_x.size(); ++i) {
+            const uint32_t a = by_x[i];
+            const Vec3 la = lo(a), ha = hi(a);
+            if (!(la.x <= ha.x && la.y <= ha.y && la.z <= ha.z)) exact[a] = 1;  // NaN: unbounded
+            for (size_t j = i + 1; j < by_x.size() && lo(by_x[j]).x <= ha.x; ++j) {
+                const uint32_t b = by_x[j];
+                const Vec3 lb = lo(b), hb = hi(b);
+                if (lb.y <= ha.y && la.y <= hb.y && lb.z <= ha.z && la.z <= hb.z) exact[a] = exact[b] = 1;
+            }
+        }
+    }
+    const Kernel k(t);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, t.vertices.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t v = r.begin(); v < r.end(); ++v)
+            t.rounded[v] = exact[v] && t.vertices[v].kind != Vertex::input ? k.rounded(uint32_t(v)) : t.vfilters[v].c;
+    });
+    for (size_t v = 0; v < exact.size(); ++v) t.stats.rounded_exactly += exact[v] && t.vertices[v].kind != Vertex::input;
+    t.stats.time_round = seconds_since(t0);
+
+    t.stats.vertices = t.vertices.size();
+    double sum = 0;
+    for (const BspNode& n : t.nodes) {
+        t.stats.depth_max = std::max(t.stats.depth_max, n.depth);
+        sum += n.depth;
+    }
+    t.stats.depth_mean = t.nodes.empty() ? 0 : sum / double(t.nodes.size());
+    return t;
+}
+
+}  // namespace avis

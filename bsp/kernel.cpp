@@ -1,0 +1,281 @@
+// Filtered exact predicates of the plane-based BSP kernel (Bernstein & Fussell 2009, section 3:
+// plane-based geometry; Nehring-Wirxel et al. 2021, section 4: bounded predicate degrees).
+// Degrees in the input coordinates: an input point against a plane, 3; an edge vertex
+// (line(a, b) meets plane P) against a plane, 6; a triple vertex (planes S, P, Q) against a
+// plane, 9 (a 4x4 determinant of plane coefficients) times 6 (its 3x3 normal determinant).
+#include "bsp/kernel.hpp"
+
+#include <CGAL/FPU.h>
+#include <CGAL/Interval_nt.h>
+#include <CGAL/Mpzf.h>
+
+#include <cmath>
+#include <limits>
+
+namespace avis::bsp {
+namespace {
+
+using IA = CGAL::Interval_nt<false>;  // needs the rounding mode set upward (Protect_FPU_rounding)
+using EX = CGAL::Mpzf;                // exact for +, -, *
+
+template <class NT> struct V3 { NT x, y, z; };
+template <class NT> V3<NT> pt(const Vec3& p) { return {NT(p.x), NT(p.y), NT(p.z)}; }
+template <class NT> V3<NT> sub(const V3<NT>& a, const V3<NT>& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+template <class NT> V3<NT> cross(const V3<NT>& a, const V3<NT>& b) {
+    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+template <class NT> NT dot(const V3<NT>& a, const V3<NT>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+
+// Plane coefficients: n . x + d = n . (x - a).
+template <class NT> struct Coeffs { V3<NT> n; NT d; };
+
+template <class NT> V3<NT> normal(const Vec3& a, const Vec3& b, const Vec3& c) {
+    const V3<NT> A = pt<NT>(a);
+    return cross(sub(pt<NT>(b), A), sub(pt<NT>(c), A));
+}
+template <class NT> Coeffs<NT> coeffs(const Vec3& a, const Vec3& b, const Vec3& c) {
+    V3<NT> n = normal<NT>(a, b, c);
+    NT d = -dot(n, pt<NT>(a));
+    return {n, d};
+}
+// n . (x - a): the signed volume of (a, b, c, x), times 1.
+template <class NT> NT eval(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& x) {
+    return dot(normal<NT>(a, b, c), sub(pt<NT>(x), pt<NT>(a)));
+}
+
+template <class NT> NT det3(const V3<NT>& r0, const V3<NT>& r1, const V3<NT>& r2) { return dot(r0, cross(r1, r2)); }
+
+// det of the 4x4 matrix with rows (n_i, d_i), by expansion along the last column.
+template <class NT> NT det4(const Coeffs<NT>& r0, const Coeffs<NT>& r1, const Coeffs<NT>& r2, const Coeffs<NT>& r3) {
+    return r1.d * det3(r0.n, r2.n, r3.n) - r0.d * det3(r1.n, r2.n, r3.n) - r2.d * det3(r0.n, r1.n, r3.n) +
+           r3.d * det3(r0.n, r1.n, r2.n);
+}
+
+int sgn(const EX& x) { return int(x.sign()); }
+
+// The sign of an interval, or 2 when it contains zero without being [0, 0].
+int sgn(const IA& x) {
+    if (x.inf() > 0) return 1;
+    if (x.sup() < 0) return -1;
+    if (x.inf() == 0 && x.sup() == 0) return 0;
+    return 2;
+}
+
+double to_double(const EX& num, const EX& den) {
+    CGAL::Gmpq q = CGAL::Gmpq(num) / CGAL::Gmpq(den);
+    return CGAL::to_double(q);  // mpq_get_d: a function of the rational value only
+}
+
+constexpr double kEps = 0x1p-53;
+
+}  // namespace
+
+bool collinear_points(const Vec3& a, const Vec3& b, const Vec3& c) {
+    {
+        CGAL::Protect_FPU_rounding<true> guard;
+        V3<IA> n = normal<IA>(a, b, c);
+        if (sgn(n.x) == 1 || sgn(n.x) == -1 || sgn(n.y) == 1 || sgn(n.y) == -1 || sgn(n.z) == 1 || sgn(n.z) == -1)
+            return false;
+    }
+    V3<EX> n = normal<EX>(a, b, c);
+    return sgn(n.x) == 0 && sgn(n.y) == 0 && sgn(n.z) == 0;
+}
+
+PlaneFilter plane_filter(const Vec3& a, const Vec3& b, const Vec3& c) {
+    V3<IA> n;
+    {
+        CGAL::Protect_FPU_rounding<true> guard;
+        n = normal<IA>(a, b, c);
+    }
+    // Midpoints and widths in round-to-nearest; the width is inflated so it bounds the error.
+    auto mid = [](const IA& x) { return 0.5 * x.inf() + 0.5 * x.sup(); };
+    auto rad = [](const IA& x) { return (x.sup() - x.inf()) * (1 + 4 * kEps); };
+    return {{mid(n.x), mid(n.y), mid(n.z)}, {rad(n.x), rad(n.y), rad(n.z)}};
+}
+
+namespace {
+// Static filter (round-to-nearest) of sign(n . (x - a)) for an exact point x with |x - c| <= rad
+// per coordinate and an exact normal n with |n - f.n| <= f.r: with u = fl(c - a),
+// |n . (x - a) - fl(f.n . u)| <= B by the usual forward error analysis (generous constants).
+// Returns 2 when undecided.
+int filtered_side(const PlaneFilter& f, const Vec3& a, const Vec3& c, const Vec3& rad) {
+    const Vec3 u = c - a;
+    const double v = f.n.x * u.x + f.n.y * u.y + f.n.z * u.z;
+    const Vec3 au = glm::abs(u), an = glm::abs(f.n);
+    const double B = ((f.r.x + 4 * kEps * an.x) * au.x + (an.x + f.r.x) * (rad.x + 2 * kEps * au.x) +
+                      (f.r.y + 4 * kEps * an.y) * au.y + (an.y + f.r.y) * (rad.y + 2 * kEps * au.y) +
+                      (f.r.z + 4 * kEps * an.z) * au.z + (an.z + f.r.z) * (rad.z + 2 * kEps * au.z)) *
+                     (1 + 32 * kEps);
+    if (B > 1e-250) {  // away from underflow the bound holds
+        if (v > B) return 1;
+        if (v < -B) return -1;
+    }
+    return 2;
+}
+}  // namespace
+
+int Kernel::side(const Vec3& x, int32_t p) const {
+    const Plane& P = planes_[p];
+    const Vec3& a = pts_[P.a];
+    if (x == a) return 0;
+    const int s = filtered_side(filters_[p], a, x, Vec3(0));
+    if (s != 2) return s;
+    return sgn(eval<EX>(a, pts_[P.b], pts_[P.c], x));
+}
+
+int Kernel::side_edge(const Vertex& v, int32_t r) const {
+    const Plane& P = planes_[v.c];
+    const Plane& R = planes_[r];
+    const Vec3 &a = pts_[v.a], &b = pts_[v.b];
+    const Vec3 &p0 = pts_[P.a], &p1 = pts_[P.b], &p2 = pts_[P.c];
+    const Vec3 &r0 = pts_[R.a], &r1 = pts_[R.b], &r2 = pts_[R.c];
+    // x = (beta a - alpha b) / (beta - alpha) with alpha = P(a), beta = P(b); R is affine, so
+    // R(x) = (beta R(a) - alpha R(b)) / (beta - alpha).
+    {
+        CGAL::Protect_FPU_rounding<true> guard;
+        const IA alpha = eval<IA>(p0, p1, p2, a), beta = eval<IA>(p0, p1, p2, b);
+        const IA ra = eval<IA>(r0, r1, r2, a), rb = eval<IA>(r0, r1, r2, b);
+        const int s1 = sgn(beta * ra - alpha * rb), s2 = sgn(beta - alpha);
+        if (s1 != 2 && s2 != 2) return s1 * s2;
+    }
+    const EX alpha = eval<EX>(p0, p1, p2, a), beta = eval<EX>(p0, p1, p2, b);
+    const EX ra = eval<EX>(r0, r1, r2, a), rb = eval<EX>(r0, r1, r2, b);
+    return sgn(beta * ra - alpha * rb) * sgn(beta - alpha);
+}
+
+int Kernel::side_triple(const Vertex& v, int32_t r) const {
+    // R(x) det[nS; nP; nQ] = det[S; P; Q; R] for x the point of S, P, Q.
+    auto co = [&](auto tag, int32_t i) {
+        using NT = decltype(tag);
+        const Plane& P = planes_[i];
+        return coeffs<NT>(pts_[P.a], pts_[P.b], pts_[P.c]);
+    };
+    {
+        CGAL::Protect_FPU_rounding<true> guard;
+        const auto S = co(IA(), v.a), P = co(IA(), v.b), Q = co(IA(), v.c), R = co(IA(), r);
+        const int s1 = sgn(det4(S, P, Q, R)), s2 = sgn(det3(S.n, P.n, Q.n));
+        if (s1 != 2 && s2 != 2) return s1 * s2;
+    }
+    const auto S = co(EX(), v.a), P = co(EX(), v.b), Q = co(EX(), v.c), R = co(EX(), r);
+    return sgn(det4(S, P, Q, R)) * sgn(det3(S.n, P.n, Q.n));
+}
+
+int Kernel::side(uint32_t vi, int32_t p) const {
+    const Vertex& v = verts_[vi];
+    const Plane& P = planes_[p];
+    switch (v.kind) {
+        case Vertex::input:
+            if (v.a == P.a || v.a == P.b || v.a == P.c) return 0;
+            return side(pts_[v.a], p);
+        case Vertex::edge:
+            if (v.c == p) return 0;
+            break;
+        case Vertex::triple:
+            if (v.a == p || v.b == p || v.c == p) return 0;
+            break;
+    }
+    const VertexFilter& vf = vfilters_[vi];
+    const int s = filtered_side(filters_[p], pts_[P.a], vf.c, vf.r);
+    if (s != 2) return s;
+    return v.kind == Vertex::edge ? side_edge(v, p) : side_triple(v, p);
+}
+
+int Kernel::side_direction(const Vec3& d, int32_t p) const {
+    const Plane& P = planes_[p];
+    {
+        CGAL::Protect_FPU_rounding<true> guard;
+        const int s = sgn(dot(normal<IA>(pts_[P.a], pts_[P.b], pts_[P.c]), pt<IA>(d)));
+        if (s != 2) return s;
+    }
+    return sgn(dot(normal<EX>(pts_[P.a], pts_[P.b], pts_[P.c]), pt<EX>(d)));
+}
+
+int Kernel::orientation(int32_t p, int32_t q) const {
+    const Plane &P = planes_[p], &Q = planes_[q];
+    {
+        CGAL::Protect_FPU_rounding<true> guard;
+        const int s = sgn(dot(normal<IA>(pts_[P.a], pts_[P.b], pts_[P.c]), normal<IA>(pts_[Q.a], pts_[Q.b], pts_[Q.c])));
+        if (s != 2) return s;
+    }
+    return sgn(dot(normal<EX>(pts_[P.a], pts_[P.b], pts_[P.c]), normal<EX>(pts_[Q.a], pts_[Q.b], pts_[Q.c])));
+}
+
+// The exact point as numerators over a common denominator (Mpzf), then as rationals.
+namespace {
+struct Homogeneous {
+    EX x, y, z, w;
+};
+Homogeneous homogeneous(const std::vector<Vec3>& pts, const std::vector<Plane>& planes, const Vertex& v) {
+    if (v.kind == Vertex::input) {
+        const Vec3& p = pts[v.a];
+        return {EX(p.x), EX(p.y), EX(p.z), EX(1.0)};
+    }
+    if (v.kind == Vertex::edge) {
+        const Plane& P = planes[v.c];
+        const Vec3 &a = pts[v.a], &b = pts[v.b];
+        const EX alpha = eval<EX>(pts[P.a], pts[P.b], pts[P.c], a);
+        const EX beta = eval<EX>(pts[P.a], pts[P.b], pts[P.c], b);
+        return {beta * EX(a.x) - alpha * EX(b.x), beta * EX(a.y) - alpha * EX(b.y), beta * EX(a.z) - alpha * EX(b.z),
+                beta - alpha};
+    }
+    auto co = [&](int32_t i) {
+        const Plane& P = planes[i];
+        return coeffs<EX>(pts[P.a], pts[P.b], pts[P.c]);
+    };
+    const Coeffs<EX> S = co(v.a), P = co(v.b), Q = co(v.c);
+    // Cramer on [nS; nP; nQ] x = -(dS, dP, dQ).
+    const V3<EX> c0{S.n.x, P.n.x, Q.n.x}, c1{S.n.y, P.n.y, Q.n.y}, c2{S.n.z, P.n.z, Q.n.z};
+    const V3<EX> rhs{-S.d, -P.d, -Q.d};
+    const EX D = det3(c0, c1, c2);  // det of the transpose = det
+    return {det3(rhs, c1, c2), det3(c0, rhs, c2), det3(c0, c1, rhs), D};
+}
+}  // namespace
+
+std::array<CGAL::Gmpq, 3> Kernel::exact(uint32_t vi) const {
+    const Homogeneous h = homogeneous(pts_, planes_, verts_[vi]);
+    const CGAL::Gmpq w(h.w);
+    return {CGAL::Gmpq(h.x) / w, CGAL::Gmpq(h.y) / w, CGAL::Gmpq(h.z) / w};
+}
+
+VertexFilter Kernel::box(const Vertex& v) const {
+    if (v.kind == Vertex::input) return {pts_[v.a], Vec3(0)};
+    IA x, y, z;
+    {
+        CGAL::Protect_FPU_rounding<true> guard;
+        IA hx, hy, hz, hw;
+        if (v.kind == Vertex::edge) {
+            const Plane& P = planes_[v.c];
+            const Vec3 &a = pts_[v.a], &b = pts_[v.b];
+            const IA alpha = eval<IA>(pts_[P.a], pts_[P.b], pts_[P.c], a);
+            const IA beta = eval<IA>(pts_[P.a], pts_[P.b], pts_[P.c], b);
+            hx = beta * a.x - alpha * b.x, hy = beta * a.y - alpha * b.y, hz = beta * a.z - alpha * b.z;
+            hw = beta - alpha;
+        } else {
+            auto co = [&](int32_t i) {
+                const Plane& P = planes_[i];
+                return coeffs<IA>(pts_[P.a], pts_[P.b], pts_[P.c]);
+            };
+            const Coeffs<IA> S = co(v.a), P = co(v.b), Q = co(v.c);
+            const V3<IA> c0{S.n.x, P.n.x, Q.n.x}, c1{S.n.y, P.n.y, Q.n.y}, c2{S.n.z, P.n.z, Q.n.z};
+            const V3<IA> rhs{-S.d, -P.d, -Q.d};
+            hx = det3(rhs, c1, c2), hy = det3(c0, rhs, c2), hz = det3(c0, c1, rhs), hw = det3(c0, c1, c2);
+        }
+        if (sgn(hw) == 2 || sgn(hw) == 0) {
+            const double inf = std::numeric_limits<double>::infinity();
+            return {Vec3(0), Vec3(inf)};
+        }
+        x = hx / hw, y = hy / hw, z = hz / hw;
+    }
+    auto mid = [](const IA& i) { return 0.5 * i.inf() + 0.5 * i.sup(); };
+    auto rad = [](const IA& i) { return (i.sup() - i.inf()) * (1 + 4 * kEps); };
+    return {{mid(x), mid(y), mid(z)}, {rad(x), rad(y), rad(z)}};
+}
+
+Vec3 Kernel::rounded(uint32_t vi) const {
+    const Vertex& v = verts_[vi];
+    if (v.kind == Vertex::input) return pts_[v.a];
+    const Homogeneous h = homogeneous(pts_, planes_, v);
+    return {to_double(h.x, h.w), to_double(h.y, h.w), to_double(h.z, h.w)};
+}
+
+}  // namespace avis::bsp

@@ -1,0 +1,66 @@
+// The plane-based exact kernel of the BSP (Bernstein & Fussell 2009, "Fast, exact, linear booleans";
+// Nehring-Wirxel, Trettner & Kobbelt 2021, "Fast exact booleans for iterated CSG using
+// octree-embedded BSPs"). Every plane is the plane of three input points; every vertex is an
+// input point, the intersection of an input segment's line with a plane, or the intersection of
+// three planes. No vertex is ever built from another constructed vertex, so the degree of every
+// predicate is bounded (at most 9 in the input coordinates) whatever the depth of the tree.
+//
+// Predicates are filtered: a static double filter for input points, interval arithmetic for
+// constructed vertices, and exact evaluation (CGAL::Mpzf, a ring type: no division is needed)
+// only when the filter cannot decide. Double coordinates of a vertex are derived from its exact
+// rational value (CGAL::Gmpq, then mpq_get_d), so they depend only on the point, not on how it
+// was constructed: two fragments meeting at a point get bit-identical doubles.
+#pragma once
+
+#include "bsp/bsp.hpp"
+
+#include <CGAL/Gmpq.h>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace avis::bsp {
+
+// The geometry the predicates read: input points, planes and vertices (owned by the caller).
+class Kernel {
+public:
+    explicit Kernel(const BspTree& t) : Kernel(t.points, t.planes, t.filters, t.vertices, t.vfilters) {}
+    Kernel(const std::vector<Vec3>& points, const std::vector<Plane>& planes,
+           const std::vector<PlaneFilter>& filters, const std::vector<Vertex>& vertices,
+           const std::vector<VertexFilter>& vfilters)
+        : pts_(points), planes_(planes), filters_(filters), verts_(vertices), vfilters_(vfilters) {}
+
+    // Side of vertex v with respect to plane p: +1 front, -1 back, 0 on the plane. Exact.
+    int side(uint32_t v, int32_t p) const;
+    // Side of a double point (an input point or the eye) with respect to plane p. Exact.
+    int side(const Vec3& x, int32_t p) const;
+    // Sign of n_p . d: the side of the point at infinity in direction d (parallel views). Exact.
+    int side_direction(const Vec3& d, int32_t p) const;
+    // Sign of n_p . n_q: +1 when two coplanar planes have the same orientation. Exact.
+    int orientation(int32_t p, int32_t q) const;
+    // The exact coordinates of vertex v.
+    std::array<CGAL::Gmpq, 3> exact(uint32_t v) const;
+    // Double coordinates of vertex v, a function of its exact value only (mpq_get_d of each
+    // exact rational coordinate).
+    Vec3 rounded(uint32_t v) const;
+    // The filter box of vertex v (interval arithmetic on its construction).
+    VertexFilter box(const Vertex& v) const;
+
+private:
+    int side_edge(const Vertex& v, int32_t p) const;
+    int side_triple(const Vertex& v, int32_t p) const;
+
+    const std::vector<Vec3>& pts_;
+    const std::vector<Plane>& planes_;
+    const std::vector<PlaneFilter>& filters_;
+    const std::vector<Vertex>& verts_;
+    const std::vector<VertexFilter>& vfilters_;
+};
+
+// True when three points are collinear (exact); such triples cannot define a plane.
+bool collinear_points(const Vec3& a, const Vec3& b, const Vec3& c);
+// The filter data of the plane through a, b, c.
+PlaneFilter plane_filter(const Vec3& a, const Vec3& b, const Vec3& c);
+
+}  // namespace avis::bsp

@@ -1,0 +1,73 @@
+// The painter's algorithm over the BSP (course notes, "Arbre BSP", Affichage: "affichage des
+// polygones les plus éloignés de l'obs d'abord"): fragments back to front, each filled over what
+// is already there with no depth test; a transparent facet composites over what lies behind it
+// (course, transparency: I = Kt Ir + (1 - Kt) I_behind).
+#include "bsp/bsp.hpp"
+
+#include "core/fill.hpp"
+#include "core/project.hpp"
+
+#include <chrono>
+
+namespace avis {
+
+SampleImage render_bsp(const BspTree& tree, const Shader& shader, Stats& stats, int threads) {
+    const Scene& scene = shader.scene();
+    const Camera& cam = shader.camera();
+    SampleImage img(cam.width, cam.height, scene.background);
+
+    auto t0 = std::chrono::steady_clock::now();
+    const std::vector<uint32_t> order = bsp_order(tree, BspView::of(cam), BspOrder::back_to_front);
+    const double t_traverse = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    // Project every fragment once (in parallel, each into its own slot), with its row range.
+    t0 = std::chrono::steady_clock::now();
+    std::vector<ScreenFacet> screen(order.size());
+    std::vector<int> y0(order.size(), 0), y1(order.size(), 0);
+    parallel_rows(int(order.size()), threads, [&](int b, int e) {
+        for (int i = b; i < e; ++i) {
+            const BspFragment& f = tree.fragments[order[i]];
+            const std::vector<ClipRing> rings = shader.clip_rings(f.facet, {fragment_ring(tree, f)});
+            if (!project_facet(cam, rings, f.facet, scene.facets[f.facet].id, screen[i])) continue;
+            double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+            for (const ScreenRing& r : screen[i].rings)
+                for (const ScreenVertex& v : r) lo = std::min(lo, v.p.y), hi = std::max(hi, v.p.y);
+            y0[i] = std::max(0, int(std::floor(lo)));
+            y1[i] = std::min(cam.height, int(std::ceil(hi)) + 1);
+        }
+    });
+    const double t_project = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    // Fill back to front, row block by row block: each sample sees the same sequence of writes
+    // whatever the number of threads.
+    t0 = std::chrono::steady_clock::now();
+    parallel_rows(cam.height, threads, [&](int r0, int r1) {
+        for (size_t i = 0; i < order.size(); ++i) {
+            if (y1[i] <= r0 || y0[i] >= r1 || screen[i].rings.empty()) continue;
+            const ScreenFacet& sf = screen[i];
+            const Facet& facet = scene.facets[sf.facet];
+            const double kt = scene.materials[facet.material].kt;
+            fill(sf, cam.width, std::max(r0, y0[i]), std::min(r1, y1[i]), [&](int x, int y, double, const Attr& a) {
+                const size_t s = size_t(y) * cam.width + x;
+                const Vec3 c = shader.color(sf.facet, a);
+                img.color[s] = kt < 1 ? kt * c + (1 - kt) * img.color[s] : c;
+                img.cover[s] = 1.f;
+                img.id[s] = sf.id;
+            });
+        }
+    });
+    const double t_fill = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    auto add = [&](const char* phase, double s) {
+        auto& t = stats["time"][phase];
+        t = (t.is_number() ? t.get<double>() : 0.0) + s;
+    };
+    add("bsp_traversal", t_traverse);
+    add("bsp_projection", t_project);
+    add("bsp_fill", t_fill);
+    auto& drawn = stats["bsp"]["fragments_drawn"];
+    drawn = (drawn.is_number() ? drawn.get<size_t>() : size_t(0)) + order.size();
+    return img;
+}
+
+}  // namespace avis
