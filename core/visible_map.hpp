@@ -1,0 +1,70 @@
+// The VisibleMap (DESIGN.md, "Data flow"): exact visibility as disjoint screen-space regions.
+// Each region is a convex polygon inside one pixel, in raster space (x right, y down, pixel (i, j)
+// = [i, i+1] x [j, j+1]), tagged with the opaque facet seen there (or none) and, front to back,
+// the transparent facets in front of it. The regions of a pixel are disjoint and together cover
+// exactly what the visible facets cover in that pixel; the rest of the pixel is background.
+// Storing regions per pixel is what a per-pixel producer (Catmull 1978) gives naturally and what
+// the box filter needs; a region-level producer splits its polygons at the pixel grid.
+#pragma once
+
+#include "core/geometry.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace avis {
+
+// A transparent facet in front of a region.
+struct VisibleLayer {
+    int facet = -1;  // index into Scene::facets
+    int id = -1;     // its facet id (pinned)
+};
+
+// One convex region inside one pixel.
+struct VisibleRegion {
+    int facet = -1;  // index into Scene::facets of the opaque facet seen, -1: none (layers over background)
+    int id = -1;     // its facet id, -1 with facet
+    uint32_t first = 0, count = 0;              // vertices in VisibleMap::points; count 0: the whole pixel
+    uint32_t layer_first = 0, layer_count = 0;  // transparent facets in front, front to back
+};
+
+struct VisibleMap {
+    int width = 0, height = 0;
+    // Regions of pixel p = j * width + i are regions[pixel_first[p] .. pixel_first[p + 1]).
+    std::vector<uint32_t> pixel_first;
+    std::vector<VisibleRegion> regions;
+    // Region vertices, counter-clockwise in raster space (positive signed_area with y down means
+    // orient2d > 0 along the ring: every region is stored with orient2d(v[k], v[k+1], inside) > 0).
+    std::vector<Vec2> points;
+    std::vector<VisibleLayer> layers;
+
+    VisibleMap() = default;
+    VisibleMap(int w, int h) : width(w), height(h), pixel_first(size_t(w) * h + 1, 0) {}
+
+    size_t pixel_count() const { return size_t(width) * height; }
+    uint32_t begin(size_t pixel) const { return pixel_first[pixel]; }
+    uint32_t end(size_t pixel) const { return pixel_first[pixel + 1]; }
+
+    // The ring of region r (the pixel square, counter-clockwise, when count == 0).
+    void ring(size_t pixel, const VisibleRegion& r, Ring2& out) const;
+    // Exact-as-computed area (px^2) and centroid of region r of pixel `pixel`, evaluated relative
+    // to the pixel corner so that rounding does not grow with the raster coordinates.
+    double area(size_t pixel, const VisibleRegion& r) const;
+    Vec2 centroid(size_t pixel, const VisibleRegion& r) const;
+    // True when raster point q lies in region r, by exact orientation tests on the stored doubles
+    // and a consistent boundary rule (symbolic perturbation of q towards +x, then +y): a point on
+    // an edge shared by two regions belongs to exactly one of them.
+    bool contains(size_t pixel, const VisibleRegion& r, const Vec2& q) const;
+    // The region of `pixel` that contains its centre, or nullptr (background).
+    const VisibleRegion* at_center(size_t pixel) const;
+    // Covered area of the pixel: the sum of its region areas.
+    double covered(size_t pixel) const;
+    // Sum of region areas per facet index (opaque facet seen), for tests and statistics.
+    std::vector<double> facet_areas(size_t facet_count) const;
+};
+
+// The pieces of a polygon clipped to one pixel are convex; these helpers work on any convex ring.
+double ring_area_local(const Vec2* v, size_t n, const Vec2& origin);
+Vec2 ring_centroid_local(const Vec2* v, size_t n, const Vec2& origin);
+
+}  // namespace avis

@@ -1,0 +1,200 @@
+// The exact oracle of issue 5 (notes/exact-visibility.md section 6), independent of the
+// accumulator: exact rational arithmetic (CGAL Epeck, lazy exact) on the projected facets.
+//   1. The arrangement of every ring edge, the pixel grid lines, and for every pair of facets the
+//      projection of the line where their planes meet (clipped to the image): inside each face of
+//      it the set of facets covering a point and their depth order are constant.
+//   2. For each bounded face inside the image: an interior point (on a vertical line between two
+//      vertex abscissae of the face, midway between two boundary crossings), the facets containing
+//      it (even-odd), their exact depths on the plane through three projected vertices (x, y,
+//      z_ndc): the nearest opaque one is seen, the transparent ones in front are its layers.
+//   3. The exact area of the face (outer boundary minus holes): it lies in one pixel.
+// Small scenes only: the cost grows with the square of the facet count.
+#pragma once
+
+#include "core/project.hpp"
+
+#include <CGAL/Arr_segment_traits_2.h>
+#include <CGAL/Arrangement_2.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <vector>
+
+namespace avis::oracle {
+
+using EK = CGAL::Exact_predicates_exact_constructions_kernel;
+using FT = EK::FT;
+using EP = EK::Point_2;
+using Traits = CGAL::Arr_segment_traits_2<EK>;
+using Arr = CGAL::Arrangement_2<Traits>;
+
+// One face of visibility inside one pixel.
+struct Piece {
+    size_t pixel = 0;
+    int facet = -1;           // opaque facet seen (index into the input list's .facet), -1: none
+    std::vector<int> layers;  // transparent facets in front, front to back (.facet)
+    double area = 0;
+};
+
+// Exact depth plane z = a x + b y + c of a projected facet (through 3 non-collinear vertices).
+struct DepthPlane {
+    FT a, b, c;
+    bool ok = false;
+};
+
+inline DepthPlane depth_plane(const ScreenFacet& f) {
+    std::vector<EK::Point_3> pts;
+    for (const ScreenRing& r : f.rings)
+        for (const ScreenVertex& v : r) pts.emplace_back(v.p.x, v.p.y, v.p.z);
+    DepthPlane d;
+    for (size_t i = 0; i < pts.size() && !d.ok; ++i)
+        for (size_t j = i + 1; j < pts.size() && !d.ok; ++j)
+            for (size_t k = j + 1; k < pts.size() && !d.ok; ++k) {
+                EP p(pts[i].x(), pts[i].y()), q(pts[j].x(), pts[j].y()), r(pts[k].x(), pts[k].y());
+                if (CGAL::collinear(p, q, r)) continue;
+                EK::Plane_3 pl(pts[i], pts[j], pts[k]);
+                // A x + B y + C z + D = 0, C != 0 since the projection is not degenerate.
+                d.a = -pl.a() / pl.c();
+                d.b = -pl.b() / pl.c();
+                d.c = -pl.d() / pl.c();
+                d.ok = true;
+            }
+    return d;
+}
+
+// Even-odd containment of a point that lies on no ring edge.
+inline bool inside(const ScreenFacet& f, const EP& p) {
+    bool in = false;
+    for (const ScreenRing& r : f.rings)
+        for (size_t k = 0; k < r.size(); ++k) {
+            EP a(r[k].p.x, r[k].p.y), b(r[(k + 1) % r.size()].p.x, r[(k + 1) % r.size()].p.y);
+            if ((a.y() > p.y()) == (b.y() > p.y())) continue;
+            // Crossing of the horizontal through p: is it to the right of p?
+            const CGAL::Orientation o = CGAL::orientation(a, b, p);
+            if ((b.y() > a.y()) == (o == CGAL::LEFT_TURN)) in = !in;
+        }
+    return in;
+}
+
+// `transparent[k]` says whether facets[k] is transparent. Pieces are keyed by facets[k].facet.
+inline std::vector<Piece> visible_pieces(const std::vector<ScreenFacet>& facets, const std::vector<bool>& transparent,
+                                         int width, int height) {
+    std::vector<Traits::X_monotone_curve_2> segs;
+    auto add = [&](const EP& a, const EP& b) {
+        if (a != b) segs.emplace_back(a, b);
+    };
+    for (const ScreenFacet& f : facets)
+        for (const ScreenRing& r : f.rings)
+            for (size_t k = 0; k < r.size(); ++k)
+                add(EP(r[k].p.x, r[k].p.y), EP(r[(k + 1) % r.size()].p.x, r[(k + 1) % r.size()].p.y));
+    for (int i = 0; i <= width; ++i) add(EP(i, 0), EP(i, height));
+    for (int j = 0; j <= height; ++j) add(EP(0, j), EP(width, j));
+    std::vector<DepthPlane> planes;
+    for (const ScreenFacet& f : facets) planes.push_back(depth_plane(f));
+    const EK::Iso_rectangle_2 box(EP(0, 0), EP(width, height));
+    for (size_t f = 0; f < facets.size(); ++f)
+        for (size_t g = f + 1; g < facets.size(); ++g) {
+            if (!planes[f].ok || !planes[g].ok) continue;
+            const FT a = planes[f].a - planes[g].a, b = planes[f].b - planes[g].b, c = planes[f].c - planes[g].c;
+            if (a == 0 && b == 0) continue;
+            const EK::Line_2 line(a, b, c);
+            if (auto x = CGAL::intersection(line, box))
+                if (const EK::Segment_2* s = boost::get<EK::Segment_2>(&*x)) add(s->source(), s->target());
+        }
+    Arr arr;
+    CGAL::insert(arr, segs.begin(), segs.end());
+
+    std::vector<Piece> out;
+    for (auto fit = arr.faces_begin(); fit != arr.faces_end(); ++fit) {
+        if (fit->is_unbounded()) continue;
+        // Boundary: the outer ccb and the holes.
+        std::vector<Arr::Ccb_halfedge_const_circulator> ccbs{fit->outer_ccb()};
+        for (auto h = fit->holes_begin(); h != fit->holes_end(); ++h) ccbs.push_back(*h);
+        FT xmin = fit->outer_ccb()->source()->point().x();
+        std::vector<FT> xs;
+        FT area = 0;
+        for (size_t c = 0; c < ccbs.size(); ++c) {
+            auto e = ccbs[c];
+            FT a = 0;
+            do {
+                const EP& p = e->source()->point();
+                const EP& q = e->target()->point();
+                a += p.x() * q.y() - q.x() * p.y();
+                xs.push_back(p.x());
+                if (c == 0 && p.x() < xmin) xmin = p.x();
+            } while (++e != ccbs[c]);
+            area += c == 0 ? CGAL::abs(a) / 2 : -CGAL::abs(a) / 2;
+        }
+        FT xnext = xmin;
+        bool have = false;
+        for (const FT& x : xs)
+            if (x > xmin && (!have || x < xnext)) xnext = x, have = true;
+        if (!have) continue;  // degenerate face
+        const FT x0 = (xmin + xnext) / 2;
+        std::vector<FT> ys;
+        for (size_t c = 0; c < ccbs.size(); ++c) {
+            auto e = ccbs[c];
+            do {
+                const EP& p = e->source()->point();
+                const EP& q = e->target()->point();
+                if ((p.x() < x0) != (q.x() < x0)) ys.push_back(p.y() + (q.y() - p.y()) * (x0 - p.x()) / (q.x() - p.x()));
+            } while (++e != ccbs[c]);
+        }
+        std::sort(ys.begin(), ys.end());
+        // Each edge is seen once per side of the face: an edge with the face on both sides (an
+        // antenna) gives a repeated crossing. The first interval between distinct crossings that is
+        // inside by the even-odd count holds an interior point.
+        bool found = false;
+        EP pt;
+        for (size_t k = 0; k + 1 < ys.size(); k += 2)
+            if (ys[k] < ys[k + 1]) {
+                pt = EP(x0, (ys[k] + ys[k + 1]) / 2);
+                found = true;
+                break;
+            }
+        if (!found) continue;
+        if (pt.x() < 0 || pt.y() < 0 || pt.x() > width || pt.y() > height) continue;
+        int i = int(std::floor(CGAL::to_double(pt.x()))), j = int(std::floor(CGAL::to_double(pt.y())));
+        while (FT(i) > pt.x()) --i;
+        while (FT(i + 1) < pt.x()) ++i;
+        while (FT(j) > pt.y()) --j;
+        while (FT(j + 1) < pt.y()) ++j;
+        if (i < 0 || j < 0 || i >= width || j >= height) continue;
+
+        std::vector<std::pair<FT, size_t>> cover;
+        for (size_t f = 0; f < facets.size(); ++f)
+            if (planes[f].ok && inside(facets[f], pt))
+                cover.emplace_back(planes[f].a * pt.x() + planes[f].b * pt.y() + planes[f].c, f);
+        std::sort(cover.begin(), cover.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
+        Piece piece;
+        piece.pixel = size_t(j) * width + i;
+        for (const auto& [z, f] : cover) {
+            if (transparent[f]) {
+                piece.layers.push_back(facets[f].facet);
+            } else {
+                piece.facet = facets[f].facet;
+                break;
+            }
+        }
+        if (piece.facet < 0 && piece.layers.empty()) continue;
+        piece.area = CGAL::to_double(area);
+        out.push_back(std::move(piece));
+    }
+    return out;
+}
+
+// Area per (pixel, opaque facet, layers).
+using AreaKey = std::pair<size_t, std::vector<int>>;  // pixel, {facet, layers...}
+inline std::map<AreaKey, double> by_key(const std::vector<Piece>& pieces) {
+    std::map<AreaKey, double> m;
+    for (const Piece& p : pieces) {
+        std::vector<int> k{p.facet};
+        k.insert(k.end(), p.layers.begin(), p.layers.end());
+        m[{p.pixel, k}] += p.area;
+    }
+    return m;
+}
+
+}  // namespace avis::oracle

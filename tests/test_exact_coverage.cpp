@@ -1,0 +1,294 @@
+// The front-to-back coverage accumulator (core/coverage.hpp) against the exact rational oracle
+// (tests/oracle.hpp), and the no-conflation properties of issue 5: partition of unity on triangle
+// fans and meshes (shifted, rotated, clipped at the border), shared edges summing to the union.
+#include "core/coverage.hpp"
+#include "core/exact.hpp"
+#include "oracle.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <map>
+#include <random>
+
+using namespace avis;
+
+namespace {
+
+// A raster-space facet with depth z = a x + b y + c.
+ScreenFacet make_facet(int index, const std::vector<Ring2>& rings, double a, double b, double c) {
+    ScreenFacet f;
+    f.facet = index;
+    f.id = 100 + index;
+    for (const Ring2& r : rings) {
+        ScreenRing sr;
+        for (const Vec2& p : r) {
+            ScreenVertex v;
+            v.p = {p.x, p.y, a * p.x + b * p.y + c};
+            sr.push_back(v);
+        }
+        f.rings.push_back(sr);
+    }
+    return f;
+}
+
+std::map<oracle::AreaKey, double> map_by_key(const VisibleMap& m) {
+    std::map<oracle::AreaKey, double> out;
+    for (size_t p = 0; p < m.pixel_count(); ++p)
+        for (uint32_t k = m.begin(p); k < m.end(p); ++k) {
+            const VisibleRegion& r = m.regions[k];
+            std::vector<int> key{r.facet};
+            for (uint32_t l = 0; l < r.layer_count; ++l) key.push_back(m.layers[r.layer_first + l].facet);
+            out[{p, key}] += m.area(p, r);
+        }
+    return out;
+}
+
+// Feeds `facets` in the given (front-to-back) order and compares every (pixel, facet, layers) area
+// with the oracle, and every pixel's per-facet area.
+void check_against_oracle(const std::vector<ScreenFacet>& facets, const std::vector<bool>& transparent, int w, int h) {
+    CoverageAccumulator acc(w, h);
+    for (size_t k = 0; k < facets.size(); ++k) acc.add(facets[k], transparent[k]);
+    const CoverageStats st = acc.stats();
+    const VisibleMap m = acc.finish();
+    const auto want = oracle::by_key(oracle::visible_pieces(facets, transparent, w, h));
+    const auto got = map_by_key(m);
+    INFO("slivers dropped " << st.slivers << " area " << st.sliver_area);
+    std::map<oracle::AreaKey, std::pair<double, double>> all;
+    for (const auto& [k, a] : want) all[k].first = a;
+    for (const auto& [k, a] : got) all[k].second = a;
+    size_t bad = 0;
+    for (const auto& [k, a] : all) {
+        if (std::fabs(a.first - a.second) <= 1e-9) continue;
+        if (++bad > 5) break;
+        std::string key;
+        for (int x : k.second) key += std::to_string(x) + " ";
+        INFO("pixel " << k.first % w << "," << k.first / w << " key [" << key << "] oracle " << a.first << " got "
+                      << a.second);
+        CHECK(std::fabs(a.first - a.second) <= 1e-9);
+    }
+    CHECK(bad == 0);
+    // Per facet (opaque visible area), summed over the image.
+    std::map<int, std::pair<double, double>> per;
+    for (const auto& [k, a] : all) {
+        per[k.second[0]].first += a.first;
+        per[k.second[0]].second += a.second;
+    }
+    for (const auto& [f, a] : per) {
+        INFO("facet " << f);
+        CHECK(a.first == Approx(a.second).margin(1e-9 * (1 + m.pixel_count())));
+    }
+}
+
+Ring2 random_triangle(std::mt19937_64& rng, double lo, double hi) {
+    std::uniform_real_distribution<double> u(lo, hi);
+    return {{u(rng), u(rng)}, {u(rng), u(rng)}, {u(rng), u(rng)}};
+}
+
+// A star-shaped polygon around a random centre: concave for random radii.
+Ring2 random_star(std::mt19937_64& rng, double lo, double hi, int n, bool convex) {
+    std::uniform_real_distribution<double> u(lo, hi), r01(0.2, 1.0), ang(0, 2 * M_PI);
+    const Vec2 c(u(rng), u(rng));
+    const double radius = (hi - lo) * 0.3;
+    std::vector<double> a(n);
+    for (double& x : a) x = ang(rng);
+    std::sort(a.begin(), a.end());
+    Ring2 r;
+    for (double t : a) {
+        const double rr = convex ? radius : radius * r01(rng);
+        r.push_back(c + rr * Vec2(std::cos(t), std::sin(t)));
+    }
+    return r;
+}
+
+}  // namespace
+
+TEST_CASE("single facets: exact areas against the oracle", "[exact][oracle]") {
+    // An axis-aligned rectangle on pixel boundaries and one at half-pixel offsets.
+    check_against_oracle({make_facet(0, {{{1, 1}, {5, 1}, {5, 3}, {1, 3}}}, 0, 0, 0)}, {false}, 6, 6);
+    check_against_oracle({make_facet(0, {{{0.5, 0.25}, {4.5, 0.25}, {4.5, 3.75}, {0.5, 3.75}}}, 0, 0, 0)}, {false}, 6, 6);
+    // A triangle sticking out of the image on every side.
+    check_against_oracle({make_facet(0, {{{-3, -2}, {9.5, 1.3}, {2.2, 8.7}}}, 0, 0, 0)}, {false}, 6, 6);
+    // A concave polygon with a hole.
+    check_against_oracle({make_facet(0, {{{0.3, 0.2}, {5.7, 0.4}, {5.2, 5.6}, {2.9, 2.1}, {0.4, 5.1}},
+                                         {{1.1, 1.0}, {2.0, 1.9}, {1.3, 2.8}}},
+                                     0, 0, 0)},
+                         {false}, 6, 6);
+}
+
+TEST_CASE("random screen-parallel facets, front to back, against the oracle", "[exact][oracle]") {
+    std::mt19937_64 rng(20240501);
+    for (int scene = 0; scene < 12; ++scene) {
+        const int w = 7, h = 6;
+        std::vector<ScreenFacet> facets;
+        std::vector<bool> tr;
+        const int n = 3 + scene % 5;
+        for (int k = 0; k < n; ++k) {
+            Ring2 r;
+            switch ((scene + k) % 4) {
+                case 0: r = random_triangle(rng, -1, 8); break;
+                case 1: r = random_star(rng, -1, 8, 5, true); break;
+                case 2: r = random_star(rng, -1, 8, 7, false); break;
+                default: r = random_triangle(rng, 0, 7); break;
+            }
+            // Depth increases with k: facets are fed front to back.
+            facets.push_back(make_facet(k, {r}, 0, 0, -0.9 + 0.1 * k));
+            tr.push_back(scene >= 6 && (k % 3 == 1));
+        }
+        INFO("scene " << scene);
+        check_against_oracle(facets, tr, w, h);
+    }
+}
+
+TEST_CASE("tilted facets at disjoint depths, with transparency, against the oracle", "[exact][oracle]") {
+    std::mt19937_64 rng(77);
+    std::uniform_real_distribution<double> slope(-0.01, 0.01);
+    for (int scene = 0; scene < 8; ++scene) {
+        const int w = 6, h = 6;
+        std::vector<ScreenFacet> facets;
+        std::vector<bool> tr;
+        for (int k = 0; k < 6; ++k) {
+            Ring2 r = k % 2 ? random_triangle(rng, -1, 7) : random_star(rng, -1, 7, 6, false);
+            facets.push_back(make_facet(k, {r}, slope(rng), slope(rng), -0.8 + 0.25 * k));
+            tr.push_back(k == 0 || (scene % 2 && k == 2));
+        }
+        INFO("scene " << scene);
+        check_against_oracle(facets, tr, w, h);
+    }
+}
+
+TEST_CASE("regression: a facet edge on a pixel corner, edges along grid lines", "[exact][oracle]") {
+    check_against_oracle({make_facet(0, {{{1, 1}, {4, 4}, {1, 4}}}, 0, 0, 0),
+                          make_facet(1, {{{0, 0}, {5, 0}, {5, 5}, {0, 5}}}, 0, 0, 0.5)},
+                         {false, false}, 5, 5);
+    check_against_oracle({make_facet(0, {{{1, 1}, {4, 4}, {1, 4}}}, 0, 0, 0),
+                          make_facet(1, {{{1, 1}, {4, 1}, {4, 4}}}, 0, 0, 0.1),
+                          make_facet(2, {{{0.5, 0.5}, {4.5, 0.5}, {4.5, 4.5}, {0.5, 4.5}}}, 0, 0, 0.5)},
+                         {false, true, false}, 5, 5);
+}
+
+namespace {
+
+// Every pixel wholly inside the convex polygon `hull` has covered fraction 1 within 1e-12.
+void check_unity(const std::vector<ScreenFacet>& tris, const Ring2& hull, int w, int h) {
+    CoverageAccumulator acc(w, h);
+    for (const ScreenFacet& t : tris) acc.add(t, false);
+    const CoverageStats st = acc.stats();
+    const VisibleMap m = acc.finish();
+    size_t inside = 0;
+    double worst = 0;
+    for (int j = 0; j < h; ++j)
+        for (int i = 0; i < w; ++i) {
+            bool in = true;
+            for (const Vec2 c : {Vec2(i, j), Vec2(i + 1, j), Vec2(i + 1, j + 1), Vec2(i, j + 1)})
+                for (size_t k = 0; k < hull.size() && in; ++k)
+                    if (exact::orient2d(hull[k], hull[(k + 1) % hull.size()], c) < 0) in = false;
+            const double a = m.covered(size_t(j) * w + i);
+            CHECK(a <= 1 + 1e-12);
+            if (!in) continue;
+            ++inside;
+            worst = std::max(worst, std::fabs(a - 1));
+        }
+    INFO("pixels inside " << inside << " slivers " << st.slivers);
+    CHECK(inside > 0);
+    CHECK(worst <= 1e-12);
+    // Free pieces dropped as slivers are real but tiny (edges passing within rounding of a corner).
+    CHECK(st.sliver_area <= 1e-12);
+}
+
+// A fan of k triangles around `c` (a regular k-gon of radius r, rotated by `rot`).
+std::vector<ScreenFacet> fan(const Vec2& c, double r, int k, double rot, Ring2& hull) {
+    hull.clear();
+    for (int q = 0; q < k; ++q) hull.push_back(c + r * Vec2(std::cos(rot + 2 * M_PI * q / k), std::sin(rot + 2 * M_PI * q / k)));
+    std::vector<ScreenFacet> tris;
+    for (int q = 0; q < k; ++q) tris.push_back(make_facet(q, {{c, hull[q], hull[(q + 1) % k]}}, 0, 0, 0));
+    return tris;
+}
+
+}  // namespace
+
+TEST_CASE("partition of unity on triangle fans: shifted, rotated, clipped", "[exact][unity]") {
+    Ring2 hull;
+    for (const Vec2 shift : {Vec2(0), Vec2(1.0 / 16, 0), Vec2(-1.0 / 16, 1.0 / 16), Vec2(0, -1.0 / 16)})
+        for (double rot : {0.0, 0.1, 0.7853981633974483, 1.3})
+            for (int k : {3, 7, 16}) {
+                INFO("shift " << shift.x << "," << shift.y << " rot " << rot << " k " << k);
+                // Inside the image, the centre on a pixel corner (plus the shift).
+                check_unity(fan(Vec2(12, 12) + shift, 9.5, k, rot, hull), hull, 24, 24);
+                // Clipped: much larger than the image, centre near the border.
+                check_unity(fan(Vec2(2, 21) + shift, 40, k, rot, hull), hull, 24, 24);
+            }
+}
+
+TEST_CASE("partition of unity on a jittered triangulated grid", "[exact][unity]") {
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> jit(-0.3, 0.3);
+    const int n = 9;
+    const double step = 3.37;
+    std::vector<Vec2> g((n + 1) * (n + 1));
+    for (int y = 0; y <= n; ++y)
+        for (int x = 0; x <= n; ++x) {
+            const bool border = x == 0 || y == 0 || x == n || y == n;
+            g[y * (n + 1) + x] = Vec2(-2 + x * step + (border ? 0 : jit(rng)), -2 + y * step + (border ? 0 : jit(rng)));
+        }
+    std::vector<ScreenFacet> tris;
+    for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+            const Vec2 a = g[y * (n + 1) + x], b = g[y * (n + 1) + x + 1], c = g[(y + 1) * (n + 1) + x + 1],
+                       d = g[(y + 1) * (n + 1) + x];
+            const int id = int(tris.size());
+            if ((x + y) % 2) {
+                tris.push_back(make_facet(id, {{a, b, c}}, 0, 0, 0));
+                tris.push_back(make_facet(id + 1, {{a, c, d}}, 0, 0, 0));
+            } else {
+                tris.push_back(make_facet(id, {{a, b, d}}, 0, 0, 0));
+                tris.push_back(make_facet(id + 1, {{b, c, d}}, 0, 0, 0));
+            }
+        }
+    // Shuffled order: the triangles do not overlap, so any order is front to back.
+    std::shuffle(tris.begin(), tris.end(), rng);
+    const double e = -2 + n * step;
+    check_unity(tris, {{-2, -2}, {e, -2}, {e, e}, {-2, e}}, 28, 28);
+}
+
+TEST_CASE("two facets sharing an edge sum to the coverage of their union", "[exact][unity]") {
+    std::mt19937_64 rng(9);
+    std::uniform_real_distribution<double> u(-1, 9);
+    for (int t = 0; t < 50; ++t) {
+        Ring2 q = random_star(rng, 1, 7, 4, true);  // a convex quad
+        CoverageAccumulator pair(8, 8), whole(8, 8);
+        pair.add(make_facet(0, {{q[0], q[1], q[2]}}, 0, 0, 0), false);
+        pair.add(make_facet(1, {{q[0], q[2], q[3]}}, 0, 0, 0), false);
+        whole.add(make_facet(0, {q}, 0, 0, 0), false);
+        const VisibleMap a = pair.finish(), b = whole.finish();
+        double worst = 0;
+        for (size_t p = 0; p < a.pixel_count(); ++p) worst = std::max(worst, std::fabs(a.covered(p) - b.covered(p)));
+        CHECK(worst <= 1e-12);
+    }
+}
+
+TEST_CASE("closed pixels cull what lies behind them", "[exact]") {
+    CoverageAccumulator acc(16, 16);
+    acc.add(make_facet(0, {{{-1, -1}, {17, -1}, {17, 17}, {-1, 17}}}, 0, 0, 0), false);
+    CHECK(acc.all_closed());
+    CHECK(acc.occluded(2, 2, 5, 5));
+    acc.add(make_facet(1, {{{2, 2}, {5, 2}, {5, 5}}}, 0, 0, 0.5), false);
+    CHECK(acc.stats().culled == 1);
+    const VisibleMap m = acc.finish();
+    CHECK(m.regions.size() == 256);
+    for (size_t p = 0; p < m.pixel_count(); ++p) {
+        REQUIRE(m.end(p) - m.begin(p) == 1);
+        CHECK(m.regions[m.begin(p)].facet == 0);
+        CHECK(m.covered(p) == 1.0);
+    }
+}
+
+TEST_CASE("degenerate facets cover nothing", "[exact]") {
+    CoverageAccumulator acc(8, 8);
+    acc.add(make_facet(0, {{{1, 1}, {3, 3}, {5, 5}}}, 0, 0, 0), false);            // collinear
+    acc.add(make_facet(1, {{{2, 2}, {2, 2}, {2, 2}}}, 0, 0, 0), false);            // one point
+    acc.add(make_facet(2, {{{1, 1}, {6, 1}, {6, 1}, {1, 1}}}, 0, 0, 0), false);    // repeated vertices
+    acc.add(make_facet(3, {}, 0, 0, 0), false);                                    // no ring
+    const VisibleMap m = acc.finish();
+    CHECK(m.regions.empty());
+}
