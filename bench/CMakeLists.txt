@@ -1,4 +1,7 @@
-# Benchmark programs: each prints JSON with the machine and build it ran on.
+# Benchmark programs: each prints JSON with the machine and build it ran on (machine.hpp).
+
+add_executable(zbuffer_bench zbuffer_bench.cpp)
+target_link_libraries(zbuffer_bench PRIVATE avis_core)
 
 if(TARGET avis_bsp)
   add_executable(bsp_bench bsp_bench.cpp)

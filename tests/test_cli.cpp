@@ -1,0 +1,122 @@
+// The `avis` command: bad input and bad flags give a one-line error naming the file and the
+// problem, a non-zero exit, and no output file; good runs write exactly what was asked.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Run {
+    int code;
+    std::string out, err;
+};
+
+fs::path tmpdir() {
+    static const fs::path d = [] {
+        fs::path p = fs::temp_directory_path() / ("avis_cli_test_" + std::to_string(::getpid()));
+        fs::create_directories(p);
+        return p;
+    }();
+    return d;
+}
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+Run avis(const std::string& args) {
+    const fs::path o = tmpdir() / "stdout", e = tmpdir() / "stderr";
+    const std::string cmd = std::string(AVIS_BINARY) + " " + args + " >" + o.string() + " 2>" + e.string() + " </dev/null";
+    const int st = std::system(cmd.c_str());
+    return {WIFEXITED(st) ? WEXITSTATUS(st) : 128, slurp(o), slurp(e)};
+}
+
+fs::path write(const std::string& name, const std::string& text) {
+    const fs::path p = tmpdir() / name;
+    std::ofstream(p) << text;
+    return p;
+}
+
+const char* kTetra = "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+
+// A failed run: non-zero exit, one line on stderr naming `name`, and no output file.
+void check_fails(const std::string& args, const std::string& name, const fs::path& output) {
+    fs::remove(output);
+    const Run r = avis(args);
+    INFO("avis " << args << "\nstderr: " << r.err);
+    CHECK(r.code != 0);
+    CHECK(r.err.find(name) != std::string::npos);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    CHECK_FALSE(fs::exists(output));
+}
+
+}  // namespace
+
+TEST_CASE("bad input files: one line naming the file, non-zero exit, no output", "[cli][bad-input]") {
+    const fs::path out = tmpdir() / "out.png";
+    const std::string o = " -o " + out.string();
+    check_fails("render " + (tmpdir() / "missing.off").string() + o, "missing.off", out);
+    check_fails("render " + write("mesh.xyz", "1 2 3\n").string() + o, "mesh.xyz", out);
+    check_fails("render " + write("trunc.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n").string() + o, "trunc.off", out);
+    check_fails("render " + write("nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n").string() + o, "nan.off", out);
+    check_fails("render " + write("inf.obj", "v 0 0 0\nv inf 0 0\nv 0 1 0\nf 1 2 3\n").string() + o, "inf.obj", out);
+    check_fails("render " + write("index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n").string() + o, "index.off", out);
+    check_fails("render " + write("neg.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -9\n").string() + o, "neg.obj", out);
+    check_fails("render " + write("huge.off", "OFF\n999999999999 999999999999 0\n0 0 0\n").string() + o, "huge.off", out);
+    check_fails("render " + write("garbage.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nend_header\n").string() + o,
+                "garbage.ply", out);
+    check_fails("render " + write("bad.json", "{ \"objects\": [ }").string() + o, "bad.json", out);
+    check_fails("info " + (tmpdir() / "missing.stl").string(), "missing.stl", out);
+}
+
+TEST_CASE("bad flags: one line naming the flag, non-zero exit, no output", "[cli][bad-input]") {
+    const fs::path mesh = write("tetra.off", kTetra);
+    const fs::path out = tmpdir() / "flags.png";
+    const std::string base = "render " + mesh.string() + " -o " + out.string();
+    check_fails(base + " --size 0x10", "--size", out);
+    check_fails(base + " --size 10", "--size", out);
+    check_fails(base + " --eye 1,2", "--eye", out);
+    check_fails(base + " --eye 1,nan,2", "--eye", out);
+    check_fails(base + " --fov 190", "--fov", out);
+    check_fails(base + " --aa ssaa:0", "--aa", out);
+    check_fails(base + " --algo nosuch", "--algo", out);
+    check_fails(base + " --shading smooth", "--shading", out);
+    check_fails(base + " --light 1,2", "--light", out);
+    check_fails(base + " --eye 0,0,5 --target 0,0,5", "camera", out);
+    check_fails(base + " --no-such-flag", "--no-such-flag", out);
+    check_fails("render " + mesh.string() + " -o " + (tmpdir() / "x.jpg").string(), "x.jpg", tmpdir() / "x.jpg");
+    check_fails(base + " --ids " + (tmpdir() / "ids.png").string(), "--ids", out);
+    check_fails(base + " --stats " + (tmpdir() / "nodir" / "s.json").string(), "--stats", out);
+}
+
+TEST_CASE("a good run writes the image, the layers and the stats", "[cli]") {
+    const fs::path mesh = write("tetra2.off", kTetra);
+    const fs::path png = tmpdir() / "t.png", ids = tmpdir() / "t_ids.pfm", alpha = tmpdir() / "t_alpha.pfm",
+                   stats = tmpdir() / "t.json";
+    const Run r = avis("render " + mesh.string() + " -o " + png.string() + " --ids " + ids.string() + " --alpha " +
+                       alpha.string() + " --stats " + stats.string() + " --size 40x30 --aa ssaa:2");
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    CHECK(r.out.find("camera: --eye ") == 0);  // the fitted camera, printed so it can be reproduced
+    CHECK(fs::file_size(png) > 0);
+    CHECK(fs::file_size(ids) == std::string("Pf\n40 30\n-1.0\n").size() + 40 * 30 * 4);
+    CHECK(fs::file_size(alpha) == fs::file_size(ids));
+    const std::string js = slurp(stats);
+    for (const char* key : {"\"load\"", "\"visibility\"", "\"shading\"", "\"output\"", "\"facets\""}) CHECK(js.find(key) != std::string::npos);
+    // No temporary files are left behind.
+    for (const auto& e : fs::directory_iterator(tmpdir())) CHECK(e.path().string().find(".tmp") == std::string::npos);
+    CHECK(avis("--version").out.find("avis ") == 0);
+    CHECK(avis("--help").code == 0);
+}
