@@ -1,0 +1,210 @@
+// The scanline algorithm on the degenerate scenes of DESIGN.md (zero-area facets, repeated and
+// collinear vertices, coplanar and duplicated facets, T-junctions, cyclic overlaps, facets
+// crossing the eye plane, huge and tiny coordinates) and on horizontal edges and vertices on
+// scanlines and pixel centres: no crash, and the z-buffer's ids at every pixel centre (except at
+// depth ties, which are checked against the tie rule where they are exact).
+#include "scanline_testing.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace avis;
+using namespace avis::scantest;
+
+namespace {
+
+void check_both(const Scene& scene, const Camera& cam) {
+    for (ScanlineMode mode : {ScanlineMode::span, ScanlineMode::zbuf}) {
+        const Comparison c = compare(scene, cam, mode);
+        INFO("mode " << (mode == ScanlineMode::span ? "span" : "zbuf") << " covered " << c.covered << " mismatches "
+                     << c.mismatches << " near ties " << c.near_ties << " first: " << c.first);
+        CHECK(c.covered > 0);
+        CHECK(c.mismatches == c.near_ties);
+        if (mode == ScanlineMode::zbuf) CHECK(c.mismatches == 0);
+        CHECK(c.colour_diffs == 0);
+    }
+}
+
+SampleImage render(const Scene& scene, const Camera& cam, ScanlineMode mode) {
+    Shader shader(scene, cam, ShadingMode::flat);
+    Stats st;
+    return render_scanline(shader, st, mode);
+}
+
+// Looks down -z at the square [-8, 8]^2 with a parallel projection: raster = 4 (x + 8), 4 (8 - y)
+// up to the rounding of the camera matrices, so grid points land on (or within ulps of) pixel
+// corners, centres and scanlines.
+Camera grid_camera(const Scene& s) {
+    CameraSpec spec;
+    spec.eye = {0, 0, 10};
+    spec.target = {0, 0, 0};
+    spec.fov_deg = 2 * std::atan(0.8) * 180 / M_PI;  // h = 10 tan(fov / 2) = 8
+    spec.width = spec.height = 64;
+    spec.ortho = true;
+    return make_camera(spec, s.bounds()).value();
+}
+
+Facet quad(int id, double x0, double y0, double x1, double y1, double z) {
+    return planar_facet(id, {{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}}, 0, 0, z);
+}
+
+}  // namespace
+
+TEST_CASE("zero-area facets, repeated and collinear vertices", "[scanline][degenerate]") {
+    Scene s;
+    // Collinear (zero area) along the diagonal x + y = 64 in raster space, which passes through
+    // pixel centres: the projection's rounding leaves a sliver that may hold those centres (core
+    // fill does the same; the comparison with the z-buffer below includes it). Behind the square.
+    s.facets.push_back(planar_facet(0, {{{-6, -6}, {6, 6}, {0, 0}}}, 0, 0, -1));
+    s.facets.push_back(planar_facet(1, {{{-6, 2}, {-6, 2}, {-6, 2}}}, 0, 0, 1));           // one point
+    s.facets.push_back(planar_facet(2, {{{-5, -5}, {-5, -5}, {0, -5}, {5, -5}, {5, 0}, {5, 5}, {5, 5}, {-5, 5}}}, 0, 0,
+                                    0));  // repeated corners, collinear midpoints
+    s.facets.push_back(planar_facet(3, {{{-4.25, -7}, {-4.25, 7}, {-4.25, 0}}}, 0, 0, 2));  // vertical segment
+    s.facets.push_back(planar_facet(4, {{{-7, 6.3}, {7, 6.3}, {0, 6.3}}}, 0, 0, 2));        // horizontal segment
+    const Camera cam = grid_camera(s);
+    check_both(s, cam);
+    for (ScanlineMode mode : {ScanlineMode::span, ScanlineMode::zbuf}) {
+        const SampleImage img = render(s, cam, mode);
+        size_t square = 0;
+        for (int j = 0; j < 64; ++j)
+            for (int i = 0; i < 64; ++i) {
+                const int id = img.id[j * 64 + i];
+                square += id == 2;
+                if (id == 0) CHECK(i + j == 63);  // only centres exactly on the degenerate diagonal
+                else if (id != 2) CHECK(id == -1);
+            }
+        CHECK(square == 40 * 40);  // the 10 x 10 square at 4 px per unit, pixel centres in [-5, 5)
+    }
+}
+
+TEST_CASE("duplicated facets: the first one in the scene wins everywhere", "[scanline][degenerate]") {
+    Scene s;
+    const Scene r = random_scene(7, 6, 2);
+    for (const Facet& f : r.facets) {
+        Facet a = f, b = f;
+        a.id = int(s.facets.size());
+        s.facets.push_back(a);
+        b.id = int(s.facets.size());
+        s.facets.push_back(b);
+    }
+    const Camera cam = camera_for(s, 160, 120);
+    check_both(s, cam);
+    for (ScanlineMode mode : {ScanlineMode::span, ScanlineMode::zbuf})
+        for (int id : render(s, cam, mode).id) CHECK((id == -1 || id % 2 == 0));
+}
+
+TEST_CASE("coplanar overlapping facets and a T-junction", "[scanline][degenerate]") {
+    Scene s;
+    // Coplanar, overlapping, on a tilted plane.
+    s.facets.push_back(planar_facet(0, {{{-7, -7}, {1, -7}, {1, 1}, {-7, 1}}}, 0.25, 0.125, 0));
+    s.facets.push_back(planar_facet(1, {{{-3, -3}, {5, -3}, {2, 4}}}, 0.25, 0.125, 0));
+    // A T-junction: one quad against two, all in front.
+    s.facets.push_back(quad(2, 2, -7, 7, -2, 3));
+    s.facets.push_back(quad(3, 2, -2, 4.5, 3, 3));
+    s.facets.push_back(quad(4, 4.5, -2, 7, 3, 3));
+    s.facets.push_back(quad(5, -1, 3, 7, 7, 3));
+    const Camera cam = grid_camera(s);
+    check_both(s, cam);
+    // The T-junction is watertight: every centre of [2, 7] x [-7, 7] is covered by exactly one.
+    for (ScanlineMode mode : {ScanlineMode::span, ScanlineMode::zbuf}) {
+        const SampleImage img = render(s, cam, mode);
+        for (int j = 0; j < 64; ++j)
+            for (int i = 0; i < 64; ++i) {
+                const double x = (i + 0.5) / 4 - 8, y = 8 - (j + 0.5) / 4;
+                if (x > 2 && x < 7 && y > -7 && y < 7) CHECK(img.id[j * 64 + i] >= 2);
+            }
+    }
+}
+
+TEST_CASE("cyclic overlaps: three slabs each above the next", "[scanline][degenerate]") {
+    // Three slabs around a triangle, each rising along its length: each one lies over the next
+    // where they cross and under the previous one (no depth order of the facets exists).
+    Scene s;
+    for (int k = 0; k < 3; ++k) {
+        const double t = 2 * M_PI * k / 3, c = std::cos(t), sn = std::sin(t);
+        Ring2 r;
+        for (const Vec2& p : {Vec2(-6, -3), Vec2(6, -3), Vec2(6, -1), Vec2(-6, -1)})
+            r.push_back({std::round((c * p.x - sn * p.y) * 1024) / 1024, std::round((sn * p.x + c * p.y) * 1024) / 1024});
+        // z = 0.25 * (coordinate along the slab), rounded to a plane of dyadic coefficients.
+        s.facets.push_back(planar_facet(k, {r}, std::round(0.25 * c * 64) / 64, std::round(0.25 * sn * 64) / 64, 0));
+    }
+    const Camera cam = grid_camera(s);
+    check_both(s, cam);
+    check_both(s, camera_for(s, 200, 200));
+    // Who is seen where exactly two slabs overlap: the relation must be a cycle.
+    std::vector<SampleImage> alone;
+    for (int k = 0; k < 3; ++k) {
+        Scene one;
+        one.facets.push_back(s.facets[k]);
+        one.facets[0].id = k;
+        alone.push_back(render(one, cam, ScanlineMode::span));
+    }
+    for (ScanlineMode mode : {ScanlineMode::span, ScanlineMode::zbuf}) {
+        const SampleImage img = render(s, cam, mode);
+        bool over[3][3] = {};
+        for (size_t p = 0; p < img.id.size(); ++p) {
+            int in[3], n = 0;
+            for (int k = 0; k < 3; ++k)
+                if (alone[k].id[p] >= 0) in[n++] = k;
+            if (n == 2) over[img.id[p]][img.id[p] == in[0] ? in[1] : in[0]] = true;
+        }
+        const bool cycle = (over[0][1] && over[1][2] && over[2][0]) || (over[1][0] && over[2][1] && over[0][2]);
+        CHECK(cycle);
+    }
+}
+
+TEST_CASE("facets crossing the eye plane", "[scanline][degenerate]") {
+    Scene s;
+    s.facets.push_back(planar_facet(0, {{{-50, -50}, {50, -50}, {50, 50}, {-50, 50}}}, 0, 0, 0));  // ground z = 0
+    s.facets.push_back(planar_facet(1, {{{-3, -60}, {3, -60}, {3, 60}, {-3, 60}}}, 0, 0.5, -1));  // a ramp through the eye
+    const Scene r = random_scene(5, 10, 2);
+    for (const Facet& f : r.facets) {
+        Facet g = f;
+        g.id = int(s.facets.size());
+        for (Ring3& ring : g.rings)
+            for (Vec3& p : ring) p.z += 2;
+        s.facets.push_back(g);
+    }
+    CameraSpec spec;
+    spec.eye = {0, -4, 1};  // inside the scene's bounds, above the ground, beside the ramp
+    spec.target = {0, 10, 0.5};
+    spec.up = {0, 0, 1};
+    spec.width = 200;
+    spec.height = 150;
+    spec.fov_deg = 70;
+    check_both(s, make_camera(spec, s.bounds()).value());
+}
+
+TEST_CASE("huge and tiny coordinates", "[scanline][degenerate]") {
+    for (double scale : {1e-150, 1e-12, 1e12, 1e150}) {
+        Scene s = random_scene(11, 12, 3);
+        for (Facet& f : s.facets)
+            for (Ring3& r : f.rings)
+                for (Vec3& p : r) p *= scale;
+        INFO("scale " << scale);
+        check_both(s, camera_for(s, 120, 90));
+    }
+}
+
+TEST_CASE("horizontal edges, vertices on scanlines and pixel centres, shared vertices", "[scanline][degenerate]") {
+    Scene s;
+    // A staircase of horizontal and vertical edges on the pixel-centre grid (x = k / 4 + 1 / 8).
+    Ring2 stairs{{-7.875, -7.875}};
+    for (int k = 0; k < 12; ++k) {
+        stairs.push_back({-7.875 + (k + 1) * 1.125, -7.875 + k * 1.125});
+        stairs.push_back({-7.875 + (k + 1) * 1.125, -7.875 + (k + 1) * 1.125});
+    }
+    stairs.push_back({-7.875, -7.875 + 12 * 1.125});
+    s.facets.push_back(planar_facet(0, {stairs}, 0.125, 0, 1));
+    // A fan of triangles around a vertex on a pixel centre, tilted, behind the staircase.
+    const int n = 24;
+    for (int k = 0; k < n; ++k) {
+        const double a0 = 2 * M_PI * k / n, a1 = 2 * M_PI * (k + 1) / n;
+        Ring2 t{{0.125, 0.125},
+                {std::round((0.125 + 6 * std::cos(a0)) * 8) / 8, std::round((0.125 + 6 * std::sin(a0)) * 8) / 8},
+                {std::round((0.125 + 6 * std::cos(a1)) * 8) / 8, std::round((0.125 + 6 * std::sin(a1)) * 8) / 8}};
+        s.facets.push_back(planar_facet(1 + k, {t}, -0.125, 0.25, 0));
+    }
+    const Camera cam = grid_camera(s);
+    check_both(s, cam);
+    check_both(s, camera_for(s, 97, 61));
+}
