@@ -30,6 +30,8 @@ struct RenderArgs {
 
 int cmd_render(const RenderArgs& args);
 int cmd_info(const std::string& input);
+// `avis bsp INPUT`: builds the BSP tree of INPUT and prints its statistics.
+int cmd_bsp(const std::string& input, const std::string& heuristic, unsigned seed, const std::string& stats);
 
 // Prints "avis: error: <what>" on stderr and returns `code`.
 int fail(const std::string& what, int code = 1);

@@ -45,6 +45,14 @@ int main(int argc, char** argv) {
     CLI::App* info = app.add_subcommand("info", "Print what a mesh or scene file holds");
     info->add_option("input", info_input, "Mesh or scene file")->required();
 
+    std::string bsp_input, bsp_heuristic, bsp_stats;
+    unsigned bsp_seed = 1;
+    CLI::App* bsp = app.add_subcommand("bsp", "Build the BSP tree of a mesh or scene file and print its statistics");
+    bsp->add_option("input", bsp_input, "Mesh or scene file")->required();
+    bsp->add_option("--bsp-heuristic", bsp_heuristic, "first | random | minsplit:K | balanced[:K]");
+    bsp->add_option("--seed", bsp_seed, "Seed of the randomised heuristics")->capture_default_str();
+    bsp->add_option("--stats", bsp_stats, "Also write the statistics (.json)");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -63,6 +71,7 @@ int main(int argc, char** argv) {
         return cmd_render(r);
     }
     if (info->parsed()) return cmd_info(info_input);
+    if (bsp->parsed()) return cmd_bsp(bsp_input, bsp_heuristic, bsp_seed, bsp_stats);
     std::cout << app.help();
     return 0;
 }

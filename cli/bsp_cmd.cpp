@@ -1,0 +1,35 @@
+// `avis bsp INPUT`: the BSP tree's statistics (issue 3, item 9).
+#include "cli/commands.hpp"
+
+#include "core/image.hpp"
+#include "core/io.hpp"
+#ifdef AVIS_HAVE_BSP
+#include "bsp/bsp.hpp"
+#endif
+
+#include <cstdio>
+
+namespace avis::cli {
+
+int cmd_bsp(const std::string& input, const std::string& heuristic, unsigned seed, const std::string& stats) {
+#ifdef AVIS_HAVE_BSP
+    auto o = heuristic.empty() ? Result<BspOptions>(BspOptions{}) : BspOptions::parse(heuristic);
+    if (!o) return fail("--bsp-heuristic: " + o.error().what(), 2);
+    o->seed = seed;
+    auto scene = load_input(input);
+    if (!scene) return fail(scene.error().what());
+    auto tree = build_bsp(*scene, *o);
+    if (!tree) return fail(tree.error().what());
+    std::printf("file             %s\n%s", input.c_str(), bsp_summary(*tree).c_str());
+    if (!stats.empty()) {
+        const Status s = write_file_atomic(stats, bsp_tree_stats(*tree).dump(2) + "\n");
+        if (!s) return fail(s.error().what());
+    }
+    return 0;
+#else
+    (void)input, (void)heuristic, (void)seed, (void)stats;
+    return fail("this avis was built without the BSP module");
+#endif
+}
+
+}  // namespace avis::cli
