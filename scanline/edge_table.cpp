@@ -6,6 +6,7 @@
 #include "core/render.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace avis::scan {
 
@@ -18,23 +19,51 @@ std::vector<std::vector<int>> facets_by_block(const ProjectedScene& proj, int he
     return blocks;
 }
 
+namespace {
+
+// core build_edges restricted to what visibility needs (x, z): the same canonical end, the same
+// scanline range and the same expressions, so the same doubles.
+void depth_edges(const ScreenFacet& f, int facet, int y0, int y1, std::vector<ScanEdge>& out) {
+    for (const ScreenRing& r : f.rings) {
+        const size_t n = r.size();
+        for (size_t i = 0; i < n; ++i) {
+            const ScreenVertex* a = &r[i];
+            const ScreenVertex* b = &r[(i + 1) % n];
+            if (b->p.y < a->p.y || (b->p.y == a->p.y && b->p.x < a->p.x)) std::swap(a, b);
+            if (!(a->p.y < b->p.y)) continue;  // horizontal (or NaN): covers no scanline centre
+            const int first = std::max(y0, (int)std::ceil(a->p.y - 0.5));
+            const int end = std::min(y1, (int)std::ceil(b->p.y - 0.5));
+            if (first >= end) continue;
+            const double h = b->p.y - a->p.y;
+            const double t = (first + 0.5 - a->p.y) / h, dt = 1.0 / h;
+            ScanEdge e;
+            e.first = first;
+            e.lines = end - first;
+            e.dx = (b->p.x - a->p.x) * dt;
+            e.x = a->p.x + (b->p.x - a->p.x) * t;
+            e.dz = (b->p.z - a->p.z) * dt;
+            e.z = a->p.z + (b->p.z - a->p.z) * t;
+            e.facet = facet;
+            out.push_back(e);
+        }
+    }
+}
+
+}  // namespace
+
 void build_edge_table(const ProjectedScene& proj, const std::vector<int>& facets, int y0, int y1, EdgeTable& et) {
-    thread_local std::vector<FillEdge> tmp;
     thread_local std::vector<ScanEdge> all;
     all.clear();
-    for (int f : facets) {
-        build_edges(proj.facets[f], y0, y1, tmp);
-        for (const FillEdge& e : tmp) all.push_back({e, f});
-    }
+    for (int f : facets) depth_edges(proj.facets[f], f, y0, y1, all);
     // Counting sort by first scanline (stable).
     const int rows = y1 - y0;
     et.row_start.assign(rows + 1, 0);
-    for (const ScanEdge& e : all) ++et.row_start[e.e.first - y0 + 1];
+    for (const ScanEdge& e : all) ++et.row_start[e.first - y0 + 1];
     for (int r = 0; r < rows; ++r) et.row_start[r + 1] += et.row_start[r];
     et.edges.resize(all.size());
     thread_local std::vector<int> next;
     next.assign(et.row_start.begin(), et.row_start.end() - 1);
-    for (const ScanEdge& e : all) et.edges[next[e.e.first - y0]++] = e;
+    for (const ScanEdge& e : all) et.edges[next[e.first - y0]++] = e;
 }
 
 }  // namespace avis::scan

@@ -13,9 +13,10 @@ namespace avis::scan {
 // Per block of kRowBlock rows: the opaque facets of `proj` whose rows meet it, in scene order.
 std::vector<std::vector<int>> facets_by_block(const ProjectedScene& proj, int height);
 
-// The edge table of rows [y0, y1): core build_edges of each facet clamped to the block (so that
-// crossings are bit-identical to core fill's over the same blocks), bucketed by first scanline;
-// within a row, edges keep the scene order of their facets.
+// The edge table of rows [y0, y1): the edges of each facet clamped to the block, set up with core
+// build_edges' rules and formulas for x and z (so that crossings and depths are bit-identical to
+// core fill's over the same blocks; tests/test_scanline_equivalence checks it), bucketed by first
+// scanline; within a row, edges keep the scene order of their facets.
 struct EdgeTable {
     std::vector<ScanEdge> edges;
     std::vector<int> row_start;  // edges of row y0 + r are [row_start[r], row_start[r + 1])

@@ -12,8 +12,8 @@ namespace avis::scan {
 void resolve_line_zbuffer(Line& line, Counters& c) {
     const int W = line.width;
     for (const FacetSpan& s : line.spans) {
-        const FillEdge& L = *s.L;
-        const FillEdge& R = *s.R;
+        const ScanEdge& L = *s.L;
+        const ScanEdge& R = *s.R;
         const int i0 = std::max(0, (int)std::ceil(L.x - 0.5));
         const int i1 = std::min(W, (int)std::ceil(R.x - 0.5));
         if (i0 >= i1) continue;

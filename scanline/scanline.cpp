@@ -37,10 +37,10 @@ void render_block(const ProjectedScene& proj, const std::vector<int>& facets, Sc
         // Sorted by x: an insertion sort of the edges kept from the last line (their order barely
         // changes), then the edges that start on this line, sorted, merged in.
         for (size_t a = 1; a < active.size(); ++a)
-            for (size_t c = a; c > 0 && active[c]->e.x < active[c - 1]->e.x; --c) std::swap(active[c], active[c - 1]);
+            for (size_t c = a; c > 0 && active[c]->x < active[c - 1]->x; --c) std::swap(active[c], active[c - 1]);
         const size_t kept = active.size();
         for (int k = et.row_start[j - y0]; k < et.row_start[j - y0 + 1]; ++k) active.push_back(&et.edges[k]);
-        const auto by_x = [](const scan::ScanEdge* a, const scan::ScanEdge* b) { return a->e.x < b->e.x; };
+        const auto by_x = [](const scan::ScanEdge* a, const scan::ScanEdge* b) { return a->x < b->x; };
         if (active.size() > kept) {
             std::stable_sort(active.begin() + kept, active.end(), by_x);
             std::inplace_merge(active.begin(), active.begin() + kept, active.end(), by_x);
@@ -57,10 +57,9 @@ void render_block(const ProjectedScene& proj, const std::vector<int>& facets, Sc
         // Next line: as core fill, decrement the count, drop finished edges, step the others.
         size_t w = 0;
         for (scan::ScanEdge* se : active) {
-            FillEdge& e = se->e;
-            if (--e.lines <= 0) continue;
-            e.x += e.dx;
-            e.z += e.dz;
+            if (--se->lines <= 0) continue;
+            se->x += se->dx;
+            se->z += se->dz;
             active[w++] = se;
         }
         active.resize(w);

@@ -103,8 +103,8 @@ void resolve_spans(Line& line, Counters& c) {
             }
         }
         if (set.items.empty()) continue;
-        const int p0 = first_centre(line.crossings[k]->e.x, W);
-        const int p1 = first_centre(line.crossings[k + 1]->e.x, W);
+        const int p0 = first_centre(line.crossings[k]->x, W);
+        const int p1 = first_centre(line.crossings[k + 1]->x, W);
         if (p0 >= p1) continue;
         ++c.spans;
         resolve_span(line, set.items, p0, p1, c);

@@ -27,8 +27,8 @@ void pair_crossings(Line& line) {
             line.open[f] = int(k);
             continue;
         }
-        const FillEdge* L = &line.crossings[o]->e;
-        const FillEdge* R = &line.crossings[k]->e;
+        const ScanEdge* L = line.crossings[o];
+        const ScanEdge* R = line.crossings[k];
         const int s = int(line.spans.size());
         line.spans.push_back({L, R, f, first_centre(L->x, line.width), first_centre(R->x, line.width)});
         line.event[o] = 2 * s;

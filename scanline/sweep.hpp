@@ -2,7 +2,7 @@
 // scanline algorithm (Watkins 1970; course, "algorithme à balayage de lignes": the laa).
 #pragma once
 
-#include "core/fill.hpp"
+#include "core/project.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -10,10 +10,14 @@
 
 namespace avis::scan {
 
-// An edge of the edge table: core's FillEdge (x, dx, z, dz and the count of lines left; the
-// attributes are left to core's deferred shading) and the facet it bounds.
+// An edge of the edge table (the course's laa entry): x and z at the current scanline centre,
+// their increments per line and the count of lines left, set up exactly as core's build_edges
+// does (the attributes are left to core's deferred shading), and the facet it bounds.
 struct ScanEdge {
-    FillEdge e;
+    double x, dx;
+    double z, dz;
+    int lines;  // scanlines left
+    int first;  // first scanline
     int facet;  // index into Scene::facets; also the scene order used by the tie rule
 };
 
@@ -21,8 +25,8 @@ struct ScanEdge {
 // crossing R (consecutive crossings of that facet in x order), covering the pixel centres
 // [i0, i1) exactly as core fill does.
 struct FacetSpan {
-    const FillEdge* L;
-    const FillEdge* R;
+    const ScanEdge* L;
+    const ScanEdge* R;
     int facet;
     int i0, i1;
 };

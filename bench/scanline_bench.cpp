@@ -1,0 +1,233 @@
+// Scanline benchmark (issue 4): the scanline algorithm (span coherence, and the one-line z-buffer
+// variant) timed against the z-buffer and, when avis_bsp is built, the BSP painter, as facets and
+// resolution grow: on the libcgal demo meshes, on tori of growing size, and on scenes of large
+// concave facets with many holes piercing each other, where span coherence should win. Every
+// algorithm renders the same Shader at one sample per pixel; times are the best of --repeat runs;
+// ratios (time / z-buffer time) are within this one run. Prints JSON; --csv FILE adds a table.
+//
+//   scanline_bench [--meshes DIR] [--sizes 256,512,1024] [--repeat N] [--threads N] [--csv FILE] [--quick]
+//                  [--only SCENE_SUBSTRING] [--no-bsp]
+// The BSP painter is skipped at larger sizes of a scene once one of its renders took over 20 s.
+#include "machine.hpp"
+
+#include "core/io.hpp"
+#include "core/render.hpp"
+#include "core/zbuffer.hpp"
+#include "scanline/scanline.hpp"
+#ifdef AVIS_HAVE_BSP
+#include "bsp/bsp.hpp"
+#endif
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace avis;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// `layers` large square facets, each with g x g square holes (a concave facet with many rings),
+// on tilted planes that pierce each other.
+Scene holes_scene(int layers, int g) {
+    Scene s;
+    for (int l = 0; l < layers; ++l) {
+        Facet f;
+        f.id = l;
+        const double a = 0.02 * (l % 2 ? 1 : -1), b = 0.015 * (l % 3 - 1), c = -0.5 * l;
+        auto P = [&](double x, double y) { return Vec3(x, y, a * x + b * y + c); };
+        const double o = 0.37 * l;  // offset the hole grids so layers show through each other
+        f.rings.push_back({P(-10, -10), P(10, -10), P(10, 10), P(-10, 10)});
+        const double cell = 20.0 / g;
+        for (int i = 0; i < g; ++i)
+            for (int j = 0; j < g; ++j) {
+                const double x = -10 + (i + 0.2) * cell + o * cell * 0.1, y = -10 + (j + 0.2) * cell;
+                const double w = 0.55 * cell;
+                f.rings.push_back({P(x, y), P(x, y + w), P(x + w, y + w), P(x + w, y)});
+            }
+        s.facets.push_back(std::move(f));
+    }
+    return s;
+}
+
+Scene torus(int nu, int nv) {
+    Scene s;
+    auto p = [&](int i, int j) {
+        const double u = 2 * M_PI * (i % nu) / nu, v = 2 * M_PI * (j % nv) / nv;
+        return Vec3((1 + 0.4 * std::cos(v)) * std::cos(u), (1 + 0.4 * std::cos(v)) * std::sin(u), 0.4 * std::sin(v));
+    };
+    int id = 0;
+    for (int i = 0; i < nu; ++i)
+        for (int j = 0; j < nv; ++j) {
+            Facet a, b;
+            a.id = id++;
+            a.rings = {{p(i, j), p(i + 1, j), p(i + 1, j + 1)}};
+            b.id = id++;
+            b.rings = {{p(i, j), p(i + 1, j + 1), p(i, j + 1)}};
+            s.facets.push_back(a);
+            s.facets.push_back(b);
+        }
+    return s;
+}
+
+struct Algo {
+    std::string name;
+    std::function<SampleImage(const Shader&, Stats&)> render;
+};
+
+struct Row {
+    std::string scene, algo;
+    size_t facets;
+    int size;
+    double total, visibility, ratio_total, ratio_visibility;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::string dir = "/tmp/cgaldata/data/meshes", csv;
+    std::vector<int> sizes{256, 512, 1024};
+    int repeat = 3, threads = 0;
+    bool quick = false, use_bsp = true;
+    std::string only;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
+        if (a == "--meshes") dir = next();
+        else if (a == "--repeat") repeat = std::max(1, std::atoi(next().c_str()));
+        else if (a == "--threads") threads = std::max(0, std::atoi(next().c_str()));
+        else if (a == "--csv") csv = next();
+        else if (a == "--quick") quick = true;
+        else if (a == "--no-bsp") use_bsp = false;
+        else if (a == "--only") only = next();
+        else if (a == "--sizes") {
+            sizes.clear();
+            std::stringstream ss(next());
+            for (std::string t; std::getline(ss, t, ',');) sizes.push_back(std::atoi(t.c_str()));
+        } else {
+            std::fprintf(stderr, "usage: scanline_bench [--meshes DIR] [--sizes 256,512] [--repeat N] [--threads N] "
+                                 "[--csv FILE] [--quick]\n");
+            return 2;
+        }
+    }
+    if (quick) sizes = {256}, repeat = 1;
+
+    // The scenes: (name, scene).
+    std::vector<std::pair<std::string, Scene>> scenes;
+    for (int g : quick ? std::vector<int>{10, 40} : std::vector<int>{10, 40, 100})
+        scenes.emplace_back("holes_4x" + std::to_string(g * g), holes_scene(4, g));
+    if (!quick) scenes.emplace_back("holes_12x1600", holes_scene(12, 40));
+    for (int n : quick ? std::vector<int>{32} : std::vector<int>{32, 64, 128, 256})
+        scenes.emplace_back("torus_" + std::to_string(2 * n * n / 2), torus(n, n / 2));
+    for (const char* m : {"bunny00.off", "armadillo.off", "ChineseDragon-10kv.off", "elephant.off"}) {
+        if (quick && std::string(m) != "bunny00.off") continue;
+        auto s = load_input(dir + "/" + m);
+        if (!s) {
+            std::fprintf(stderr, "scanline_bench: skipping %s: %s\n", m, s.error().what().c_str());
+            continue;
+        }
+        scenes.emplace_back(m, std::move(*s));
+    }
+
+    nlohmann::ordered_json out;
+    out["benchmark"] = "scanline";
+    out["machine"] = bench::machine();
+    out["threads"] = threads;
+    out["repeat"] = repeat;
+    out["shading"] = "phong";
+    out["command"] = [&] {
+        std::string c;
+        for (int i = 0; i < argc; ++i) c += (i ? " " : "") + std::string(argv[i]);
+        return c;
+    }();
+    std::vector<Row> rows;
+    for (auto& [name, scene] : scenes) {
+        if (!only.empty() && name.find(only) == std::string::npos) continue;
+        compute_vertex_normals(scene);
+        std::vector<Algo> algos{
+            {"zbuffer", [&](const Shader& s, Stats& st) { return render_zbuffer(s, st, threads); }},
+            {"scanline", [&](const Shader& s, Stats& st) { return render_scanline(s, st, ScanlineMode::span, threads); }},
+            {"scanline-zbuf",
+             [&](const Shader& s, Stats& st) { return render_scanline(s, st, ScanlineMode::zbuf, threads); }},
+        };
+        nlohmann::ordered_json sj;
+        sj["scene"] = name;
+        sj["facets"] = scene.facets.size();
+#ifdef AVIS_HAVE_BSP
+        // The BSP tree is view independent: built once, its build time reported apart.
+        std::shared_ptr<BspTree> tree;
+        if (use_bsp) {
+            const auto t = Clock::now();
+            auto b = build_bsp(scene);
+            sj["bsp_build_seconds"] = since(t);
+            if (b) {
+                tree = std::make_shared<BspTree>(std::move(*b));
+                sj["bsp_fragments"] = tree->fragments.size();
+                algos.push_back({"bsp", [&, tree](const Shader& s, Stats& st) { return render_bsp(*tree, s, st, threads); }});
+            } else {
+                sj["bsp_error"] = b.error().what();
+            }
+        }
+#else
+        sj["bsp"] = "avis_bsp not built: add its branch here";
+#endif
+        bool slow_bsp = false;
+        for (int size : sizes) {
+            const Camera cam = *make_camera(fit_camera(scene.bounds(), size, size, 40, false), scene.bounds());
+            Shader shader(scene, cam, ShadingMode::phong);
+            nlohmann::ordered_json rj;
+            rj["size"] = size;
+            double z_total = 0, z_vis = 0;
+            for (const Algo& a : algos) {
+                if (a.name == "bsp" && slow_bsp) continue;
+                double best = 1e300, vis = 0;
+                Stats keep;
+                for (int r = 0; r < repeat; ++r) {
+                    Stats st;
+                    const auto t = Clock::now();
+                    const SampleImage img = a.render(shader, st);
+                    const double total = since(t);
+                    if (a.name == "bsp" && total > 20) r = repeat;  // one slow run is enough
+                    if (total < best) {
+                        best = total;
+                        vis = st["time"].contains("visibility") ? st["time"]["visibility"].get<double>() : total;
+                        keep = st;
+                    }
+                }
+                if (a.name == "zbuffer") z_total = best, z_vis = vis;
+                if (a.name == "bsp" && best > 20) slow_bsp = true;
+                nlohmann::ordered_json aj;
+                aj["total_seconds"] = best;
+                aj["visibility_seconds"] = vis;
+                aj["ratio_total"] = best / z_total;
+                aj["ratio_visibility"] = vis / z_vis;
+                aj["time"] = keep["time"];
+                if (keep.contains("scanline")) aj["scanline"] = keep["scanline"];
+                rj[a.name] = aj;
+                rows.push_back({name, a.name, scene.facets.size(), size, best, vis, best / z_total, vis / z_vis});
+                std::fprintf(stderr, "%-24s %5d %-14s total %8.4f s (x%.2f)  visibility %8.4f s (x%.2f)\n", name.c_str(),
+                             size, a.name.c_str(), best, best / z_total, vis, vis / z_vis);
+            }
+            sj["runs"].push_back(rj);
+        }
+        out["scenes"].push_back(sj);
+    }
+    std::cout << out.dump(2) << "\n";
+    if (!csv.empty()) {
+        std::ofstream f(csv);
+        f << "scene,facets,size,algorithm,total_seconds,visibility_seconds,ratio_total,ratio_visibility\n";
+        for (const Row& r : rows)
+            f << r.scene << "," << r.facets << "," << r.size << "," << r.algo << "," << r.total << "," << r.visibility
+              << "," << r.ratio_total << "," << r.ratio_visibility << "\n";
+    }
+    return 0;
+}
