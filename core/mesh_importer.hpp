@@ -6,6 +6,7 @@
 #include "core/geometry.hpp"
 
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
+#include <OpenMesh/Core/Mesh/BaseKernel.hh>
 
 #include <vector>
 
@@ -108,6 +109,10 @@ public:
     void set_status(FH, const OpenMesh::Attributes::StatusInfo&) override {}
     void add_texture_information(int, std::string) override {}
 
+    // The OM reader insists on a kernel (for custom properties, which it then skips: this one
+    // has none).
+    OpenMesh::BaseKernel* kernel() override { return &kernel_; }
+
     // No reservation: header counts are not trusted (the validator has checked them already).
     void reserve(unsigned int, unsigned int, unsigned int) override {}
 
@@ -119,6 +124,7 @@ public:
     void finish() override;
 
 private:
+    OpenMesh::BaseKernel kernel_;
     VH push_vertex(const Vec3& p) {
         points.push_back(p);
         normals.emplace_back(0.0);

@@ -25,12 +25,14 @@ Result<MeshSoup> parse_off(const std::string& path, std::string_view text) {
     }
     // Counts may follow on the header line or on the next one; "OFF BINARY" is not supported.
     int64_t counts[3] = {0, 0, 0};
+    int counts_line = header_line;
     for (int i = 0; i < 3; ++i) {
         if (!sc.next(tok)) {
             if (i == 2) break;  // the edge count is optional at the very end of an empty mesh
             return fail(sc.cur_line(), "truncated header: expected vertex, face and edge counts");
         }
         if (i == 0 && tok == "BINARY") return fail(sc.line(), "binary OFF is not supported");
+        if (i == 0) counts_line = sc.line();
         if (!parse_int(tok, counts[i]) || counts[i] < 0)
             return fail(sc.line(), "bad count " + quoted(tok) + " in the OFF header");
     }
@@ -38,12 +40,12 @@ Result<MeshSoup> parse_off(const std::string& path, std::string_view text) {
     // Each vertex needs at least "0 0 0\n" (6 bytes), each face at least "1 0\n" (4 bytes).
     const uint64_t left = sc.remaining();
     if (uint64_t(nv) > kMaxElements || uint64_t(nf) > kMaxElements)
-        return fail(header_line, "header counts " + std::to_string(nv) + " vertices, " + std::to_string(nf) +
+        return fail(counts_line, "header counts " + std::to_string(nv) + " vertices, " + std::to_string(nf) +
                                      " faces exceed the limit of " + std::to_string(kMaxElements));
     if (uint64_t(nv) * 6 + uint64_t(nf) * 4 > left + 2)
-        return fail(header_line, "header declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+        return fail(counts_line, "header declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
                                      " faces, more than the " + std::to_string(text.size()) +
-                                     " bytes of the file can hold");
+                                     " bytes of the file can hold (truncated?)");
     sc.skip_line();
 
     MeshSoup m;

@@ -202,7 +202,7 @@ Result<MeshSoup> parse_ply(const std::string& path, std::string_view data) {
         if (e.count > (data.size() - body) / per + 1 || (need += e.count * per) > data.size() - body + 2)
             return fail(e.line, "header declares " + std::to_string(e.count) + " " + e.name +
                                     " elements, more than the " + std::to_string(data.size()) +
-                                    " bytes of the file can hold");
+                                    " bytes of the file can hold (truncated?)");
     }
 
     // --- body

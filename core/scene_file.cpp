@@ -234,6 +234,10 @@ Result<Scene> load_scene_file(const std::string& path) {
         const size_t p = msg.find("syntax error");
         if (p != std::string::npos) msg = msg.substr(p);
         return Error{path, line_of(*text, e.byte == 0 ? 0 : e.byte - 1), "JSON " + msg};
+    } catch (const json::exception& e) {  // e.g. out_of_range: a number too large for a double
+        std::string msg = e.what();
+        const size_t p = msg.find("] ");
+        return Error{path, 0, "JSON: " + (p == std::string::npos ? msg : msg.substr(p + 2))};
     }
     const std::filesystem::path dir = std::filesystem::path(path).parent_path();
     Scene scene;
