@@ -1,7 +1,7 @@
 // demo_scene: the built-in scene `avis render` draws with no input. It shows the pipeline off:
 // a checkered floor, a cube turned about y, an L-shaped concave plate with a square hole, two
 // triangles that pierce each other, a half-transparent glass pane (Kt = 0.5) in front of the
-// cube, shiny materials for Phong highlights, a point light and a directional light.
+// cube, shiny materials for Phong highlights (one on the floor), two point lights and a directional light.
 // Every facet is exactly planar (rotations about y keep vertical faces exact rectangles).
 #include "core/io.hpp"
 #include "core/scene_checks.hpp"
@@ -35,8 +35,8 @@ void end_object(Scene& s) { s.objects.back().facet_count = s.facets.size() - s.o
 
 Scene demo_scene() {
     Scene s;
-    const int light_tile = add_material(s, "floor-light", {0.85, 0.85, 0.8}, 0.2, 0.7, 0.1, 8, 1);
-    const int dark_tile = add_material(s, "floor-dark", {0.25, 0.28, 0.32}, 0.2, 0.7, 0.1, 8, 1);
+    const int light_tile = add_material(s, "floor-light", {0.85, 0.85, 0.8}, 0.2, 0.7, 0.6, 40, 1);
+    const int dark_tile = add_material(s, "floor-dark", {0.25, 0.28, 0.32}, 0.2, 0.7, 0.6, 40, 1);
     const int red = add_material(s, "red-plastic", {0.85, 0.15, 0.1}, 0.15, 0.7, 0.6, 64, 1);
     const int gold = add_material(s, "gold", {0.95, 0.7, 0.2}, 0.15, 0.6, 0.8, 48, 1);
     const int green = add_material(s, "green", {0.2, 0.75, 0.3}, 0.15, 0.75, 0.4, 32, 1);
@@ -62,7 +62,12 @@ Scene demo_scene() {
         return Vec3(cube_t * Vec4(c, 1.0));
     };
     const int quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
-    for (const auto& q : quads) add_face(s, id++, {{cube_pt(q[0]), cube_pt(q[1]), cube_pt(q[2]), cube_pt(q[3])}}, red, o);
+    for (const auto& q : quads) {
+        // Flat normals at the corners, so that smooth shading keeps the cube's edges sharp.
+        Ring3 r{cube_pt(q[0]), cube_pt(q[1]), cube_pt(q[2]), cube_pt(q[3])};
+        const Vec3 n = glm::normalize(newell_normal(r));
+        add_face(s, id++, {r}, red, o, {{n, n, n, n}});
+    }
     end_object(s);
 
     // An L-shaped (concave) plate with a square hole, standing on the floor at z = -2.2.
@@ -88,6 +93,8 @@ Scene demo_scene() {
 
     s.lights.push_back(Light{Light::Kind::point, {4.0, 6.5, 5.0}, Vec3(0.85)});
     s.lights.push_back(Light{Light::Kind::directional, {-1.0, 2.0, 1.0}, Vec3(0.3)});
+    // Behind and to the left: its mirror image in the floor is seen at about (2, 0, 3.4), a highlight.
+    s.lights.push_back(Light{Light::Kind::point, {-3.0, 6.0, -3.0}, Vec3(0.5)});
     s.ambient = Vec3(1.0);
     s.background = {0.05, 0.07, 0.11};
     CameraSpec cam;
