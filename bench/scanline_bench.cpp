@@ -19,6 +19,7 @@
 #endif
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -35,6 +36,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+// CPU seconds of the whole process (all threads): unlike wall time, barely disturbed by other
+// processes on a shared machine.
+double cpu_now() {
+    timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
 
 // `layers` large square facets, each with g x g square holes (a concave facet with many rings),
 // on tilted planes that pierce each other.
@@ -88,7 +96,7 @@ struct Row {
     std::string scene, algo;
     size_t facets;
     int size;
-    double total, visibility, ratio_total, ratio_visibility;
+    double total, visibility, cpu, ratio_total, ratio_visibility, ratio_cpu;
 };
 
 }  // namespace
@@ -186,16 +194,18 @@ int main(int argc, char** argv) {
             Shader shader(scene, cam, ShadingMode::phong);
             nlohmann::ordered_json rj;
             rj["size"] = size;
-            double z_total = 0, z_vis = 0;
+            double z_total = 0, z_vis = 0, z_cpu = 0;
             for (const Algo& a : algos) {
                 if (a.name == "bsp" && slow_bsp) continue;
-                double best = 1e300, vis = 0;
+                double best = 1e300, vis = 0, cpu = 1e300;
                 Stats keep;
                 for (int r = 0; r < repeat; ++r) {
                     Stats st;
                     const auto t = Clock::now();
+                    const double c0 = cpu_now();
                     const SampleImage img = a.render(shader, st);
                     const double total = since(t);
+                    cpu = std::min(cpu, cpu_now() - c0);
                     if (a.name == "bsp" && total > 20) r = repeat;  // one slow run is enough
                     if (total < best) {
                         best = total;
@@ -203,19 +213,21 @@ int main(int argc, char** argv) {
                         keep = st;
                     }
                 }
-                if (a.name == "zbuffer") z_total = best, z_vis = vis;
+                if (a.name == "zbuffer") z_total = best, z_vis = vis, z_cpu = cpu;
                 if (a.name == "bsp" && best > 20) slow_bsp = true;
                 nlohmann::ordered_json aj;
                 aj["total_seconds"] = best;
                 aj["visibility_seconds"] = vis;
                 aj["ratio_total"] = best / z_total;
                 aj["ratio_visibility"] = vis / z_vis;
+                aj["cpu_seconds"] = cpu;
+                aj["ratio_cpu"] = cpu / z_cpu;
                 aj["time"] = keep["time"];
                 if (keep.contains("scanline")) aj["scanline"] = keep["scanline"];
                 rj[a.name] = aj;
-                rows.push_back({name, a.name, scene.facets.size(), size, best, vis, best / z_total, vis / z_vis});
-                std::fprintf(stderr, "%-24s %5d %-14s total %8.4f s (x%.2f)  visibility %8.4f s (x%.2f)\n", name.c_str(),
-                             size, a.name.c_str(), best, best / z_total, vis, vis / z_vis);
+                rows.push_back({name, a.name, scene.facets.size(), size, best, vis, cpu, best / z_total, vis / z_vis, cpu / z_cpu});
+                std::fprintf(stderr, "%-24s %5d %-14s total %8.4f s (x%.2f)  visibility %8.4f s (x%.2f)  cpu %8.4f s (x%.2f)\n",
+                             name.c_str(), size, a.name.c_str(), best, best / z_total, vis, vis / z_vis, cpu, cpu / z_cpu);
             }
             sj["runs"].push_back(rj);
         }
@@ -224,10 +236,11 @@ int main(int argc, char** argv) {
     std::cout << out.dump(2) << "\n";
     if (!csv.empty()) {
         std::ofstream f(csv);
-        f << "scene,facets,size,algorithm,total_seconds,visibility_seconds,ratio_total,ratio_visibility\n";
+        f << "scene,facets,size,algorithm,total_seconds,visibility_seconds,cpu_seconds,ratio_total,ratio_visibility,"
+             "ratio_cpu\n";
         for (const Row& r : rows)
             f << r.scene << "," << r.facets << "," << r.size << "," << r.algo << "," << r.total << "," << r.visibility
-              << "," << r.ratio_total << "," << r.ratio_visibility << "\n";
+              << "," << r.cpu << "," << r.ratio_total << "," << r.ratio_visibility << "," << r.ratio_cpu << "\n";
     }
     return 0;
 }

@@ -208,3 +208,19 @@ TEST_CASE("horizontal edges, vertices on scanlines and pixel centres, shared ver
     check_both(s, cam);
     check_both(s, camera_for(s, 97, 61));
 }
+
+TEST_CASE("an empty scene and a scene entirely outside the view", "[scanline][degenerate]") {
+    Scene empty;
+    Scene outside;
+    outside.facets.push_back(quad(0, 100, 100, 120, 120, 0));
+    const Camera cam = grid_camera(empty);
+    for (const Scene* s : {&empty, &outside})
+        for (ScanlineMode mode : {ScanlineMode::span, ScanlineMode::zbuf}) {
+            Shader shader(*s, cam, ShadingMode::flat);
+            Stats st;
+            const SampleImage img = render_scanline(shader, st, mode);
+            CHECK(img.width == 64);
+            for (int id : img.id) CHECK(id == -1);
+            CHECK(st["scanline"]["spans"] == 0);
+        }
+}
