@@ -2,7 +2,7 @@
 // heuristic on the libcgal demo meshes and on random triangle soups, with the fitted scaling
 // exponent of build time and fragments against the facet count. Prints JSON.
 //
-//   bsp_bench [--meshes DIR] [--max-soup N] [--heuristics h1,h2,...] [--quick]
+//   bsp_bench [--meshes DIR] [--max-soup N] [--heuristics h1,h2,...] [--sample N] [--only MESH] [--quick]
 #include "bsp/bsp.hpp"
 #include "core/io.hpp"
 
@@ -10,6 +10,7 @@
 #include <tbb/global_control.h>
 
 #include <cmath>
+#include <ctime>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -51,7 +52,9 @@ nlohmann::ordered_json run(const Scene& scene, const BspOptions& o, int repeats)
     nlohmann::ordered_json j;
     double best = 1e300;
     for (int i = 0; i < repeats; ++i) {
+        const std::clock_t c0 = std::clock();
         auto t = build_bsp(scene, o);
+        const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
         if (!t) {
             j["error"] = t.error().what();
             return j;
@@ -61,6 +64,7 @@ nlohmann::ordered_json run(const Scene& scene, const BspOptions& o, int repeats)
             best = time;
             j = bsp_tree_stats(*t);
             j["time_total"] = time;
+            j["cpu_seconds"] = cpu;  // process CPU time: less sensitive to a loaded machine
         }
     }
     return j;
@@ -84,18 +88,23 @@ int main(int argc, char** argv) {
     std::string dir = "/tmp/cgaldata/data/meshes";
     size_t max_soup = 1000000;
     bool quick = false;
-    std::vector<std::string> heuristics{"first", "random", "minsplit:1", "minsplit:3", "minsplit:5", "minsplit:10", "balanced:5"};
+    size_t sample = BspOptions{}.sample;
+    std::string only;  // one mesh
+    std::vector<std::string> heuristics{"first",          "random",         "minsplit:3",     "minsplit:5", "minsplit:10",
+                                        "balanced:5:0.1", "balanced:10:0.1", "balanced:5:0.5", "balanced:5:2"};
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--meshes" && i + 1 < argc) dir = argv[++i];
         else if (a == "--max-soup" && i + 1 < argc) max_soup = std::stoull(argv[++i]);
         else if (a == "--quick") quick = true;
+        else if (a == "--sample" && i + 1 < argc) sample = std::stoull(argv[++i]);
+        else if (a == "--only" && i + 1 < argc) only = argv[++i];
         else if (a == "--heuristics" && i + 1 < argc) {
             heuristics.clear();
             std::stringstream ss(argv[++i]);
             for (std::string h; std::getline(ss, h, ',');) heuristics.push_back(h);
         } else {
-            std::fprintf(stderr, "usage: bsp_bench [--meshes DIR] [--max-soup N] [--heuristics h,...] [--quick]\n");
+            std::fprintf(stderr, "usage: bsp_bench [--meshes DIR] [--max-soup N] [--heuristics h,...] [--sample N] [--only MESH] [--quick]\n");
             return 2;
         }
     }
@@ -109,6 +118,7 @@ int main(int argc, char** argv) {
     out["build_type"] = "Debug";
 #endif
     for (const char* m : {"bunny00", "armadillo", "ChineseDragon-10kv", "elephant", "fandisk"}) {
+        if (!only.empty() && only != m) continue;
         auto scene = load_mesh(dir + "/" + m + ".off");
         if (!scene) {
             out["meshes"][m]["error"] = scene.error().what();
@@ -117,13 +127,16 @@ int main(int argc, char** argv) {
         for (const std::string& h : heuristics) {
             auto o = BspOptions::parse(h);
             if (!o) return std::fprintf(stderr, "%s\n", o.error().what().c_str()), 2;
+            o->sample = sample;
             auto j = run(*scene, *o, quick ? 1 : 3);
-            std::fprintf(stderr, "%-20s %-12s facets %7zu fragments/facet %.3f  %.3f s\n", m, h.c_str(),
-                         scene->facets.size(), j.value("fragments_per_facet", 0.0), j.value("time_total", 0.0));
+            std::fprintf(stderr, "%-20s %-16s facets %7zu fragments/facet %.3f  %.3f s (cpu %.3f s)\n", m, h.c_str(),
+                         scene->facets.size(), j.value("fragments_per_facet", 0.0), j.value("time_total", 0.0),
+                         j.value("cpu_seconds", 0.0));
             out["meshes"][m][h] = j;
         }
     }
-    const BspOptions def;
+    BspOptions def;
+    def.sample = sample;
     std::vector<double> ns, times, frags;
     for (size_t n = 1000; n <= max_soup; n *= 10) {
         const Scene s = soup(n, 7);

@@ -31,9 +31,10 @@ struct Vertex {
     Kind kind;
     int32_t a, b, c;
 };
-// A plane's normal rounded to double with a bound on its error (the predicates' fast path).
+// A plane's normal rounded to double with a bound r on its error, and the weights of the static
+// filter's error bound derived from them (the predicates' fast path, bsp/kernel.hpp).
 struct PlaneFilter {
-    Vec3 n, r;
+    Vec3 n, r, w, m;
 };
 // A vertex's coordinates rounded to double with a bound on their error, per coordinate (0 for
 // input points, infinite when interval arithmetic could not bound them).
@@ -45,12 +46,14 @@ struct VertexFilter {
 // How partition planes are chosen (--bsp-heuristic).
 struct BspOptions {
     enum class Heuristic { first, random, minsplit, balanced };
-    Heuristic heuristic = Heuristic::minsplit;
+    Heuristic heuristic = Heuristic::balanced;  // the best measured (bench/bsp_bench.cpp)
     int k = 5;              // candidates per node for minsplit and balanced
+    double weight = 0.1;    // balanced: the score is splits + weight * |front - back|
     uint64_t seed = 1;      // random, minsplit, balanced: the same seed gives the same tree
-    size_t sample = 300;    // candidates are scored on at most this many of the node's fragments
+    size_t sample = 64;     // candidates are scored on at most this many of the node's fragments
 
-    // first | random | minsplit:K | balanced | balanced:K (K >= 1).
+    // first | random | minsplit:K (fewest splits, then the smaller imbalance) | balanced[:K[:W]]
+    // (K >= 1, W >= 0).
     static Result<BspOptions> parse(const std::string& s);
     std::string str() const;
 };

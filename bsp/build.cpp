@@ -45,7 +45,7 @@ public:
     Builder(BspTree& t, const BspOptions& opt) : t_(t), k_(t), opt_(opt), rng_(opt.seed) {}
 
     void add_piece(const bsp::Piece& p) {
-        Frag f{p.facet, p.plane, uint32_t(fv_.size()), uint32_t(p.ring.size())};
+        Frag f{p.facet, p.plane, uint32_t(fv_.size()), uint32_t(p.ring.size()), uint32_t(p.ring.size())};
         for (size_t i = 0; i < p.ring.size(); ++i) {
             fv_.push_back(uint32_t(p.ring[i]));  // input points are vertices with the same index
             fc_.push_back(line(p.ring[i], p.ring[(i + 1) % p.ring.size()]));
@@ -122,6 +122,7 @@ private:
         int facet;
         int32_t plane;
         uint32_t first, count;
+        uint32_t lines = 0;  // edges carried by input segments; 0: every edge is on an ancestor plane
     };
 
     int32_t line(int32_t a, int32_t b) {
@@ -131,15 +132,16 @@ private:
         return -1 - it->second;  // carriers: >= 0 a plane, < 0 a line
     }
 
+    // The side of vertex v, cached per node (vertices are shared by neighbouring fragments); the
+    // static filter inline, the kernel's exact predicates behind it.
     int side(uint32_t v, int32_t P) {
-        if (v >= stamps_.size()) {
-            stamps_.resize(t_.vertices.size(), 0);
-            signs_.resize(t_.vertices.size(), 0);
-        }
-        if (stamps_[v] == stamp_) return signs_[v];
-        const int s = k_.side(v, P);
-        stamps_[v] = stamp_;
-        signs_[v] = int8_t(s);
+        if (v >= cache_.size()) cache_.resize(t_.vertices.size() + t_.vertices.size() / 2, 0);
+        uint32_t& c = cache_[v];
+        if ((c >> 2) == stamp_) return int(c & 3) - 1;
+        const bsp::VertexFilter& vf = t_.vfilters[v];
+        int s = bsp::filtered_side(t_.filters[P], t_.points[t_.planes[P].a], vf.c, vf.r);
+        if (s == 2) s = k_.side(v, P);
+        c = stamp_ << 2 | uint32_t(s + 1);
         return s;
     }
 
@@ -190,6 +192,7 @@ private:
         for (int s = 0; s < 2; ++s) {
             out[s].first = uint32_t(fv_.size());
             out[s].count = uint32_t(rv[s].size());
+            out[s].lines = uint32_t(std::count_if(rc[s].begin(), rc[s].end(), [](int32_t c) { return c < 0; }));
             fv_.insert(fv_.end(), rv[s].begin(), rv[s].end());
             fc_.insert(fc_.end(), rc[s].begin(), rc[s].end());
             ids[s] = uint32_t(frags_.size());
@@ -220,6 +223,8 @@ private:
 
     // Splits and |front - back| of plane P over `frags`; gives up once splits exceed `bound`.
     Score score(int32_t P, const std::vector<uint32_t>& frags, size_t bound) {
+        const bsp::PlaneFilter pf = t_.filters[P];
+        const Vec3 pa = t_.points[t_.planes[P].a];
         Score s;
         long front = 0, back = 0;
         for (uint32_t f : frags) {
@@ -227,7 +232,10 @@ private:
             if (F.plane == P) continue;
             int pos = 0, neg = 0;
             for (uint32_t i = 0; i < F.count && !(pos && neg); ++i) {
-                const int x = k_.side(fv_[F.first + i], P);
+                const uint32_t v = fv_[F.first + i];
+                const bsp::VertexFilter& vf = t_.vfilters[v];
+                int x = bsp::filtered_side(pf, pa, vf.c, vf.r);
+                if (x == 2) x = k_.side(v, P);
                 pos += x > 0;
                 neg += x < 0;
             }
@@ -241,10 +249,11 @@ private:
     }
 
     // minsplit: fewest splits, then the smaller imbalance. balanced: the smallest
-    // |front - back| + 8 splits (balance, without paying for it with many fragments).
-    static bool better(const Score& a, const Score& b, bool by_splits) {
+    // splits + weight |front - back| (balance, without paying for it with many fragments).
+    bool better(const Score& a, const Score& b, bool by_splits) const {
         if (by_splits) return a.splits < b.splits || (a.splits == b.splits && a.imbalance < b.imbalance);
-        const long sa = a.imbalance + 8 * long(a.splits), sb = b.imbalance + 8 * long(b.splits);
+        const double sa = double(a.splits) + opt_.weight * double(a.imbalance);
+        const double sb = double(b.splits) + opt_.weight * double(b.imbalance);
         return sa < sb || (sa == sb && a.splits < b.splits);
     }
 
@@ -254,6 +263,10 @@ private:
         using H = BspOptions::Heuristic;
         if (n == 1 || opt_.heuristic == H::first) return 0;
         if (opt_.heuristic == H::random) return rng_() % n;
+        // A free split (Paterson & Yao 1990): a fragment bounded by ancestor planes only is the
+        // whole cross-section of its cell, so its plane cuts no fragment that does not pierce it.
+        for (size_t i = 0; i < n; ++i)
+            if (frags_[list[i]].lines == 0) return i;
         const bool by_splits = opt_.heuristic == H::minsplit;
         const size_t k = std::min<size_t>(std::max(opt_.k, 1), n);
         std::vector<size_t> cand(k);
@@ -262,7 +275,7 @@ private:
         size_t best = cand[0];
         Score best_s{~size_t(0), 0};
         for (size_t c : cand) {
-            const Score s = score(frags_[list[c]].plane, on, best_s.splits);
+            const Score s = score(frags_[list[c]].plane, on, by_splits ? best_s.splits : ~size_t(0));
             if (c == cand[0] || better(s, best_s, by_splits)) best = c, best_s = s;
         }
         return best;
@@ -278,8 +291,7 @@ private:
     std::vector<std::array<int32_t, 2>> lines_;
     std::unordered_map<uint64_t, int32_t> line_ids_;
     std::unordered_map<VertexKey, uint32_t, VertexKeyHash> vertex_ids_;
-    std::vector<uint32_t> stamps_;
-    std::vector<int8_t> signs_;
+    std::vector<uint32_t> cache_;  // per vertex: node stamp << 2 | (side + 1)
     uint32_t stamp_ = 0;
     std::vector<uint32_t> V_, sample_;
     std::vector<int32_t> C_;

@@ -90,29 +90,14 @@ PlaneFilter plane_filter(const Vec3& a, const Vec3& b, const Vec3& c) {
     // Midpoints and widths in round-to-nearest; the width is inflated so it bounds the error.
     auto mid = [](const IA& x) { return 0.5 * x.inf() + 0.5 * x.sup(); };
     auto rad = [](const IA& x) { return (x.sup() - x.inf()) * (1 + 4 * kEps); };
-    return {{mid(n.x), mid(n.y), mid(n.z)}, {rad(n.x), rad(n.y), rad(n.z)}};
-}
-
-namespace {
-// Static filter (round-to-nearest) of sign(n . (x - a)) for an exact point x with |x - c| <= rad
-// per coordinate and an exact normal n with |n - f.n| <= f.r: with u = fl(c - a),
-// |n . (x - a) - fl(f.n . u)| <= B by the usual forward error analysis (generous constants).
-// Returns 2 when undecided.
-int filtered_side(const PlaneFilter& f, const Vec3& a, const Vec3& c, const Vec3& rad) {
-    const Vec3 u = c - a;
-    const double v = f.n.x * u.x + f.n.y * u.y + f.n.z * u.z;
-    const Vec3 au = glm::abs(u), an = glm::abs(f.n);
-    const double B = ((f.r.x + 4 * kEps * an.x) * au.x + (an.x + f.r.x) * (rad.x + 2 * kEps * au.x) +
-                      (f.r.y + 4 * kEps * an.y) * au.y + (an.y + f.r.y) * (rad.y + 2 * kEps * au.y) +
-                      (f.r.z + 4 * kEps * an.z) * au.z + (an.z + f.r.z) * (rad.z + 2 * kEps * au.z)) *
-                     (1 + 32 * kEps);
-    if (B > 1e-250) {  // away from underflow the bound holds
-        if (v > B) return 1;
-        if (v < -B) return -1;
+    PlaneFilter f{{mid(n.x), mid(n.y), mid(n.z)}, {rad(n.x), rad(n.y), rad(n.z)}, Vec3(0), Vec3(0)};
+    const double slack = 1 + 32 * kEps;
+    for (int i = 0; i < 3; ++i) {
+        f.w[i] = (f.r[i] + 6 * kEps * std::abs(f.n[i]) + 2 * kEps * f.r[i]) * slack;
+        f.m[i] = (std::abs(f.n[i]) + f.r[i]) * slack;
     }
-    return 2;
+    return f;
 }
-}  // namespace
 
 int Kernel::side(const Vec3& x, int32_t p) const {
     const Plane& P = planes_[p];
@@ -168,7 +153,10 @@ int Kernel::side(uint32_t vi, int32_t p) const {
             if (v.a == P.a || v.a == P.b || v.a == P.c) return 0;
             return side(pts_[v.a], p);
         case Vertex::edge:
+            // On the plane it was cut by, or on a plane through its input segment (the planes of
+            // the facets that share the segment): 0 without arithmetic.
             if (v.c == p) return 0;
+            if ((v.a == P.a || v.a == P.b || v.a == P.c) && (v.b == P.a || v.b == P.b || v.b == P.c)) return 0;
             break;
         case Vertex::triple:
             if (v.a == p || v.b == p || v.c == p) return 0;

@@ -17,6 +17,7 @@
 #include <CGAL/Gmpq.h>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -57,6 +58,23 @@ private:
     const std::vector<Vertex>& verts_;
     const std::vector<VertexFilter>& vfilters_;
 };
+
+// Static filter (round-to-nearest) of sign(n . (x - a)) for an exact point x with |x - c| <= rad
+// per coordinate and an exact normal n with |n - f.n| <= f.r. With u = fl(c - a), the usual
+// forward error analysis gives |n . (x - a) - fl(f.n . u)| <= sum_i (r_i + 6 eps |n_i| + 2 eps r_i)
+// |u_i| + (|n_i| + r_i) rad_i, inflated by (1 + 32 eps) for the rounding of the bound itself:
+// B = f.w . |u| + f.m . rad (see plane_filter). Returns 2 when undecided.
+inline int filtered_side(const PlaneFilter& f, const Vec3& a, const Vec3& c, const Vec3& rad) {
+    const Vec3 u = c - a;
+    const double v = f.n.x * u.x + f.n.y * u.y + f.n.z * u.z;
+    const double B = f.w.x * std::abs(u.x) + f.w.y * std::abs(u.y) + f.w.z * std::abs(u.z) + f.m.x * rad.x +
+                     f.m.y * rad.y + f.m.z * rad.z;
+    if (B > 1e-250) {  // away from underflow the bound holds
+        if (v > B) return 1;
+        if (v < -B) return -1;
+    }
+    return 2;
+}
 
 // True when three points are collinear (exact); such triples cannot define a plane.
 bool collinear_points(const Vec3& a, const Vec3& b, const Vec3& c);
