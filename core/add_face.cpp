@@ -28,6 +28,7 @@ void clean_ring(Ring3& r, std::vector<Vec3>* nr, std::vector<Vec2>* uv) {
 }
 
 size_t distinct_count(const Ring3& r) {
+    if (r.size() == 3) return 1 + (r[1] != r[0]) + (r[2] != r[0] && r[2] != r[1]);
     std::vector<Vec3> v = r;
     auto less = [](const Vec3& a, const Vec3& b) {
         return a.x < b.x || (a.x == b.x && (a.y < b.y || (a.y == b.y && a.z < b.z)));

@@ -30,8 +30,8 @@ bool coplanar(const std::vector<Ring3>& rings) {
         }
     if (!c) return true;
     for (const Ring3& r : rings)
-        for (const Vec3& p : r)
-            if (orient3d(*a, *b, *c, p) != 0) return false;
+        for (const Vec3& p : r)  // (a, b, c themselves are skipped: their exact zero defeats the filter)
+            if (p != *a && p != *b && p != *c && orient3d(*a, *b, *c, p) != 0) return false;
     return true;
 }
 

@@ -1,7 +1,6 @@
 #include "core/scene_checks.hpp"
 
 #include <algorithm>
-#include <map>
 
 namespace avis {
 namespace {
@@ -14,30 +13,29 @@ bool less3(const Vec3& a, const Vec3& b) {
 
 void finish_report(Scene& scene) {
     SceneReport& rep = scene.report;
-    // Vertex set of every face id, then sort the ids by vertex set: equal neighbours are duplicates.
-    std::map<int, std::vector<Vec3>> sets;
-    for (const Facet& f : scene.facets) {
-        auto& s = sets[f.id];
-        for (const Ring3& r : f.rings) s.insert(s.end(), r.begin(), r.end());
-    }
-    std::vector<std::pair<std::vector<Vec3>, int>> keys;
-    keys.reserve(sets.size());
-    for (auto& [id, s] : sets) {
-        std::sort(s.begin(), s.end(), less3);
-        s.erase(std::unique(s.begin(), s.end()), s.end());
-        keys.emplace_back(std::move(s), id);
+    // Vertex set of every face id (the pieces of a face are consecutive in the facet list), then
+    // sort the faces by vertex set: equal neighbours are duplicates.
+    std::vector<std::vector<Vec3>> keys;
+    for (size_t i = 0; i < scene.facets.size();) {
+        size_t j = i;
+        std::vector<Vec3> k;
+        for (; j < scene.facets.size() && scene.facets[j].id == scene.facets[i].id; ++j)
+            for (const Ring3& r : scene.facets[j].rings) k.insert(k.end(), r.begin(), r.end());
+        std::sort(k.begin(), k.end(), less3);
+        k.erase(std::unique(k.begin(), k.end()), k.end());
+        keys.push_back(std::move(k));
+        i = j;
     }
     auto vless = [](const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
         return std::lexicographical_compare(a.begin(), a.end(), b.begin(), b.end(), less3);
     };
-    std::sort(keys.begin(), keys.end(), [&](const auto& a, const auto& b) {
-        if (vless(a.first, b.first)) return true;
-        if (vless(b.first, a.first)) return false;
-        return a.second < b.second;
-    });
+    std::vector<const std::vector<Vec3>*> order;
+    order.reserve(keys.size());
+    for (const auto& k : keys) order.push_back(&k);
+    std::sort(order.begin(), order.end(), [&](const auto* a, const auto* b) { return vless(*a, *b); });
     rep.duplicate = 0;
-    for (size_t i = 1; i < keys.size(); ++i)
-        if (keys[i].first == keys[i - 1].first) ++rep.duplicate;
+    for (size_t i = 1; i < order.size(); ++i)
+        if (*order[i] == *order[i - 1]) ++rep.duplicate;
 
     auto warn = [&](size_t n, const std::string& what) {
         if (n) rep.warnings.push_back(std::to_string(n) + " " + what);
