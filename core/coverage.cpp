@@ -100,23 +100,15 @@ Vec2 meet(const std::vector<Line>& lines, int32_t m, int32_t l, const Vec2& p, c
     return x;
 }
 
-struct Scratch {
-    std::vector<int> s;
-    std::vector<Vtx> cur, in, out, sq;
-    std::vector<Vtx> next_v;
-    std::vector<uint16_t> next_n;
-};
-thread_local Scratch scratch;
 
-// Splits the convex polygon v[0..n) by the directed line (a, b) of tag l: `in` gets the part with
-// orient > 0 (plus the line), `out` the rest. `on_line(k)` says vertex k is on the line by
-// construction.
+// Splits the convex polygon v[0..n) by the directed line (a, b) of tag l. Returns kAllIn or
+// kAllOut when the line does not cut it (in and out untouched), else kCut with `in` holding the
+// part with orient > 0 (plus the line) and `out` the rest. `on_line(k)` says vertex k is on the
+// line by construction.
+constexpr int kAllIn = 1, kAllOut = 2, kCut = 3;
 template <class OnLine>
-void split(const std::vector<Line>& lines, const Vtx* v, size_t n, int32_t l, const Vec2& a, const Vec2& b,
-           OnLine&& on_line, std::vector<Vtx>& in, std::vector<Vtx>& out) {
-    in.clear();
-    out.clear();
-    std::vector<int>& s = scratch.s;
+int split(const std::vector<Line>& lines, const Vtx* v, size_t n, int32_t l, const Vec2& a, const Vec2& b,
+          OnLine&& on_line, std::vector<int>& s, std::vector<Vtx>& in, std::vector<Vtx>& out) {
     s.resize(n);
     bool pos = false, neg = false;
     for (size_t k = 0; k < n; ++k) {
@@ -124,14 +116,10 @@ void split(const std::vector<Line>& lines, const Vtx* v, size_t n, int32_t l, co
         pos |= s[k] > 0;
         neg |= s[k] < 0;
     }
-    if (!neg) {
-        in.assign(v, v + n);
-        return;
-    }
-    if (!pos) {
-        out.assign(v, v + n);
-        return;
-    }
+    if (!neg) return kAllIn;
+    if (!pos) return kAllOut;
+    in.clear();
+    out.clear();
     for (size_t k = 0; k < n; ++k) {
         const size_t kn = k + 1 == n ? 0 : k + 1;
         const int sk = s[k], sn = s[kn];
@@ -158,6 +146,7 @@ void split(const std::vector<Line>& lines, const Vtx* v, size_t n, int32_t l, co
     }
     if (in.size() < 3) in.clear();
     if (out.size() < 3) out.clear();
+    return kCut;
 }
 
 double area_local(const Vtx* v, size_t n, const Vec2& o) {
@@ -181,6 +170,9 @@ CoverageAccumulator::CoverageAccumulator(int width, int height)
     sliver_ = std::max(1e-15, 4.0 * (std::nextafter(big, 2 * big) - big));
     open_pixels_ = size_t(width_) * height_;
     state_.assign(open_pixels_, 0);
+    // Address space only (pages are touched when written): avoids regrowing and copying.
+    raw_.reserve(open_pixels_ / 4 + 16);
+    raw_pts_.reserve(open_pixels_ + 64);
     tile_open_.assign(size_t(tiles_x_) * tiles_y_, 0);
     for (int j = 0; j < height_; ++j)
         for (int i = 0; i < width_; ++i) ++tile_open_[size_t(j / kCoverageTile) * tiles_x_ + i / kCoverageTile];
@@ -317,7 +309,7 @@ void CoverageAccumulator::visit_pixel(int i, int j, const Vec2* v, size_t n, uin
     const uint32_t st = state_[pixel];
     if (st == 1) return;
     ++stats_.pixel_visits;
-    Scratch& sc = scratch;
+    Scratch& sc = scratch_;
     const Vec2 o(i, j);
     const Vec2 corner[4] = {o, o + Vec2(1, 0), o + Vec2(1, 1), o + Vec2(0, 1)};
 
@@ -361,45 +353,54 @@ void CoverageAccumulator::visit_pixel(int i, int j, const Vec2* v, size_t n, uin
     bool touched = false;
     const Vtx* piece = src_v;
     for (size_t f = 0; f < src_count; piece += src_n[f], ++f) {
-        const size_t m = src_n[f];
-        sc.cur.assign(piece, piece + m);
-        bool inside = true, split_any = false;
+        // The part of the piece still inside every edge so far: the piece itself until a cut.
+        const Vtx* cv = piece;
+        size_t cn = src_n[f];
+        bool inside = true, cut = false;
+        auto keep_free = [&](const Vtx* fv, size_t fn) {
+            const double ar = area_local(fv, fn, o);
+            if (ar >= sliver_) {
+                sc.next_v.insert(sc.next_v.end(), fv, fv + fn);
+                sc.next_n.push_back(uint16_t(fn));
+            } else if (ar != 0) {
+                ++stats_.slivers;
+                stats_.sliver_area += std::fabs(ar);
+            }
+        };
         for (size_t e = 0; e < n; ++e) {
             const int32_t l = int32_t(line0 + e);
             const Vec2& a = v[e];
             const Vec2& b = v[e + 1 == n ? 0 : e + 1];
             const Line& L = lines_[l];
-            const size_t cn = sc.cur.size();
-            const Vtx* cv = sc.cur.data();
             auto same = [&](int32_t t) {
                 return t == l || (t >= 0 && lines_[t].a == L.a && lines_[t].b == L.b);
             };
             auto on_line = [&](size_t k) { return same(cv[k].tag) || same(cv[k == 0 ? cn - 1 : k - 1].tag); };
-            split(lines_, cv, cn, l, a, b, on_line, sc.in, sc.out);
-            if (!sc.out.empty() && !transparent) {
-                if (!sc.in.empty()) split_any = true;
-                const double ar = area_local(sc.out.data(), sc.out.size(), o);
-                if (ar >= sliver_) {
-                    sc.next_v.insert(sc.next_v.end(), sc.out.begin(), sc.out.end());
-                    sc.next_n.push_back(uint16_t(sc.out.size()));
-                } else if (ar != 0) {
-                    ++stats_.slivers;
-                    stats_.sliver_area += std::fabs(ar);
-                    split_any = true;
-                }
+            const int r = split(lines_, cv, cn, l, a, b, on_line, sc.s, sc.in, sc.out);
+            if (r == kAllIn) continue;
+            if (r == kAllOut) {
+                if (!transparent && cut) keep_free(cv, cn);
+                inside = false;
+                break;
             }
+            cut = true;
+            if (!sc.out.empty() && !transparent) keep_free(sc.out.data(), sc.out.size());
             if (sc.in.empty()) {
                 inside = false;
                 break;
             }
             sc.cur.swap(sc.in);
+            cv = sc.cur.data();
+            cn = sc.cur.size();
         }
         if (inside) {
             touched = true;
-            if (area_local(sc.cur.data(), sc.cur.size(), o) > 0)
-                record(pixel, sc.cur.data(), sc.cur.size(), facet, id, transparent);
-        } else if (split_any) {
+            if (area_local(cv, cn, o) > 0) record(pixel, cv, cn, facet, id, transparent);
+        } else if (cut) {
             touched = true;
+        } else if (!transparent) {
+            sc.next_v.insert(sc.next_v.end(), piece, piece + src_n[f]);  // untouched: stays free as is
+            sc.next_n.push_back(src_n[f]);
         }
     }
     if (transparent || !touched) return;
@@ -474,7 +475,9 @@ VisibleMap CoverageAccumulator::finish() {
         for (uint32_t k = 0; k < raw_.size(); ++k) order[fill[raw_[k].pixel]++] = k;
     }
     map.regions.reserve(raw_.size());
-    map.points.reserve(raw_pts_.size());
+    // The recorded vertices become the map's (regions index them); overlay pieces are appended.
+    map.points = std::move(raw_pts_);
+    raw_pts_ = {};
 
     Ring2 poly, in, out;
     std::vector<const Raw*> trans;
@@ -484,7 +487,7 @@ VisibleMap CoverageAccumulator::finish() {
             const Vec2 o(double(pixel % width_), double(pixel / width_));
             ring = {o, o + Vec2(1, 0), o + Vec2(1, 1), o + Vec2(0, 1)};
         } else {
-            ring.assign(raw_pts_.begin() + r.first, raw_pts_.begin() + r.first + r.count);
+            ring.assign(map.points.begin() + r.first, map.points.begin() + r.first + r.count);
         }
     };
     auto emit = [&](size_t pixel, const Ring2* ring, int facet, int id) {
@@ -539,9 +542,8 @@ VisibleMap CoverageAccumulator::finish() {
                 VisibleRegion reg;
                 reg.facet = r.facet;
                 reg.id = r.id;
-                reg.first = uint32_t(map.points.size());
+                reg.first = r.first;
                 reg.count = r.count;
-                map.points.insert(map.points.end(), raw_pts_.begin() + r.first, raw_pts_.begin() + r.first + r.count);
                 reg.layer_first = uint32_t(map.layers.size());
                 map.regions.push_back(reg);
             }

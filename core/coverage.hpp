@@ -78,6 +78,12 @@ private:
         std::vector<Vtx> v;
         std::vector<uint16_t> n;
     };
+    struct Scratch {
+        std::vector<int> s;
+        std::vector<Vtx> cur, in, out, sq;
+        std::vector<Vtx> next_v;
+        std::vector<uint16_t> next_n;
+    };
     struct Raw {
         uint32_t pixel;
         int32_t facet, id;
@@ -105,6 +111,7 @@ private:
     std::vector<Raw> raw_;
     std::vector<Vec2> raw_pts_;
     CoverageStats stats_;
+    Scratch scratch_;
 };
 
 // Tile side (pixels) of the closed-tile mask.

@@ -2,6 +2,10 @@
 
 #include "core/exact.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+
 namespace avis {
 
 double ring_area_local(const Vec2* v, size_t n, const Vec2& o) {
@@ -105,6 +109,108 @@ std::vector<double> VisibleMap::facet_areas(size_t facet_count) const {
             if (r.facet >= 0 && size_t(r.facet) < facet_count) out[r.facet] += area(p, r);
         }
     return out;
+}
+
+}  // namespace avis
+
+namespace avis {
+
+VisibleMapBuilder::VisibleMapBuilder(int width, int height) : width_(std::max(0, width)), height_(std::max(0, height)) {}
+
+void VisibleMapBuilder::add_piece(int i, int j, const Vec2* v, size_t n, int facet, int id,
+                                  const std::vector<VisibleLayer>& layers) {
+    if (i < 0 || j < 0 || i >= width_ || j >= height_ || n < 3) return;
+    const double a = ring_area_local(v, n, Vec2(i, j));
+    if (a == 0 || !std::isfinite(a)) return;
+    Entry e{uint32_t(size_t(j) * width_ + i), {}};
+    e.region.facet = facet;
+    e.region.id = id;
+    e.region.first = uint32_t(points_.size());
+    e.region.count = uint32_t(n);
+    if (a > 0) points_.insert(points_.end(), v, v + n);
+    else points_.insert(points_.end(), std::make_reverse_iterator(v + n), std::make_reverse_iterator(v));
+    e.region.layer_first = uint32_t(layers_.size());
+    e.region.layer_count = uint32_t(layers.size());
+    layers_.insert(layers_.end(), layers.begin(), layers.end());
+    entries_.push_back(e);
+}
+
+void VisibleMapBuilder::add_full_pixel(int i, int j, int facet, int id, const std::vector<VisibleLayer>& layers) {
+    if (i < 0 || j < 0 || i >= width_ || j >= height_) return;
+    Entry e{uint32_t(size_t(j) * width_ + i), {}};
+    e.region.facet = facet;
+    e.region.id = id;
+    e.region.layer_first = uint32_t(layers_.size());
+    e.region.layer_count = uint32_t(layers.size());
+    layers_.insert(layers_.end(), layers.begin(), layers.end());
+    entries_.push_back(e);
+}
+
+namespace {
+// Keeps the part of convex ring `in` with coordinate `axis` >= c (keep_above) or <= c. Cut points
+// get exactly c in that coordinate.
+void clip_axis(const Ring2& in, int axis, double c, bool keep_above, Ring2& out) {
+    out.clear();
+    const size_t n = in.size();
+    for (size_t k = 0; k < n; ++k) {
+        const Vec2& p = in[k];
+        const Vec2& q = in[(k + 1) % n];
+        const bool pin = keep_above ? p[axis] >= c : p[axis] <= c;
+        const bool qin = keep_above ? q[axis] >= c : q[axis] <= c;
+        if (pin) out.push_back(p);
+        if (pin != qin && p[axis] != c && q[axis] != c) {
+            const double t = (c - p[axis]) / (q[axis] - p[axis]);
+            Vec2 x = p + (q - p) * t;
+            x[axis] = c;
+            const int o = 1 - axis;
+            x[o] = std::clamp(x[o], std::min(p[o], q[o]), std::max(p[o], q[o]));
+            out.push_back(x);
+        }
+    }
+    if (out.size() < 3) out.clear();
+}
+}  // namespace
+
+void VisibleMapBuilder::add_convex_region(const Vec2* v, size_t n, int facet, int id,
+                                          const std::vector<VisibleLayer>& layers) {
+    if (n < 3) return;
+    Ring2 poly(v, v + n);
+    if (signed_area(poly) < 0) std::reverse(poly.begin(), poly.end());
+    double x0 = poly[0].x, x1 = x0, y0 = poly[0].y, y1 = y0;
+    for (const Vec2& p : poly) x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+    const int j0 = std::max(0, int(std::floor(y0))), j1 = std::min(height_ - 1, int(std::ceil(y1)) - 1);
+    Ring2 strip, tmp, cell;
+    for (int j = j0; j <= j1; ++j) {
+        clip_axis(poly, 1, j, true, tmp);
+        clip_axis(tmp, 1, j + 1, false, strip);
+        if (strip.empty()) continue;
+        double sx0 = strip[0].x, sx1 = sx0;
+        for (const Vec2& p : strip) sx0 = std::min(sx0, p.x), sx1 = std::max(sx1, p.x);
+        const int i0 = std::max(0, int(std::floor(sx0))), i1 = std::min(width_ - 1, int(std::ceil(sx1)) - 1);
+        for (int i = i0; i <= i1; ++i) {
+            clip_axis(strip, 0, i, true, tmp);
+            clip_axis(tmp, 0, i + 1, false, cell);
+            if (cell.empty()) continue;
+            if (ring_area_local(cell.data(), cell.size(), Vec2(i, j)) == 1.0) add_full_pixel(i, j, facet, id, layers);
+            else add_piece(i, j, cell.data(), cell.size(), facet, id, layers);
+        }
+    }
+}
+
+VisibleMap VisibleMapBuilder::finish() {
+    VisibleMap map(width_, height_);
+    const size_t np = map.pixel_count();
+    std::vector<uint32_t> start(np + 1, 0);
+    for (const Entry& e : entries_) ++start[e.pixel + 1];
+    for (size_t p = 0; p < np; ++p) start[p + 1] += start[p];
+    map.regions.resize(entries_.size());
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (const Entry& e : entries_) map.regions[fill[e.pixel]++] = e.region;
+    map.pixel_first = std::move(start);
+    map.points = std::move(points_);
+    map.layers = std::move(layers_);
+    entries_.clear();
+    return map;
 }
 
 }  // namespace avis

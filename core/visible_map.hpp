@@ -63,6 +63,34 @@ struct VisibleMap {
     std::vector<double> facet_areas(size_t facet_count) const;
 };
 
+// Assembles a VisibleMap from regions given in any order (for producers other than the
+// coverage accumulator, e.g. a scanline sweep's trapezoids). The caller guarantees that the regions
+// it adds are disjoint.
+class VisibleMapBuilder {
+public:
+    VisibleMapBuilder(int width, int height);
+    // A convex region inside pixel (i, j) (either orientation; zero-area regions are ignored).
+    // `layers`: the transparent facets in front of it, front to back.
+    void add_piece(int i, int j, const Vec2* v, size_t n, int facet, int id,
+                   const std::vector<VisibleLayer>& layers = {});
+    void add_full_pixel(int i, int j, int facet, int id, const std::vector<VisibleLayer>& layers = {});
+    // A convex polygon anywhere (either orientation): split at the pixel grid into per-pixel
+    // pieces, clipped to the raster. Cut points lie exactly on the grid line that cuts them; pixels
+    // wholly inside are stored as whole pixels.
+    void add_convex_region(const Vec2* v, size_t n, int facet, int id, const std::vector<VisibleLayer>& layers = {});
+    VisibleMap finish();
+
+private:
+    struct Entry {
+        uint32_t pixel;
+        VisibleRegion region;
+    };
+    int width_, height_;
+    std::vector<Entry> entries_;
+    std::vector<Vec2> points_;
+    std::vector<VisibleLayer> layers_;
+};
+
 // The pieces of a polygon clipped to one pixel are convex; these helpers work on any convex ring.
 double ring_area_local(const Vec2* v, size_t n, const Vec2& origin);
 Vec2 ring_centroid_local(const Vec2* v, size_t n, const Vec2& origin);

@@ -292,3 +292,41 @@ TEST_CASE("degenerate facets cover nothing", "[exact]") {
     const VisibleMap m = acc.finish();
     CHECK(m.regions.empty());
 }
+
+TEST_CASE("VisibleMapBuilder splits convex regions at the pixel grid exactly", "[exact][builder]") {
+    std::mt19937_64 rng(31);
+    for (int t = 0; t < 20; ++t) {
+        const Ring2 r = t % 2 ? random_triangle(rng, -1, 8) : random_star(rng, -1, 8, 6, true);
+        VisibleMapBuilder b(7, 7);
+        b.add_convex_region(r.data(), r.size(), 0, 100, {});
+        const VisibleMap m = b.finish();
+        const auto want = oracle::by_key(oracle::visible_pieces({make_facet(0, {r}, 0, 0, 0)}, {false}, 7, 7));
+        const auto got = map_by_key(m);
+        double worst = 0;
+        for (const auto& [k, a] : want) worst = std::max(worst, std::fabs(a - (got.count(k) ? got.at(k) : 0.0)));
+        for (const auto& [k, a] : got) worst = std::max(worst, std::fabs(a - (want.count(k) ? want.at(k) : 0.0)));
+        CHECK(worst <= 1e-9);
+        for (size_t p = 0; p < m.pixel_count(); ++p)
+            for (uint32_t k = m.begin(p); k < m.end(p); ++k) CHECK(m.area(p, m.regions[k]) > 0);
+    }
+    // Whole pixels are stored as such; layers are kept.
+    VisibleMapBuilder b(4, 4);
+    const Ring2 sq{{0.5, 0.5}, {3.5, 0.5}, {3.5, 3.5}, {0.5, 3.5}};
+    b.add_convex_region(sq.data(), sq.size(), 2, 7, {{5, 9}});
+    const VisibleMap m = b.finish();
+    const VisibleRegion& mid = m.regions[m.begin(1 * 4 + 1)];
+    CHECK(mid.count == 0);
+    REQUIRE(mid.layer_count == 1);
+    CHECK(m.layers[mid.layer_first].id == 9);
+    CHECK(m.covered(0) == 0.25);
+    // The centre (0.5, 0.5) is the region's top-left corner: it belongs to it (the fill's top-left rule).
+    CHECK(m.at_center(0) != nullptr);
+    CHECK(m.at_center(5)->id == 7);
+    // A centre on a region's right or bottom edge does not.
+    VisibleMapBuilder c(1, 1);
+    const Ring2 left{{0, 0}, {0.5, 0}, {0.5, 1}, {0, 1}}, top{{0.5, 0}, {1, 0}, {1, 0.5}, {0.5, 0.5}};
+    c.add_piece(0, 0, left.data(), 4, 0, 1);
+    c.add_piece(0, 0, top.data(), 4, 1, 2);
+    const VisibleMap mc = c.finish();
+    CHECK(mc.at_center(0) == nullptr);
+}
