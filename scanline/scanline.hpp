@@ -4,6 +4,9 @@
 #pragma once
 
 #include "core/render.hpp"
+#include "core/visible_map.hpp"
+
+#include <vector>
 
 namespace avis {
 
@@ -22,5 +25,13 @@ enum class ScanlineMode {
 // Writes stats["scanline"] (active edges max/mean, spans, depth comparisons, crossings found)
 // and stats["time"]. The output does not depend on `threads` (0: all cores).
 SampleImage render_scanline(const Shader& shader, Stats& stats, ScanlineMode mode, int threads = 0);
+
+// Exact visibility by trapezoids in pixel-row strips (notes/exact-visibility.md section 4): the
+// VisibleMap of raster-space facets (rings[0] outer, others holes, even-odd; depth = ndc z on the
+// plane through three of a facet's vertices). `transparent[k]` says whether facets[k] is; region
+// facets are facets[k].facet, layers front to back. Ties in depth: the earlier facet is in front.
+// Writes stats["scanline_exact"] when `stats` is given.
+VisibleMap scanline_visible_map(const std::vector<ScreenFacet>& facets, const std::vector<bool>& transparent, int width,
+                                int height, Stats* stats = nullptr);
 
 }  // namespace avis

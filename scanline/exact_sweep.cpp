@@ -1,0 +1,324 @@
+// Exact visibility from the scanline: trapezoids in strips (notes/exact-visibility.md section 4;
+// Watkins 1970 with the course's "facettes qui se coupent", made exact). For each pixel row
+// [j, j+1]: the ring edges that cross it, and for every two facets whose depth order changes
+// there, the projection of the line where their depth planes meet; events at the endpoints and
+// the crossings of those segments inside the strip. Between two consecutive events no two
+// segments cross, so the strip splits into trapezoids, each covered by a fixed set of facets
+// (even-odd per facet) in a fixed depth order: the visible one is decided once, by exact depth at
+// an interior point. The trapezoids are then cut at the pixel columns into convex regions.
+//
+// Exactness: depth planes are exact rationals through three projected vertices (as in the
+// oracle), every depth comparison is filtered then exact, segment crossings are decided with exact
+// orientation tests. Constructed points (crossing heights, piercing-line ends, column cuts) are
+// rounded doubles, each a function of the segment and the height only, so neighbouring trapezoids
+// share bit-identical vertices; what rounding moves is far below the 1e-9 px^2 area target.
+#include "scanline/scanline.hpp"
+
+#include "core/exact.hpp"
+
+#include <CGAL/Exact_rational.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace avis {
+
+namespace {
+
+using Q = CGAL::Exact_rational;
+
+// z = a x + b y + c over raster space, exact and rounded.
+struct DepthPlane {
+    Q a, b, c;
+    double da = 0, db = 0, dc = 0;
+    bool ok = false;
+};
+
+DepthPlane depth_plane(const ScreenFacet& f) {
+    std::vector<Vec3> pts;
+    for (const ScreenRing& r : f.rings)
+        for (const ScreenVertex& v : r) pts.push_back(v.p);
+    DepthPlane d;
+    const size_t n = std::min<size_t>(pts.size(), 64);  // the first non-collinear triple, as the oracle
+    for (size_t i = 0; i < n && !d.ok; ++i)
+        for (size_t j = i + 1; j < n && !d.ok; ++j)
+            for (size_t k = j + 1; k < pts.size() && !d.ok; ++k) {
+                const Vec3 &p = pts[i], &q = pts[j], &r = pts[k];
+                if (exact::orient2d({p.x, p.y}, {q.x, q.y}, {r.x, r.y}) == 0) continue;
+                const Q ux = Q(q.x) - Q(p.x), uy = Q(q.y) - Q(p.y), uz = Q(q.z) - Q(p.z);
+                const Q vx = Q(r.x) - Q(p.x), vy = Q(r.y) - Q(p.y), vz = Q(r.z) - Q(p.z);
+                const Q A = uy * vz - uz * vy, B = uz * vx - ux * vz, C = ux * vy - uy * vx;
+                d.a = -A / C;
+                d.b = -B / C;
+                d.c = Q(p.z) - d.a * Q(p.x) - d.b * Q(p.y);
+                d.da = CGAL::to_double(d.a);
+                d.db = CGAL::to_double(d.b);
+                d.dc = CGAL::to_double(d.c);
+                d.ok = true;
+            }
+    return d;
+}
+
+// Sign of z_f(x, y) - z_g(x, y), exactly (a double filter first).
+int depth_sign(const DepthPlane& f, const DepthPlane& g, double x, double y) {
+    const double zf = f.da * x + f.db * y + f.dc, zg = g.da * x + g.db * y + g.dc;
+    const double m = std::fabs(f.da * x) + std::fabs(f.db * y) + std::fabs(f.dc) + std::fabs(g.da * x) +
+                     std::fabs(g.db * y) + std::fabs(g.dc);
+    const double v = zf - zg;
+    if (std::isfinite(v) && m > 1e-280 && std::fabs(v) > 16 * 0x1p-53 * m) return v > 0 ? 1 : -1;
+    const Q X(x), Y(y);
+    const Q e = (f.a - g.a) * X + (f.b - g.b) * Y + (f.c - g.c);
+    return CGAL::sign(e);
+}
+
+// A segment across (part of) a strip, top (smaller y) first. Edges toggle their facet's parity;
+// piercing segments only separate depth orders.
+struct Seg {
+    Vec2 a, b;
+    int facet;  // -1 for a piercing segment
+};
+
+double x_at(const Seg& s, double y) {
+    if (y <= s.a.y) return s.a.x;
+    if (y >= s.b.y) return s.b.x;
+    return s.a.x + (s.b.x - s.a.x) * ((y - s.a.y) / (s.b.y - s.a.y));
+}
+
+struct Raw {
+    uint32_t pixel;
+    int facet, id;
+    uint32_t first, count;
+    uint32_t layer_first, layer_count;
+};
+
+struct Builder {
+    const std::vector<ScreenFacet>& facets;
+    const std::vector<bool>& transparent;
+    int W, H;
+    std::vector<DepthPlane> planes;
+    std::vector<Raw> raws;
+    std::vector<Vec2> pts;
+    std::vector<VisibleLayer> layers;
+    size_t trapezoids = 0, piercing = 0, events = 0;
+
+    // The convex part of trapezoid (left side L, right side R, heights ya < yb) in column i.
+    void emit_column(const Seg& L, const Seg& R, double ya, double yb, int i, int j, int facet,
+                     const std::vector<int>& lay) {
+        // Counter-clockwise in (x, y) (y down on screen): top-left, top-right... is clockwise in math
+        // orientation, so go left side downwards, bottom, right side upwards, top.
+        Vec2 quad[4] = {{x_at(L, ya), ya}, {x_at(L, yb), yb}, {x_at(R, yb), yb}, {x_at(R, ya), ya}};
+        Vec2 buf1[8], buf2[8];
+        size_t n = 4;
+        const Vec2* in = quad;
+        auto clip = [&](const Vec2* src, size_t m, Vec2* dst, double c, bool keep_ge) {
+            size_t k = 0;
+            for (size_t e = 0; e < m; ++e) {
+                const Vec2& p = src[e];
+                const Vec2& q = src[(e + 1) % m];
+                const bool pin = keep_ge ? p.x >= c : p.x <= c, qin = keep_ge ? q.x >= c : q.x <= c;
+                if (pin) dst[k++] = p;
+                if (pin != qin) {
+                    // Canonical direction (top to bottom, then left to right) for a shared result.
+                    const Vec2 &u = (p.y < q.y || (p.y == q.y && p.x < q.x)) ? p : q, &w = (&u == &p) ? q : p;
+                    dst[k++] = {c, u.y + (w.y - u.y) * ((c - u.x) / (w.x - u.x))};
+                }
+            }
+            return k;
+        };
+        n = clip(in, n, buf1, double(i), true);
+        n = clip(buf1, n, buf2, double(i + 1), false);
+        if (n < 3) return;
+        double area = 0;
+        for (size_t k = 0; k < n; ++k) {
+            const Vec2 &p = buf2[k], &q = buf2[(k + 1) % n];
+            area += (p.x - i) * (q.y - j) - (q.x - i) * (p.y - j);
+        }
+        if (!(area != 0)) return;
+        Raw r;
+        r.pixel = uint32_t(size_t(j) * W + i);
+        r.facet = facet;
+        r.id = facet >= 0 ? facets[facet].id : -1;
+        r.first = uint32_t(pts.size());
+        r.count = uint32_t(n);
+        if (area > 0)
+            for (size_t k = 0; k < n; ++k) pts.push_back(buf2[k]);
+        else
+            for (size_t k = n; k-- > 0;) pts.push_back(buf2[k]);
+        r.layer_first = uint32_t(layers.size());
+        r.layer_count = uint32_t(lay.size());
+        for (int t : lay) layers.push_back({facets[t].facet, facets[t].id});
+        raws.push_back(r);
+    }
+
+    // Is facet f nearer than g at (x, y)? Ties: the earlier facet.
+    bool nearer(int f, int g, double x, double y) const {
+        const int s = depth_sign(planes[f], planes[g], x, y);
+        return s < 0 || (s == 0 && f < g);
+    }
+
+    void strip(int j, const std::vector<int>& cand) {
+        const double y0 = j, y1 = j + 1;
+        std::vector<Seg> segs;
+        std::vector<double> xlo(facets.size()), xhi(facets.size());
+        std::vector<int> active;
+        for (int f : cand) {
+            if (!planes[f].ok) continue;  // all vertices collinear in projection: covers nothing
+            double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+            bool any = false;
+            for (const ScreenRing& r : facets[f].rings)
+                for (size_t k = 0; k < r.size(); ++k) {
+                    Vec2 a(r[k].p.x, r[k].p.y), b(r[(k + 1) % r.size()].p.x, r[(k + 1) % r.size()].p.y);
+                    if (b.y < a.y) std::swap(a, b);
+                    if (!(a.y < b.y) || b.y <= y0 || a.y >= y1) continue;
+                    segs.push_back({a, b, f});
+                    any = true;
+                    lo = std::min({lo, x_at(segs.back(), std::max(a.y, y0)), x_at(segs.back(), std::min(b.y, y1))});
+                    hi = std::max({hi, x_at(segs.back(), std::max(a.y, y0)), x_at(segs.back(), std::min(b.y, y1))});
+                }
+            if (any) {
+                xlo[f] = lo, xhi[f] = hi;
+                active.push_back(f);
+            }
+        }
+        if (segs.empty()) return;
+        std::vector<double> ys{y0, y1};
+        // Piercing: where the depth order of two facets changes inside their common box.
+        for (size_t p = 0; p < active.size(); ++p)
+            for (size_t q = p + 1; q < active.size(); ++q) {
+                const int f = active[p], g = active[q];
+                const double bx0 = std::max(xlo[f], xlo[g]), bx1 = std::min(xhi[f], xhi[g]);
+                if (!(bx0 < bx1)) continue;
+                const int s0 = depth_sign(planes[f], planes[g], bx0, y0), s1 = depth_sign(planes[f], planes[g], bx1, y0);
+                const int s2 = depth_sign(planes[f], planes[g], bx0, y1), s3 = depth_sign(planes[f], planes[g], bx1, y1);
+                if (s0 == s1 && s1 == s2 && s2 == s3 && s0 != 0) continue;
+                const Q A = planes[f].a - planes[g].a, B = planes[f].b - planes[g].b, C = planes[f].c - planes[g].c;
+                if (CGAL::sign(A) == 0) {
+                    if (CGAL::sign(B) == 0) continue;  // parallel or coplanar: a constant order
+                    const double y = CGAL::to_double(-C / B);
+                    if (y > y0 && y < y1) ys.push_back(y);  // a horizontal piercing line
+                    continue;
+                }
+                const double xa = CGAL::to_double(-(B * Q(y0) + C) / A), xb = CGAL::to_double(-(B * Q(y1) + C) / A);
+                segs.push_back({{xa, y0}, {xb, y1}, -1});
+                ++piercing;
+            }
+        // Events: endpoints and crossings inside the strip.
+        for (const Seg& s : segs) {
+            if (s.a.y > y0 && s.a.y < y1) ys.push_back(s.a.y);
+            if (s.b.y > y0 && s.b.y < y1) ys.push_back(s.b.y);
+        }
+        std::vector<size_t> order(segs.size());
+        for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+        auto lo_x = [&](const Seg& s) { return std::min(x_at(s, y0), x_at(s, y1)); };
+        auto hi_x = [&](const Seg& s) { return std::max(x_at(s, y0), x_at(s, y1)); };
+        std::sort(order.begin(), order.end(), [&](size_t u, size_t v) { return lo_x(segs[u]) < lo_x(segs[v]); });
+        for (size_t u = 0; u < order.size(); ++u) {
+            const Seg& s = segs[order[u]];
+            const double sh = hi_x(s);
+            for (size_t v = u + 1; v < order.size() && lo_x(segs[order[v]]) <= sh; ++v) {
+                const Seg& t = segs[order[v]];
+                const int o1 = exact::orient2d(s.a, s.b, t.a), o2 = exact::orient2d(s.a, s.b, t.b);
+                const int o3 = exact::orient2d(t.a, t.b, s.a), o4 = exact::orient2d(t.a, t.b, s.b);
+                if (o1 * o2 >= 0 || o3 * o4 >= 0) continue;  // no proper crossing (touching: at an endpoint)
+                const Vec2 d = s.b - s.a, e = t.b - t.a;
+                const double den = d.x * e.y - d.y * e.x;
+                const double tt = ((t.a.x - s.a.x) * e.y - (t.a.y - s.a.y) * e.x) / den;
+                const double y = s.a.y + tt * d.y;
+                if (y > y0 && y < y1) ys.push_back(y);
+            }
+        }
+        std::sort(ys.begin(), ys.end());
+        ys.erase(std::unique(ys.begin(), ys.end()), ys.end());
+        events += ys.size() - 2;
+        // Trapezoids between consecutive events.
+        std::vector<int> parity(facets.size(), 0);
+        std::vector<size_t> live;
+        std::vector<int> cover, lay;
+        for (size_t e = 0; e + 1 < ys.size(); ++e) {
+            const double ya = ys[e], yb = ys[e + 1], ym = 0.5 * (ya + yb);
+            live.clear();
+            for (size_t k = 0; k < segs.size(); ++k)
+                if (segs[k].a.y <= ya && segs[k].b.y >= yb) live.push_back(k);
+            std::sort(live.begin(), live.end(), [&](size_t u, size_t v) { return x_at(segs[u], ym) < x_at(segs[v], ym); });
+            cover.clear();
+            for (size_t k = 0; k + 1 < live.size(); ++k) {
+                const Seg& s = segs[live[k]];
+                if (s.facet >= 0) {
+                    int& p = parity[s.facet];
+                    p ^= 1;
+                    if (p) cover.push_back(s.facet);
+                    else cover.erase(std::find(cover.begin(), cover.end(), s.facet));
+                }
+                if (cover.empty()) continue;
+                const Seg& t = segs[live[k + 1]];
+                const double xl = x_at(s, ym), xr = x_at(t, ym);
+                if (!(xl < xr)) continue;
+                const double xm = 0.5 * (xl + xr);
+                // The nearest opaque facet, and the transparent ones in front, front to back.
+                int best = -1;
+                for (int f : cover)
+                    if (!transparent[f] && (best < 0 || nearer(f, best, xm, ym))) best = f;
+                lay.clear();
+                for (int f : cover)
+                    if (transparent[f] && (best < 0 || nearer(f, best, xm, ym))) lay.push_back(f);
+                std::sort(lay.begin(), lay.end(), [&](int u, int v) { return nearer(u, v, xm, ym); });
+                ++trapezoids;
+                const double xmin = std::min(x_at(s, ya), x_at(s, yb)), xmax = std::max(x_at(t, ya), x_at(t, yb));
+                const int i0 = std::max(0, int(std::floor(xmin))), i1 = std::min(W - 1, int(std::floor(xmax)));
+                for (int i = i0; i <= i1; ++i) emit_column(s, t, ya, yb, i, j, best, lay);
+            }
+            for (size_t k : live)
+                if (segs[k].facet >= 0) parity[segs[k].facet] = 0;
+        }
+    }
+};
+
+}  // namespace
+
+VisibleMap scanline_visible_map(const std::vector<ScreenFacet>& facets, const std::vector<bool>& transparent, int width,
+                                int height, Stats* stats) {
+    Builder b{facets, transparent, width, height, {}, {}, {}, {}};
+    b.planes.reserve(facets.size());
+    for (const ScreenFacet& f : facets) b.planes.push_back(depth_plane(f));
+    // Facets by the rows they may touch.
+    std::vector<std::vector<int>> rows(std::max(0, height));
+    for (size_t f = 0; f < facets.size(); ++f) {
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (const ScreenRing& r : facets[f].rings)
+            for (const ScreenVertex& v : r) lo = std::min(lo, v.p.y), hi = std::max(hi, v.p.y);
+        if (!(lo < hi)) continue;
+        const int r0 = std::max(0, int(std::floor(lo))), r1 = std::min(height - 1, int(std::floor(hi)));
+        for (int j = r0; j <= r1; ++j) rows[j].push_back(int(f));
+    }
+    for (int j = 0; j < height; ++j)
+        if (!rows[j].empty()) b.strip(j, rows[j]);
+    // Regions by pixel.
+    VisibleMap m(width, height);
+    for (const Raw& r : b.raws) ++m.pixel_first[r.pixel + 1];
+    for (size_t p = 0; p < m.pixel_count(); ++p) m.pixel_first[p + 1] += m.pixel_first[p];
+    m.regions.resize(b.raws.size());
+    std::vector<uint32_t> next(m.pixel_first.begin(), m.pixel_first.end() - 1);
+    for (const Raw& r : b.raws) {
+        VisibleRegion v;
+        v.facet = r.facet >= 0 ? facets[r.facet].facet : -1;
+        v.id = r.id;
+        v.first = r.first;
+        v.count = r.count;
+        v.layer_first = r.layer_first;
+        v.layer_count = r.layer_count;
+        m.regions[next[r.pixel]++] = v;
+    }
+    m.points = std::move(b.pts);
+    m.layers = std::move(b.layers);
+    if (stats) {
+        Stats& s = (*stats)["scanline_exact"];
+        s["trapezoids"] = b.trapezoids;
+        s["piercing_segments"] = b.piercing;
+        s["events"] = b.events;
+        s["regions"] = m.regions.size();
+    }
+    return m;
+}
+
+}  // namespace avis

@@ -1,0 +1,120 @@
+// The exact scanline sweep (scanline_visible_map: trapezoids in strips) against the exact rational
+// oracle (tests/oracle.hpp), including facets that pierce each other, holes and transparency; and
+// partition of unity on a triangle fan.
+#include "oracle.hpp"
+#include "scanline/scanline.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <map>
+#include <random>
+
+using namespace avis;
+
+namespace {
+
+ScreenFacet make_facet(int index, const std::vector<Ring2>& rings, double a, double b, double c) {
+    ScreenFacet f;
+    f.facet = index;
+    f.id = 100 + index;
+    for (const Ring2& r : rings) {
+        ScreenRing sr;
+        for (const Vec2& p : r) {
+            ScreenVertex v;
+            v.p = {p.x, p.y, a * p.x + b * p.y + c};
+            sr.push_back(v);
+        }
+        f.rings.push_back(sr);
+    }
+    return f;
+}
+
+void check_against_oracle(const std::vector<ScreenFacet>& facets, const std::vector<bool>& transparent, int w, int h) {
+    const VisibleMap m = scanline_visible_map(facets, transparent, w, h);
+    const auto want = oracle::by_key(oracle::visible_pieces(facets, transparent, w, h));
+    std::map<oracle::AreaKey, std::pair<double, double>> all;
+    for (const auto& [k, a] : want) all[k].first = a;
+    for (size_t p = 0; p < m.pixel_count(); ++p)
+        for (uint32_t k = m.begin(p); k < m.end(p); ++k) {
+            const VisibleRegion& r = m.regions[k];
+            std::vector<int> key{r.facet};
+            for (uint32_t l = 0; l < r.layer_count; ++l) key.push_back(m.layers[r.layer_first + l].facet);
+            all[{p, key}].second += m.area(p, r);
+        }
+    size_t bad = 0;
+    for (const auto& [k, a] : all) {
+        if (std::fabs(a.first - a.second) <= 1e-9) continue;
+        if (++bad > 5) break;
+        std::string key;
+        for (int x : k.second) key += std::to_string(x) + " ";
+        INFO("pixel " << k.first % w << "," << k.first / w << " key [" << key << "] oracle " << a.first << " got "
+                      << a.second);
+        CHECK(std::fabs(a.first - a.second) <= 1e-9);
+    }
+    CHECK(bad == 0);
+}
+
+Ring2 random_triangle(std::mt19937_64& rng, double lo, double hi) {
+    std::uniform_real_distribution<double> u(lo, hi);
+    return {{u(rng), u(rng)}, {u(rng), u(rng)}, {u(rng), u(rng)}};
+}
+
+Ring2 random_star(std::mt19937_64& rng, double lo, double hi, int n) {
+    std::uniform_real_distribution<double> u(lo, hi), r01(0.2, 1.0), ang(0, 2 * M_PI);
+    const Vec2 c(u(rng), u(rng));
+    std::vector<double> a(n);
+    for (double& x : a) x = ang(rng);
+    std::sort(a.begin(), a.end());
+    Ring2 r;
+    for (double t : a) r.push_back(c + (hi - lo) * 0.3 * r01(rng) * Vec2(std::cos(t), std::sin(t)));
+    return r;
+}
+
+}  // namespace
+
+TEST_CASE("exact sweep: single facets against the oracle", "[scanline][exact]") {
+    check_against_oracle({make_facet(0, {{{1, 1}, {5, 1}, {5, 3}, {1, 3}}}, 0, 0, 0)}, {false}, 6, 6);
+    check_against_oracle({make_facet(0, {{{0.5, 0.25}, {4.5, 0.25}, {4.5, 3.75}, {0.5, 3.75}}}, 0, 0, 0)}, {false}, 6, 6);
+    check_against_oracle({make_facet(0, {{{-3, -2}, {9.5, 1.3}, {2.2, 8.7}}}, 0, 0, 0)}, {false}, 6, 6);
+    check_against_oracle({make_facet(0, {{{0.3, 0.2}, {5.7, 0.4}, {5.2, 5.6}, {2.9, 2.1}, {0.4, 5.1}},
+                                         {{1.1, 1.0}, {2.0, 1.9}, {1.3, 2.8}}},
+                                     0, 0, 0)},
+                         {false}, 6, 6);
+}
+
+TEST_CASE("exact sweep: random facets piercing each other, with holes and transparency", "[scanline][exact]") {
+    std::mt19937_64 rng(4242);
+    std::uniform_real_distribution<double> slope(-0.08, 0.08), off(-0.5, 0.5);
+    for (int scene = 0; scene < 16; ++scene) {
+        const int w = 7, h = 6;
+        std::vector<ScreenFacet> facets;
+        std::vector<bool> tr;
+        const int n = 2 + scene % 5;
+        for (int k = 0; k < n; ++k) {
+            std::vector<Ring2> rings{k % 2 ? random_triangle(rng, -1, 8) : random_star(rng, -1, 8, 7)};
+            if (k % 3 == 2) {  // a hole: a small triangle around the outer ring's first vertex's centroid side
+                const Vec2 c = (rings[0][0] + rings[0][1] + rings[0][2]) / 3.0;
+                rings.push_back({c + Vec2(-0.3, -0.2), c + Vec2(0.3, -0.2), c + Vec2(0, 0.3)});
+            }
+            // Tilted planes that cross inside the image: the facets pierce each other.
+            facets.push_back(make_facet(k, rings, slope(rng), slope(rng), off(rng)));
+            tr.push_back(scene >= 8 && k % 3 == 1);
+        }
+        INFO("scene " << scene);
+        check_against_oracle(facets, tr, w, h);
+    }
+}
+
+TEST_CASE("exact sweep: a triangle fan covers its pixels exactly once (no conflation)", "[scanline][exact]") {
+    std::vector<ScreenFacet> fan;
+    const Vec2 c(4.3, 3.7);
+    const int n = 13;
+    for (int k = 0; k < n; ++k) {
+        const double a0 = 2 * M_PI * k / n, a1 = 2 * M_PI * (k + 1) / n;
+        fan.push_back(make_facet(k, {{c, c + 9.0 * Vec2(std::cos(a0), std::sin(a0)), c + 9.0 * Vec2(std::cos(a1), std::sin(a1))}},
+                                 0.01 * k, -0.02, 0.1));
+    }
+    const VisibleMap m = scanline_visible_map(fan, std::vector<bool>(n, false), 8, 8);
+    for (size_t p = 0; p < m.pixel_count(); ++p) CHECK(std::fabs(m.covered(p) - 1.0) <= 1e-12);
+}
