@@ -47,10 +47,11 @@ struct VertexFilter {
 struct BspOptions {
     enum class Heuristic { first, random, minsplit, balanced };
     Heuristic heuristic = Heuristic::balanced;  // the best measured (bench/bsp_bench.cpp)
-    int k = 5;              // candidates per node for minsplit and balanced
+    int k = 10;             // candidates per node for minsplit and balanced
     double weight = 0.1;    // balanced: the score is splits + weight * |front - back|
     uint64_t seed = 1;      // random, minsplit, balanced: the same seed gives the same tree
-    size_t sample = 64;     // candidates are scored on at most this many of the node's fragments
+    size_t sample = 64;     // candidates are scored on max(sample, sample_fraction * n) of the
+    double sample_fraction = 0;  // node's n fragments (all of them when n is smaller)
 
     // first | random | minsplit:K (fewest splits, then the smaller imbalance) | balanced[:K[:W]]
     // (K >= 1, W >= 0).

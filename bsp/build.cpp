@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <random>
 #include <unordered_map>
 
@@ -214,9 +215,10 @@ private:
 
     // The fragments of `list` a candidate is scored on: all, or an evenly spaced sample.
     const std::vector<uint32_t>& sample(const std::vector<uint32_t>& list) {
-        if (list.size() <= opt_.sample) return list;
+        const size_t m = std::max(opt_.sample, size_t(opt_.sample_fraction * double(list.size())));
+        if (list.size() <= m) return list;
         sample_.clear();
-        const size_t n = list.size(), m = opt_.sample, start = rng_() % n;
+        const size_t n = list.size(), start = rng_() % n;
         for (size_t i = 0; i < m; ++i) sample_.push_back(list[(start + i * n / m) % n]);
         return sample_;
     }
@@ -298,6 +300,86 @@ private:
     std::vector<int> S_;
 };
 
+// Lexicographic order of points.
+bool lex(const Vec3& a, const Vec3& b) { return a.x < b.x || (a.x == b.x && (a.y < b.y || (a.y == b.y && a.z < b.z))); }
+
+// The constructed vertices that must be rounded from their exact value: those whose filter box is
+// unbounded or meets the box of another vertex (then two constructions may be one exact point).
+// Input points are exact doubles and two of them never coincide (deduplicated).
+std::vector<char> needs_exact(const BspTree& t) {
+    const size_t n = t.vertices.size();
+    std::vector<char> ex(n, 0);
+    std::vector<uint32_t> cons, in;
+    for (uint32_t v = 0; v < n; ++v) {
+        if (t.vertices[v].kind == Vertex::input) {
+            in.push_back(v);
+            continue;
+        }
+        cons.push_back(v);
+        const Vec3& r = t.vfilters[v].r;
+        if (!(r.x < 1e300 && r.y < 1e300 && r.z < 1e300)) ex[v] = 1;  // unbounded (or NaN)
+    }
+    auto lo = [&](uint32_t v) { return t.vfilters[v].c - t.vfilters[v].r; };
+    auto hi = [&](uint32_t v) { return t.vfilters[v].c + t.vfilters[v].r; };
+    const double inf = std::numeric_limits<double>::infinity();
+
+    // Constructed against input points: a range search in the lexicographic order, group by group
+    // (a box wider than 64 groups is rounded exactly).
+    auto P = [&](uint32_t v) -> const Vec3& { return t.vfilters[v].c; };
+    std::sort(in.begin(), in.end(), [&](uint32_t a, uint32_t b) { return lex(P(a), P(b)); });
+    auto first_not_before = [&](size_t b, size_t e, const Vec3& key) {
+        return size_t(std::lower_bound(in.begin() + b, in.begin() + e, key, [&](uint32_t v, const Vec3& k) { return lex(P(v), k); }) - in.begin());
+    };
+    auto first_after = [&](size_t b, size_t e, const Vec3& key) {
+        return size_t(std::upper_bound(in.begin() + b, in.begin() + e, key, [&](const Vec3& k, uint32_t v) { return lex(k, P(v)); }) - in.begin());
+    };
+    for (uint32_t c : cons) {
+        if (ex[c]) continue;
+        const Vec3 l = lo(c), h = hi(c);
+        int groups = 0;
+        for (size_t i = first_not_before(0, in.size(), {l.x, -inf, -inf}); i < in.size() && P(in[i]).x <= h.x && !ex[c];) {
+            const double x = P(in[i]).x;
+            const size_t xe = first_after(i, in.size(), {x, inf, inf});
+            for (size_t j = first_not_before(i, xe, {x, l.y, -inf}); j < xe && P(in[j]).y <= h.y && !ex[c];) {
+                const double y = P(in[j]).y;
+                const size_t ye = first_after(j, xe, {x, y, inf});
+                const size_t k = first_not_before(j, ye, {x, y, l.z});
+                if ((k < ye && P(in[k]).z <= h.z) || ++groups > 64) ex[c] = 1;
+                j = ye;
+            }
+            if (++groups > 64) ex[c] = 1;
+            i = xe;
+        }
+    }
+
+    // Constructed against constructed: a sweep along the axis where the boxes spread most; past a
+    // budget of comparisons (many boxes in one slab), every constructed vertex is rounded exactly.
+    int axis = 0;
+    {
+        Bounds b;
+        for (uint32_t c : cons)
+            if (t.vfilters[c].r.x < 1e300) b.add(t.vfilters[c].c);
+        const Vec3 s = b.size();
+        axis = s.x >= s.y && s.x >= s.z ? 0 : s.y >= s.z ? 1 : 2;
+    }
+    std::sort(cons.begin(), cons.end(), [&](uint32_t a, uint32_t b) { return lo(a)[axis] < lo(b)[axis] || (lo(a)[axis] == lo(b)[axis] && a < b); });
+    size_t budget = 64 * cons.size() + 1000000;
+    for (size_t i = 0; i < cons.size(); ++i) {
+        const uint32_t a = cons[i];
+        const Vec3 la = lo(a), ha = hi(a);
+        for (size_t j = i + 1; j < cons.size() && lo(cons[j])[axis] <= ha[axis]; ++j) {
+            if (budget-- == 0) {
+                for (uint32_t c : cons) ex[c] = 1;
+                return ex;
+            }
+            const Vec3 lb = lo(cons[j]), hb = hi(cons[j]);
+            if (lb.x <= ha.x && la.x <= hb.x && lb.y <= ha.y && la.y <= hb.y && lb.z <= ha.z && la.z <= hb.z)
+                ex[a] = ex[cons[j]] = 1;
+        }
+    }
+    return ex;
+}
+
 }  // namespace
 
 Result<BspTree> build_bsp(const Scene& scene, const BspOptions& options) {
@@ -327,30 +409,13 @@ Result<BspTree> build_bsp(const Scene& scene, const BspOptions& options) {
     // so equal points get equal doubles.
     t0 = std::chrono::steady_clock::now();
     t.rounded.resize(t.vertices.size());
-    std::vector<char> exact(t.vertices.size(), 0);
-    {
-        std::vector<uint32_t> by_x(t.vertices.size());
-        for (uint32_t i = 0; i < by_x.size(); ++i) by_x[i] = i;
-        auto lo = [&](uint32_t v) { return t.vfilters[v].c - t.vfilters[v].r; };
-        auto hi = [&](uint32_t v) { return t.vfilters[v].c + t.vfilters[v].r; };
-        std::sort(by_x.begin(), by_x.end(), [&](uint32_t a, uint32_t b) { return lo(a).x < lo(b).x || (lo(a).x == lo(b).x && a < b); });
-        for (size_t i = 0; i < by_x.size(); ++i) {
-            const uint32_t a = by_x[i];
-            const Vec3 la = lo(a), ha = hi(a);
-            if (!(la.x <= ha.x && la.y <= ha.y && la.z <= ha.z)) exact[a] = 1;  // NaN: unbounded
-            for (size_t j = i + 1; j < by_x.size() && lo(by_x[j]).x <= ha.x; ++j) {
-                const uint32_t b = by_x[j];
-                const Vec3 lb = lo(b), hb = hi(b);
-                if (lb.y <= ha.y && la.y <= hb.y && lb.z <= ha.z && la.z <= hb.z) exact[a] = exact[b] = 1;
-            }
-        }
-    }
+    const std::vector<char> exact = needs_exact(t);
     const Kernel k(t);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, t.vertices.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t v = r.begin(); v < r.end(); ++v)
-            t.rounded[v] = exact[v] && t.vertices[v].kind != Vertex::input ? k.rounded(uint32_t(v)) : t.vfilters[v].c;
+            t.rounded[v] = exact[v] ? k.rounded(uint32_t(v)) : t.vfilters[v].c;
     });
-    for (size_t v = 0; v < exact.size(); ++v) t.stats.rounded_exactly += exact[v] && t.vertices[v].kind != Vertex::input;
+    t.stats.rounded_exactly = size_t(std::count(exact.begin(), exact.end(), char(1)));
     t.stats.time_round = seconds_since(t0);
 
     t.stats.vertices = t.vertices.size();

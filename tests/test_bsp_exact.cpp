@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <map>
+#include <sstream>
 
 using namespace avis;
 using namespace avis::test;
@@ -121,6 +122,39 @@ TEST_CASE("split vertices: one object and one double where fragments meet", "[bs
         s0 << e[0], s1 << e[1], s2 << e[2];
         auto [it, fresh] = by_exact.try_emplace({s0.str(), s1.str(), s2.str()}, t.rounded[v]);
         if (!fresh) CHECK(it->second == t.rounded[v]);
+    }
+}
+
+TEST_CASE("one exact point reached by different constructions gets one double", "[bsp][exact]") {
+    // Axis-aligned rectangles on a 0.1 grid (0.1 is not a double): the partition planes meet on
+    // shared lines, so cut vertices coincide across facets and constructions.
+    Scene sc;
+    int id = 0;
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 3; ++j) {
+            const double a = 0.1 * i, b = 0.1 * j, c = 0.1 * (i + j) + 0.05;
+            sc.facets.push_back(polygon(id++, {{{a, b, c}, {a + 0.3, b, c}, {a + 0.3, b + 0.2, c}, {a, b + 0.2, c}}}));
+            sc.facets.push_back(polygon(id++, {{{c, a, b}, {c, a + 0.3, b}, {c, a + 0.3, b + 0.2}, {c, a, b + 0.2}}}));
+            sc.facets.push_back(polygon(id++, {{{b, c, a}, {b, c, a + 0.3}, {b + 0.2, c, a + 0.3}, {b + 0.2, c, a}}}));
+        }
+    for (const char* h : {"first", "random", "balanced:3"}) {
+        const BspTree t = bsp_of(sc, h);
+        const bsp::Kernel k(t);
+        std::map<std::array<std::string, 3>, std::vector<uint32_t>> by_exact;
+        for (uint32_t v = 0; v < t.vertices.size(); ++v) {
+            const auto e = k.exact(v);
+            std::ostringstream s0, s1, s2;
+            s0 << e[0], s1 << e[1], s2 << e[2];
+            by_exact[{s0.str(), s1.str(), s2.str()}].push_back(v);
+        }
+        size_t coincident = 0;
+        for (const auto& [key, vs] : by_exact) {
+            coincident += vs.size() > 1;
+            for (uint32_t v : vs) CHECK(t.rounded[v] == t.rounded[vs[0]]);
+        }
+        INFO(h);
+        CHECK(coincident > 0);
+        check_exact(sc, t);
     }
 }
 
