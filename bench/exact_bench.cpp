@@ -60,7 +60,16 @@ int main(int argc, char** argv) {
                              : shading == "gouraud" ? ShadingMode::gouraud : ShadingMode::flat;
 #ifdef AVIS_HAVE_BSP
     Result<BspTree> tree = Error{};
-    if (order == "bsp") tree = build_bsp(*scene);
+    double bsp_build = 0;
+    if (order == "bsp") {
+        const auto tb = std::chrono::steady_clock::now();
+        tree = build_bsp(*scene);
+        bsp_build = since(tb);
+        if (!tree) {
+            std::fprintf(stderr, "exact_bench: %s\n", tree.error().what().c_str());
+            return 1;
+        }
+    }
 #else
     if (order == "bsp") {
         std::fprintf(stderr, "exact_bench: built without bsp/\n");
@@ -134,6 +143,9 @@ int main(int argc, char** argv) {
     out["order"] = order;
     out["shading"] = shading;
     out["repeat"] = repeat;
+#ifdef AVIS_HAVE_BSP
+    if (order == "bsp") out["bsp_build_seconds"] = bsp_build;  // once per scene, not in best_time
+#endif
     out["best_time"] = best;
     std::cout << out.dump(2) << "\n";
     return 0;

@@ -171,8 +171,8 @@ CoverageAccumulator::CoverageAccumulator(int width, int height)
     open_pixels_ = size_t(width_) * height_;
     state_.assign(open_pixels_, 0);
     // Address space only (pages are touched when written): avoids regrowing and copying.
-    raw_.reserve(open_pixels_ / 4 + 16);
-    raw_pts_.reserve(open_pixels_ + 64);
+    raw_.reserve(open_pixels_ + 16);
+    raw_pts_.reserve(4 * open_pixels_ + 64);
     tile_open_.assign(size_t(tiles_x_) * tiles_y_, 0);
     for (int j = 0; j < height_; ++j)
         for (int i = 0; i < width_; ++i) ++tile_open_[size_t(j / kCoverageTile) * tiles_x_ + i / kCoverageTile];
