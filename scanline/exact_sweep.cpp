@@ -15,12 +15,15 @@
 #include "scanline/scanline.hpp"
 
 #include "core/exact.hpp"
+#include "core/samples.hpp"
 
 #include <CGAL/Exact_rational.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <map>
 
 namespace avis {
 
@@ -157,6 +160,27 @@ struct Builder {
         return s < 0 || (s == 0 && f < g);
     }
 
+    // True when two vertices common to facets f and g lie exactly on the line A x + B y + C = 0:
+    // the facets meet along an edge on the line where their depth planes cross (a mesh edge), so
+    // that edge separates their depth orders already. Small facets only.
+    bool shares_edge_on_line(int f, int g, const Q& A, const Q& B, const Q& C) const {
+        if (facets[f].rings.size() != 1 || facets[g].rings.size() != 1) return false;
+        const ScreenRing &rf = facets[f].rings[0], &rg = facets[g].rings[0];
+        if (rf.size() > 8 || rg.size() > 8) return false;
+        int on = 0;
+        Vec2 first;
+        for (const ScreenVertex& u : rf)
+            for (const ScreenVertex& v : rg)
+                if (u.p.x == v.p.x && u.p.y == v.p.y) {
+                    const Vec2 q(u.p.x, u.p.y);
+                    if (on == 1 && q == first) continue;
+                    if (CGAL::sign(A * Q(q.x) + B * Q(q.y) + C) != 0) continue;
+                    if (++on == 2) return true;
+                    first = q;
+                }
+        return false;
+    }
+
     void strip(int j, const std::vector<int>& cand) {
         const double y0 = j, y1 = j + 1;
         std::vector<Seg> segs;
@@ -199,8 +223,20 @@ struct Builder {
                     if (y > y0 && y < y1) ys.push_back(y);  // a horizontal piercing line
                     continue;
                 }
-                const double xa = CGAL::to_double(-(B * Q(y0) + C) / A), xb = CGAL::to_double(-(B * Q(y1) + C) / A);
-                segs.push_back({{xa, y0}, {xb, y1}, -1});
+                if (shares_edge_on_line(f, g, A, B, C)) continue;  // the shared edge already separates them
+                // The line A x + B y + C = 0 inside the box [bx0, bx1] x [y0, y1], top end first.
+                Q ya = Q(y0), yb = Q(y1);
+                if (CGAL::sign(B) != 0) {
+                    Q u = -(A * Q(bx0) + C) / B, v = -(A * Q(bx1) + C) / B;
+                    if (v < u) std::swap(u, v);
+                    if (u > ya) ya = u;
+                    if (v < yb) yb = v;
+                }
+                if (!(ya < yb)) continue;
+                const double ta = CGAL::to_double(ya), tb = CGAL::to_double(yb);
+                if (!(ta < tb)) continue;
+                const double xa = CGAL::to_double(-(B * Q(ta) + C) / A), xb = CGAL::to_double(-(B * Q(tb) + C) / A);
+                segs.push_back({{xa, ta}, {xb, tb}, -1});
                 ++piercing;
             }
         // Events: endpoints and crossings inside the strip.
@@ -231,16 +267,55 @@ struct Builder {
         std::sort(ys.begin(), ys.end());
         ys.erase(std::unique(ys.begin(), ys.end()), ys.end());
         events += ys.size() - 2;
-        // Trapezoids between consecutive events.
+        // Trapezoids between consecutive events; one between the same two segments with the same
+        // facets in view continues across an event instead of being cut there.
+        struct Open {
+            size_t s, t;
+            double ya;
+            int best;
+            std::vector<int> lay;
+        };
+        std::vector<Open> open, next;
+        std::map<std::pair<size_t, size_t>, size_t> open_at;
+        auto close = [&](const Open& o, double yb) {
+            const Seg &s = segs[o.s], &t = segs[o.t];
+            const double xmin = std::min(x_at(s, o.ya), x_at(s, yb)), xmax = std::max(x_at(t, o.ya), x_at(t, yb));
+            const int i0 = std::max(0, int(std::floor(xmin))), i1 = std::min(W - 1, int(std::floor(xmax)));
+            ++trapezoids;
+            for (int i = i0; i <= i1; ++i) emit_column(s, t, o.ya, yb, i, j, o.best, o.lay);
+        };
         std::vector<int> parity(facets.size(), 0);
         std::vector<size_t> live;
-        std::vector<int> cover, lay;
+        std::vector<int> cover, lay, run_lay;
+        bool run = false;
+        size_t run_s = 0, run_t = 0;
+        int run_best = -1;
+        double ya = y0;
+        // The run of merged neighbours becomes a trapezoid of this sub-strip: the continuation of
+        // the open one between the same segments with the same facets in view, or a new one.
+        auto flush = [&] {
+            if (!run) return;
+            run = false;
+            const auto it = open_at.find({run_s, run_t});
+            if (it != open_at.end() && open[it->second].best == run_best && open[it->second].lay == run_lay) {
+                next.push_back(std::move(open[it->second]));
+                open[it->second].s = SIZE_MAX;  // taken
+            } else {
+                next.push_back({run_s, run_t, ya, run_best, run_lay});
+            }
+        };
         for (size_t e = 0; e + 1 < ys.size(); ++e) {
-            const double ya = ys[e], yb = ys[e + 1], ym = 0.5 * (ya + yb);
+            ya = ys[e];
+            const double yb = ys[e + 1], ym = 0.5 * (ya + yb);
             live.clear();
             for (size_t k = 0; k < segs.size(); ++k)
                 if (segs[k].a.y <= ya && segs[k].b.y >= yb) live.push_back(k);
-            std::sort(live.begin(), live.end(), [&](size_t u, size_t v) { return x_at(segs[u], ym) < x_at(segs[v], ym); });
+            // By x at mid-height; coincident segments (an edge shared by two facets) by index, so
+            // that the order, and with it the trapezoids, stay the same from one event to the next.
+            std::sort(live.begin(), live.end(), [&](size_t u, size_t v) {
+                const double xu = x_at(segs[u], ym), xv = x_at(segs[v], ym);
+                return xu < xv || (xu == xv && u < v);
+            });
             cover.clear();
             for (size_t k = 0; k + 1 < live.size(); ++k) {
                 const Seg& s = segs[live[k]];
@@ -250,10 +325,16 @@ struct Builder {
                     if (p) cover.push_back(s.facet);
                     else cover.erase(std::find(cover.begin(), cover.end(), s.facet));
                 }
-                if (cover.empty()) continue;
+                if (cover.empty()) {
+                    flush();
+                    continue;
+                }
                 const Seg& t = segs[live[k + 1]];
                 const double xl = x_at(s, ym), xr = x_at(t, ym);
-                if (!(xl < xr)) continue;
+                if (!(xl < xr)) {
+                    if (run && run_t == live[k]) run_t = live[k + 1];  // a zero-width gap joins the run
+                    continue;
+                }
                 const double xm = 0.5 * (xl + xr);
                 // The nearest opaque facet, and the transparent ones in front, front to back.
                 int best = -1;
@@ -263,14 +344,25 @@ struct Builder {
                 for (int f : cover)
                     if (transparent[f] && (best < 0 || nearer(f, best, xm, ym))) lay.push_back(f);
                 std::sort(lay.begin(), lay.end(), [&](int u, int v) { return nearer(u, v, xm, ym); });
-                ++trapezoids;
-                const double xmin = std::min(x_at(s, ya), x_at(s, yb)), xmax = std::max(x_at(t, ya), x_at(t, yb));
-                const int i0 = std::max(0, int(std::floor(xmin))), i1 = std::min(W - 1, int(std::floor(xmax)));
-                for (int i = i0; i <= i1; ++i) emit_column(s, t, ya, yb, i, j, best, lay);
+                // Neighbours with the same facets in view merge into one trapezoid.
+                if (run && run_t == live[k] && run_best == best && run_lay == lay) {
+                    run_t = live[k + 1];
+                    continue;
+                }
+                flush();
+                run = true, run_s = live[k], run_t = live[k + 1], run_best = best, run_lay = lay;
             }
+            flush();
             for (size_t k : live)
                 if (segs[k].facet >= 0) parity[segs[k].facet] = 0;
+            for (const Open& o : open)
+                if (o.s != SIZE_MAX) close(o, ya);
+            open.swap(next);
+            next.clear();
+            open_at.clear();
+            for (size_t k = 0; k < open.size(); ++k) open_at[{open[k].s, open[k].t}] = k;
         }
+        for (const Open& o : open) close(o, y1);
     }
 };
 
@@ -319,6 +411,26 @@ VisibleMap scanline_visible_map(const std::vector<ScreenFacet>& facets, const st
         s["regions"] = m.regions.size();
     }
     return m;
+}
+
+VisibleMap scanline_exact_map(const Shader& shader, Stats& stats) {
+    ProjectedScene proj;
+    {
+        PhaseTimer t(stats, "project");
+        proj = project_scene(shader);
+    }
+    PhaseTimer t(stats, "visibility");
+    std::vector<ScreenFacet> facets;
+    std::vector<bool> transparent;
+    for (const std::vector<int>* list : {&proj.opaque, &proj.transparent})
+        for (int f : *list) {
+            facets.push_back(std::move(proj.facets[f]));
+            transparent.push_back(list == &proj.transparent);
+        }
+    stats["algorithm"] = "scanline";
+    stats["facets_in_view"] = facets.size();
+    const Camera& cam = shader.camera();
+    return scanline_visible_map(facets, transparent, cam.width, cam.height, &stats);
 }
 
 }  // namespace avis

@@ -33,5 +33,8 @@ SampleImage render_scanline(const Shader& shader, Stats& stats, ScanlineMode mod
 // Writes stats["scanline_exact"] when `stats` is given.
 VisibleMap scanline_visible_map(const std::vector<ScreenFacet>& facets, const std::vector<bool>& transparent, int width,
                                 int height, Stats* stats = nullptr);
+// The same for the shader's scene (clipped and projected by core) at the camera's raster: the
+// input of core's render_exact (--aa exact --algo scanline). Adds stats["time"] phases.
+VisibleMap scanline_exact_map(const Shader& shader, Stats& stats);
 
 }  // namespace avis

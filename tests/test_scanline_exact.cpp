@@ -118,3 +118,38 @@ TEST_CASE("exact sweep: a triangle fan covers its pixels exactly once (no confla
     const VisibleMap m = scanline_visible_map(fan, std::vector<bool>(n, false), 8, 8);
     for (size_t p = 0; p < m.pixel_count(); ++p) CHECK(std::fabs(m.covered(p) - 1.0) <= 1e-12);
 }
+
+#include "core/exact_render.hpp"
+#include "scanline_testing.hpp"
+
+TEST_CASE("exact sweep on a closed mesh: no conflation, ids as the z-buffer's", "[scanline][exact]") {
+    using namespace avis::scantest;
+    const Scene scene = torus(24, 12, 1.0, 0.4);
+    const Camera cam = camera_for(scene, 64, 48);
+    Shader shader(scene, cam, ShadingMode::flat);
+    Stats st;
+    const VisibleMap m = scanline_exact_map(shader, st);
+    const Frame exact = render_exact(m, shader);
+    const SampleImage z = render_zbuffer(shader, st);
+    size_t inside = 0, same = 0, covered = 0;
+    for (int j = 1; j + 1 < cam.height; ++j)
+        for (int i = 1; i + 1 < cam.width; ++i) {
+            // A pixel whose 3 x 3 neighbourhood is all covered at the centres is inside the silhouette.
+            bool all = true;
+            for (int dj = -1; dj <= 1; ++dj)
+                for (int di = -1; di <= 1; ++di) all = all && z.id[(j + dj) * cam.width + i + di] >= 0;
+            if (!all) continue;
+            ++inside;
+            CHECK(std::fabs(*exact.alpha.at(i, j) - 1.0) <= 1e-6);  // float image: 1 to its precision
+            CHECK(std::fabs(m.covered(size_t(j) * cam.width + i) - 1.0) <= 1e-12);
+        }
+    for (int k = 0; k < cam.width * cam.height; ++k) {
+        covered += z.id[k] >= 0;
+        same += int(exact.ids.data[k]) == z.id[k];
+    }
+    CHECK(inside > 200);
+    // Ids at pixel centres: the exact region containing the centre against the z-buffer's sample
+    // (they may differ only where an edge or a depth tie passes through the centre).
+    CHECK(same >= size_t(cam.width * cam.height) - 3);
+    (void)covered;
+}
