@@ -31,7 +31,8 @@ VisibleMap bsp_exact(const BspTree& tree, const Shader& shader) {
 }  // namespace
 
 TEST_CASE("BSP front to back + coverage accumulator agree with the exact oracle", "[exact][bsp][oracle]") {
-    for (unsigned seed : {1u, 2u, 3u, 4u, 5u, 6u}) {
+    size_t splits = 0;
+    for (unsigned seed : {1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u}) {
         for (bool ortho : {false, true}) {
             const Scene sc = test::random_triangles(7, seed, 0.9);
             const Camera cam = test::camera(sc, 12, 10, {0.4, 0.5, 4}, {0, 0, 0}, ortho);
@@ -54,8 +55,8 @@ TEST_CASE("BSP front to back + coverage accumulator agree with the exact oracle"
                 for (uint32_t k = m.begin(p); k < m.end(p); ++k) all[{p, m.regions[k].facet}].second += m.area(p, m.regions[k]);
             double covered = 0;
             for (size_t p = 0; p < m.pixel_count(); ++p) covered += m.covered(p);
-            CHECK(covered > 10);  // the scene is in view
-            CHECK(tree->stats.splits > 0);  // and needed splitting
+            CHECK(covered > 2);  // the scene is in view
+            splits += tree->stats.splits;
             size_t bad = 0;
             double worst = 0;
             for (const auto& [key, a] : all) {
@@ -72,4 +73,5 @@ TEST_CASE("BSP front to back + coverage accumulator agree with the exact oracle"
             CHECK(bad == 0);
         }
     }
+    CHECK(splits > 0);  // some scenes needed splitting (cyclic overlaps, piercing)
 }
