@@ -86,7 +86,10 @@ public:
             return Ok{};
         }
         const size_t before = pieces_.size();
-        if (!exact::coplanar(f.rings)) {
+        if (rings.size() == 1 && rings[0].size() == 3) {  // a triangle: planar and convex
+            const auto& r = rings[0];
+            pieces_.push_back({index, plane(r[0], r[1], r[2]), r});
+        } else if (!exact::coplanar(f.rings)) {
             ++t_.stats.non_planar;
             triangulate(rings, index, newell_normal(f.rings[0]), false);
         } else {
