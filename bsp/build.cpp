@@ -112,7 +112,7 @@ public:
                 t_.nodes.push_back(BspNode{});
                 t_.nodes[child].depth = depth + 1;
                 (l == &front ? t_.nodes[task.node].front : t_.nodes[task.node].back) = child;
-                stack.push_back({child, *l});
+                stack.push_back({child, std::move(*l)});
             }
         }
         return Ok{};
@@ -223,8 +223,9 @@ private:
         return sample_;
     }
 
-    // Splits and |front - back| of plane P over `frags`; gives up once splits exceed `bound`.
-    Score score(int32_t P, const std::vector<uint32_t>& frags, size_t bound) {
+    // Splits and |front - back| of plane P over `frags`; gives up once splits exceed `bound` (the
+    // best score so far: no candidate with more splits can beat it).
+    Score score(int32_t P, const std::vector<uint32_t>& frags, double bound) {
         const bsp::PlaneFilter pf = t_.filters[P];
         const Vec3 pa = t_.points[t_.planes[P].a];
         Score s;
@@ -242,7 +243,7 @@ private:
                 neg += x < 0;
             }
             if (pos && neg) {
-                if (++s.splits > bound) break;
+                if (double(++s.splits) > bound) break;
             } else if (pos) ++front;
             else if (neg) ++back;
         }
@@ -277,7 +278,10 @@ private:
         size_t best = cand[0];
         Score best_s{~size_t(0), 0};
         for (size_t c : cand) {
-            const Score s = score(frags_[list[c]].plane, on, by_splits ? best_s.splits : ~size_t(0));
+            const double bound = c == cand[0] ? std::numeric_limits<double>::infinity()
+                                 : by_splits      ? double(best_s.splits)
+                                                  : double(best_s.splits) + opt_.weight * double(best_s.imbalance);
+            const Score s = score(frags_[list[c]].plane, on, bound);
             if (c == cand[0] || better(s, best_s, by_splits)) best = c, best_s = s;
         }
         return best;
