@@ -260,3 +260,27 @@ TEST_CASE("SVG: one path per visible facet, its pixel pieces merged into one out
     CHECK(back == svg);
     std::remove(file.c_str());
 }
+
+TEST_CASE("Gouraud and Phong: a wholly covered pixel has the colour at its centre", "[exact][render]") {
+    for (ShadingMode mode : {ShadingMode::gouraud, ShadingMode::phong})
+        for (bool ortho : {true, false}) {
+            Scene sc = test::sphere(6, 1.0);
+            compute_vertex_normals(sc);
+            const Camera cam = test::camera(sc, 40, 40, {0.3, 0.2, 4}, {0, 0, 0}, ortho);
+            Shader shader(sc, cam, mode);
+            const VisibleMap m = exact_map(shader, convex_mesh_order(sc, cam));
+            const Frame fr = render_exact(m, shader, 1);
+            Stats st;
+            const SampleImage zb = render_zbuffer(shader, st, 1);
+            size_t full = 0;
+            double worst = 0;
+            for (size_t p = 0; p < m.pixel_count(); ++p) {
+                if (m.end(p) - m.begin(p) != 1 || m.regions[m.begin(p)].count != 0) continue;  // one whole-pixel region
+                ++full;
+                for (int ch = 0; ch < 3; ++ch) worst = std::max(worst, std::fabs(fr.color.data[p * 3 + ch] - zb.color[p][ch]));
+            }
+            INFO("mode " << int(mode) << " ortho " << ortho << " full pixels " << full);
+            CHECK(full > 100);
+            CHECK(worst <= 1e-5);
+        }
+}
