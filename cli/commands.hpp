@@ -3,24 +3,20 @@
 #pragma once
 
 #include "cli/algorithms.hpp"
+#include "cli/camera_args.hpp"
 
 #include <string>
 #include <vector>
 
 namespace avis::cli {
 
-struct RenderArgs {
+struct RenderArgs : CameraArgs {  // the camera flags, then the rest
     std::string input;  // empty: the built-in demo scene
     std::string output = "out.png";
     std::string algo = "zbuffer";
     std::string aa = "none";
     std::string shading = "phong";
-    std::string eye, target, up = "0,1,0";
-    double fov = 40;
-    bool fov_set = false;
-    bool ortho = false;
     std::vector<std::string> lights;
-    std::string size;  // empty: the scene file's, or 800x600
     std::string alpha, ids, stats, shadow_mask;
     int threads = 0;
     bool quiet = false;
@@ -28,7 +24,20 @@ struct RenderArgs {
     AlgoOptions algo_options;
 };
 
+// `avis check INPUT`: every sample algorithm against the z-buffer at one sample per pixel.
+struct CheckArgs : CameraArgs {
+    std::string input;  // empty: the built-in demo scene
+    std::string algos;  // comma-separated subset of algorithm_names(); empty: all
+    std::string json;   // also write the report here (.json)
+    int threads = 0;
+    int max_print = 20;  // disagreements printed per algorithm
+    bool print_ties = false;
+    bool quiet = false;
+    AlgoOptions algo_options;
+};
+
 int cmd_render(const RenderArgs& args);
+int cmd_check(const CheckArgs& args);
 int cmd_info(const std::string& input);
 // `avis bsp INPUT`: builds the BSP tree of INPUT and prints its statistics.
 int cmd_bsp(const std::string& input, const std::string& heuristic, unsigned seed, const std::string& stats);

@@ -24,13 +24,8 @@ int main(int argc, char** argv) {
     render->add_option("--algo", r.algo, "Visibility algorithm: " + algos)->capture_default_str();
     render->add_option("--aa", r.aa, "Antialiasing: none | ssaa:N | bartlett:N | exact")->capture_default_str();
     render->add_option("--shading", r.shading, "flat | gouraud | phong")->capture_default_str();
-    render->add_option("--eye", r.eye, "Eye position X,Y,Z (default: fitted to the scene)");
-    render->add_option("--target", r.target, "Point looked at X,Y,Z (default: the scene's centre)");
-    render->add_option("--up", r.up, "Up vector X,Y,Z")->capture_default_str();
-    render->add_option("--fov", r.fov, "Vertical field of view in degrees")->capture_default_str()->each([&](const std::string&) { r.fov_set = true; });
-    render->add_flag("--ortho", r.ortho, "Parallel projection of the same view");
+    add_camera_options(*render, r);
     render->add_option("--light", r.lights, "Point light X,Y,Z[,I] (repeatable; replaces the scene's lights)");
-    render->add_option("--size", r.size, "Image size WxH (default: the scene file's, else 800x600)");
     render->add_option("--alpha", r.alpha, "Write the covered fraction per pixel (.pfm)");
     render->add_option("--ids", r.ids, "Write the facet id at each pixel centre, or -1 (.pfm)");
     render->add_option("--stats", r.stats, "Write what the run did and the time of each phase (.json)");
@@ -40,6 +35,21 @@ int main(int argc, char** argv) {
     render->add_option("--views", r.views, "Render N views orbiting the target from one prepared scene (out-000.png, ...)");
     render->add_option("--shadow-mask", r.shadow_mask, "Write the shadowed fraction of each pixel (.pfm)");
     render->add_option("--seed", r.algo_options.seed, "Seed of the randomised heuristics")->capture_default_str();
+
+    CheckArgs c;
+    CLI::App* check = app.add_subcommand(
+        "check", "Render with every algorithm at 1 sample per pixel and compare the ids with the z-buffer's; "
+                 "exit 1 on any disagreement that is not an exact depth tie");
+    check->add_option("input", c.input, "Mesh or scene file (no INPUT: the built-in demo)");
+    add_camera_options(*check, c);
+    check->add_option("--algos", c.algos, "Comma-separated algorithms to check (default: all of " + algos + ")");
+    check->add_option("--json", c.json, "Also write the report (.json)");
+    check->add_option("--threads", c.threads, "Worker threads (0: all cores)")->capture_default_str();
+    check->add_option("--max-print", c.max_print, "Disagreements printed per algorithm")->capture_default_str();
+    check->add_flag("--print-ties", c.print_ties, "Also print the exact depth ties");
+    check->add_flag("-q,--quiet", c.quiet, "No camera line");
+    check->add_option("--bsp-heuristic", c.algo_options.bsp_heuristic, "BSP partition choice");
+    check->add_option("--seed", c.algo_options.seed, "Seed of the randomised heuristics")->capture_default_str();
 
     std::string info_input;
     CLI::App* info = app.add_subcommand("info", "Print what a mesh or scene file holds");
@@ -69,6 +79,12 @@ int main(int argc, char** argv) {
         std::unique_ptr<tbb::global_control> gc;
         if (r.threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, r.threads);
         return cmd_render(r);
+    }
+    if (check->parsed()) {
+        if (c.threads < 0) return fail("--threads must be >= 0", 2);
+        std::unique_ptr<tbb::global_control> gc;
+        if (c.threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, c.threads);
+        return cmd_check(c);
     }
     if (info->parsed()) return cmd_info(info_input);
     if (bsp->parsed()) return cmd_bsp(bsp_input, bsp_heuristic, bsp_seed, bsp_stats);

@@ -79,26 +79,8 @@ int cmd_render(const RenderArgs& a) {
         if (!l) return fail(l.error().what(), 2);
         lights.push_back(*l);
     }
-    std::optional<std::pair<int, int>> size;
-    if (!a.size.empty()) {
-        auto s = parse_size("--size", a.size);
-        if (!s) return fail(s.error().what(), 2);
-        size = *s;
-    }
-    std::optional<Vec3> eye, target;
-    if (!a.eye.empty()) {
-        auto v = parse_vec3("--eye", a.eye);
-        if (!v) return fail(v.error().what(), 2);
-        eye = *v;
-    }
-    if (!a.target.empty()) {
-        auto v = parse_vec3("--target", a.target);
-        if (!v) return fail(v.error().what(), 2);
-        target = *v;
-    }
-    auto up = parse_vec3("--up", a.up);
-    if (!up) return fail(up.error().what(), 2);
-    if (!(a.fov > 0 && a.fov < 180)) return fail("--fov must be in (0, 180) degrees", 2);
+    auto view = parse_camera_flags(a);
+    if (!view) return fail(view.error().what(), 2);
     {
         std::vector<std::string> names = algorithm_names();
         if (std::find(names.begin(), names.end(), a.algo) == names.end()) {
@@ -137,33 +119,8 @@ int cmd_render(const RenderArgs& a) {
         if (!a.quiet) std::fprintf(stderr, "avis: warning: %s\n", w.c_str());
 
     // 3. The camera: flags, else the scene file's, else fitted to the bounding box.
-    CameraSpec spec;
     bool fitted = false;
-    if (eye) {
-        spec.eye = *eye;
-        spec.target = target ? *target : bounds.center();
-        spec.up = *up;
-        spec.fov_deg = a.fov;
-        spec.ortho = a.ortho;
-        if (scene.camera) {
-            spec.width = scene.camera->width;
-            spec.height = scene.camera->height;
-        }
-    } else if (scene.camera) {
-        spec = *scene.camera;
-        if (a.fov_set) spec.fov_deg = a.fov;
-        if (a.ortho) spec.ortho = true;
-        if (target) spec.target = *target;
-    } else {
-        const int W = size ? size->first : 800, H = size ? size->second : 600;
-        spec = fit_camera(bounds, W, H, a.fov, a.ortho);
-        if (target) spec.target = *target;
-        fitted = true;
-    }
-    if (size) {
-        spec.width = size->first;
-        spec.height = size->second;
-    }
+    const CameraSpec spec = choose_camera(*view, scene, bounds, fitted);
     if (fitted && !a.quiet) std::printf("camera: %s\n", spec.flags().c_str());
 
     RenderOptions opt;
