@@ -97,7 +97,7 @@ struct BspTree {
     std::vector<bsp::PlaneFilter> filters;    // one per plane
     std::vector<bsp::Vertex> vertices;
     std::vector<bsp::VertexFilter> vfilters;  // one per vertex
-    std::vector<Vec3> rounded;                // one per vertex: from its exact value only
+    std::vector<Vec3> rounded;                // one per vertex: equal exact points, equal doubles
     std::vector<uint32_t> ring;               // fragments' vertex ids
     std::vector<BspFragment> fragments;       // grouped by node
     std::vector<BspNode> nodes;               // nodes[0] is the root (empty tree: no nodes)

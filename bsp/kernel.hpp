@@ -7,9 +7,11 @@
 //
 // Predicates are filtered: a static double filter for input points, interval arithmetic for
 // constructed vertices, and exact evaluation (CGAL::Mpzf, a ring type: no division is needed)
-// only when the filter cannot decide. Double coordinates of a vertex are derived from its exact
-// rational value (CGAL::Gmpq, then mpq_get_d), so they depend only on the point, not on how it
-// was constructed: two fragments meeting at a point get bit-identical doubles.
+// only when the filter cannot decide. Double coordinates: fragments that meet share their vertex
+// objects (split vertices are deduplicated by construction key); a vertex whose filter box meets
+// no other vertex's box is the only one at its exact point and takes the box centre; the others
+// are rounded from their exact rational value (CGAL::Gmpq, then mpq_get_d), so equal exact points
+// get bit-identical doubles however they were constructed (bsp/build.cpp, needs_exact).
 #pragma once
 
 #include "bsp/bsp.hpp"
