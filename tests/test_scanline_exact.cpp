@@ -153,3 +153,16 @@ TEST_CASE("exact sweep on a closed mesh: no conflation, ids as the z-buffer's", 
     CHECK(same >= size_t(cam.width * cam.height) - 3);
     (void)covered;
 }
+
+// Hidden (about 8 s, all in the oracle): run with test_scanline_exact "[slow]".
+TEST_CASE("exact sweep on a small projected closed mesh against the oracle", "[.][slow][scanline][exact]") {
+    using namespace avis::scantest;
+    // Small: the oracle's arrangement holds every pair's piercing line.
+    const Scene scene = torus(4, 3, 1.0, 0.45);
+    const Camera cam = camera_for(scene, 9, 7);
+    Shader shader(scene, cam, ShadingMode::flat);
+    const ProjectedScene proj = project_scene(shader);
+    std::vector<ScreenFacet> facets;
+    for (int f : proj.opaque) facets.push_back(proj.facets[f]);
+    check_against_oracle(facets, std::vector<bool>(facets.size(), false), cam.width, cam.height);
+}
