@@ -10,6 +10,7 @@
 #include "core/render.hpp"
 #include "core/scene.hpp"
 #include "core/stats.hpp"
+#include "core/visible_map.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -135,6 +136,9 @@ Ring3 fragment_ring(const BspTree& tree, const BspFragment& f);
 // test; transparent facets composited in that order (I = Kt Ir + (1 - Kt) I_behind); id = the
 // last drawn. `tree` must be built from shader.scene(). The output does not depend on `threads`.
 SampleImage render_bsp(const BspTree& tree, const Shader& shader, Stats& stats, int threads = 0);
+// Exact visibility (--aa exact): the fragments front to back through core's coverage
+// accumulator (Catmull per pixel). `tree` must be built from shader.scene().
+VisibleMap bsp_exact_map(const BspTree& tree, const Shader& shader, Stats& stats);
 
 // The tree's statistics as JSON (nodes, depth, facets, fragments, splits, times), and as text for
 // `avis bsp INPUT`. add_bsp_stats puts them in stats["bsp"] and the times in stats["time"].

@@ -1,5 +1,7 @@
 #include "cli/algorithms.hpp"
 
+#include <algorithm>
+
 #include "core/raycast.hpp"
 #include "core/zbuffer.hpp"
 #ifdef AVIS_HAVE_SCANLINE
@@ -22,20 +24,42 @@ std::vector<std::string> algorithm_names() {
     return names;
 }
 
+Status check_algorithm(const std::string& name, const AlgoOptions& opt, bool exact) {
+    const std::vector<std::string> names = algorithm_names();
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
+        std::string known;
+        for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+        return Error{"", 0, "--algo '" + name + "': unknown algorithm (known: " + known + ")"};
+    }
+#ifdef AVIS_HAVE_BSP
+    if (!opt.bsp_heuristic.empty()) {
+        auto o = BspOptions::parse(opt.bsp_heuristic);
+        if (!o) return Error{"", 0, "--bsp-heuristic: " + o.error().what()};
+    }
+#else
+    (void)opt;
+#endif
+    if (exact && name != "bsp" && name != "scanline")
+        return Error{"", 0, "--aa exact: --algo " + name + " has no exact producer (use --algo bsp or --algo scanline)"};
+    return Ok{};
+}
+
 Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene& scene, const AlgoOptions& opt,
                                             int threads, Stats& stats) {
     (void)scene;
     (void)opt;
     (void)stats;
     if (name == "zbuffer")
-        return PreparedAlgorithm{name, [threads](const Shader& s, Stats& st) { return render_zbuffer(s, st, threads); }, nullptr};
+        return PreparedAlgorithm{name, [threads](const Shader& s, Stats& st) { return render_zbuffer(s, st, threads); }, nullptr, {}};
     if (name == "raycast")
-        return PreparedAlgorithm{name, [threads](const Shader& s, Stats& st) { return render_raycast(s, st, threads); }, nullptr};
+        return PreparedAlgorithm{name, [threads](const Shader& s, Stats& st) { return render_raycast(s, st, threads); }, nullptr, {}};
 #ifdef AVIS_HAVE_SCANLINE
     if (name == "scanline" || name == "scanline-zbuf") {
         const ScanlineMode mode = name == "scanline" ? ScanlineMode::span : ScanlineMode::zbuf;
-        return PreparedAlgorithm{
-            name, [threads, mode](const Shader& s, Stats& st) { return render_scanline(s, st, mode, threads); }, nullptr};
+        PreparedAlgorithm p{
+            name, [threads, mode](const Shader& s, Stats& st) { return render_scanline(s, st, mode, threads); }, nullptr, {}};
+        if (mode == ScanlineMode::span) p.exact = [](const Shader& s, Stats& st) { return scanline_exact_map(s, st); };
+        return p;
     }
 #endif
 #ifdef AVIS_HAVE_BSP
@@ -47,7 +71,8 @@ Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene
         if (!tree) return tree.error();
         auto t = std::make_shared<BspTree>(std::move(*tree));
         add_bsp_stats(*t, stats);
-        return PreparedAlgorithm{name, [t, threads](const Shader& s, Stats& st) { return render_bsp(*t, s, st, threads); }, t};
+        return PreparedAlgorithm{name, [t, threads](const Shader& s, Stats& st) { return render_bsp(*t, s, st, threads); }, t,
+                                 [t](const Shader& s, Stats& st) { return bsp_exact_map(*t, s, st); }};
     }
 #endif
     std::string known;

@@ -5,6 +5,7 @@
 #include "core/error.hpp"
 #include "core/render.hpp"
 #include "core/scene.hpp"
+#include "core/visible_map.hpp"
 
 #include <memory>
 #include <string>
@@ -20,13 +21,20 @@ struct AlgoOptions {
 
 // A prepared algorithm: view-independent work (e.g. a BSP tree) is done once in prepare, and
 // the renderer may then be called for any camera.
+// An exact producer: the VisibleMap of the scene for the shader's camera (--aa exact).
+using ExactRenderer = std::function<VisibleMap(const Shader& shader, Stats& stats)>;
+
 struct PreparedAlgorithm {
     std::string name;
     SampleRenderer render;
     std::shared_ptr<void> state;  // what `render` refers to (a tree, ...)
+    ExactRenderer exact;          // empty when the algorithm has no exact producer
 };
 
 std::vector<std::string> algorithm_names();
+// Checks, before any work, that `name` exists, that its options parse, and (exact) that it has an
+// exact producer. The error names the flag.
+Status check_algorithm(const std::string& name, const AlgoOptions& opt, bool exact);
 // Prepares `name` for `scene` (which must outlive the result); build stats go to `stats`.
 Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene& scene, const AlgoOptions& opt,
                                             int threads, Stats& stats);

@@ -2,7 +2,9 @@
 #include "cli/parse.hpp"
 #include "cli/progress_bar.hpp"
 
+#include "core/exact_render.hpp"
 #include "core/io.hpp"
+#include "core/svg.hpp"
 #include "core/render.hpp"
 #include "core/shading.hpp"
 
@@ -67,7 +69,7 @@ int cmd_render(const RenderArgs& a) {
     if (!aa) return fail(aa.error().what(), 2);
     auto shading = parse_shading(a.shading);
     if (!shading) return fail(shading.error().what(), 2);
-    for (const std::string& e : {check_output("-o", a.output, {"png", "pfm"}), check_output("--alpha", a.alpha, {"pfm"}),
+    for (const std::string& e : {check_output("-o", a.output, {"png", "pfm", "svg"}), check_output("--alpha", a.alpha, {"pfm"}),
                                  check_output("--ids", a.ids, {"pfm"}), check_output("--shadow-mask", a.shadow_mask, {"pfm"}),
                                  check_output("--stats", a.stats, {"json"})})
         if (!e.empty()) return fail(e, 2);
@@ -82,14 +84,11 @@ int cmd_render(const RenderArgs& a) {
     auto view = parse_camera_flags(a);
     if (!view) return fail(view.error().what(), 2);
     {
-        std::vector<std::string> names = algorithm_names();
-        if (std::find(names.begin(), names.end(), a.algo) == names.end()) {
-            Stats ignored;
-            Scene empty;
-            return fail(prepare_algorithm(a.algo, empty, a.algo_options, a.threads, ignored).error().what(), 2);
-        }
+        const Status s = check_algorithm(a.algo, a.algo_options, aa->mode == AAMode::exact);
+        if (!s) return fail(s.error().what(), 2);
     }
-    if (aa->mode == AAMode::exact) return fail("--aa exact: exact coverage is not available in this build yet", 2);
+    const bool svg = extension(a.output) == "svg";
+    if (svg && aa->mode != AAMode::exact) return fail("-o '" + a.output + "': SVG output is the exact VisibleMap: it needs --aa exact", 2);
 
     Stats stats;
     stats["avis_version"] = AVIS_VERSION;
@@ -146,12 +145,28 @@ int cmd_render(const RenderArgs& a) {
         }
         auto cam = make_camera(vs, bounds);
         if (!cam) return fail(cam.error().what(), 2);
-        Frame frame = render_samples(scene, *cam, opt, prepared->render);
+        Frame frame;
+        VisibleMap map;
+        std::optional<Shader> exact_shader;
+        if (aa->mode == AAMode::exact) {  // the VisibleMap, then its exact box-filtered pixels
+            exact_shader.emplace(scene, *cam, opt.shading);
+            map = prepared->exact(*exact_shader, frame.stats);
+            Frame f = render_exact(map, *exact_shader, opt.threads);
+            f.stats.update(frame.stats, true);
+            frame = std::move(f);
+        } else {
+            frame = render_samples(scene, *cam, opt, prepared->render);
+        }
 
         // 5. Output: every file through a temporary file and a rename.
         {
             PhaseTimer t(stats, "output");
-            for (auto [path, img] : {std::pair{a.output, &frame.color}, std::pair{a.alpha, &frame.alpha}, std::pair{a.ids, &frame.ids}}) {
+            if (svg) {
+                const Status s = write_svg(view_name(a.output, v, nviews), map, *exact_shader);
+                if (!s) return fail(s.error().what());
+            }
+            for (auto [path, img] : {std::pair{svg ? std::string() : a.output, &frame.color}, std::pair{a.alpha, &frame.alpha},
+                                     std::pair{a.ids, &frame.ids}}) {
                 if (path.empty()) continue;
                 const Status s = write_image(view_name(path, v, nviews), *img);
                 if (!s) return fail(s.error().what());

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -119,4 +120,33 @@ TEST_CASE("a good run writes the image, the layers and the stats", "[cli]") {
     for (const auto& e : fs::directory_iterator(tmpdir())) CHECK(e.path().string().find(".tmp") == std::string::npos);
     CHECK(avis("--version").out.find("avis ") == 0);
     CHECK(avis("--help").code == 0);
+}
+
+TEST_CASE("--aa exact with both exact producers, SVG output, and its flag errors", "[cli][exact]") {
+    const fs::path mesh = write("tetra3.off", kTetra);
+    const fs::path a1 = tmpdir() / "e_bsp.pfm", a2 = tmpdir() / "e_scan.pfm", svg = tmpdir() / "e.svg";
+    const std::string base = "render " + mesh.string() + " --size 48x32 --aa exact -q";
+    REQUIRE(avis(base + " --algo bsp -o " + (tmpdir() / "e1.png").string() + " --alpha " + a1.string()).code == 0);
+    REQUIRE(avis(base + " --algo scanline -o " + (tmpdir() / "e2.png").string() + " --alpha " + a2.string()).code == 0);
+    // The two independent producers give the same exact coverage.
+    const std::string p1 = slurp(a1), p2 = slurp(a2);
+    REQUIRE(p1.size() == p2.size());
+    const size_t header = std::string("Pf\n48 32\n-1.0\n").size();
+    double maxdiff = 0, sum = 0;
+    for (size_t k = header; k + 4 <= p1.size(); k += 4) {
+        float x, y;
+        std::memcpy(&x, p1.data() + k, 4);
+        std::memcpy(&y, p2.data() + k, 4);
+        maxdiff = std::max(maxdiff, double(std::abs(x - y)));
+        sum += x;
+    }
+    CHECK(maxdiff < 1e-6);  // float output of values that agree to 1e-9
+    CHECK(sum > 10);
+    REQUIRE(avis(base + " --algo bsp -o " + svg.string()).code == 0);
+    CHECK(slurp(svg).find("<path") != std::string::npos);
+    check_fails("render " + mesh.string() + " --aa exact --algo zbuffer -o " + (tmpdir() / "e3.png").string(), "--aa exact",
+                tmpdir() / "e3.png");
+    check_fails("render " + mesh.string() + " -o " + (tmpdir() / "e4.svg").string(), "e4.svg", tmpdir() / "e4.svg");
+    check_fails("render " + mesh.string() + " --algo bsp --bsp-heuristic nope -o " + (tmpdir() / "e5.png").string(),
+                "--bsp-heuristic", tmpdir() / "e5.png");
 }
