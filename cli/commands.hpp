@@ -36,7 +36,21 @@ struct CheckArgs : CameraArgs {
     AlgoOptions algo_options;
 };
 
+// `avis bench`: algorithms x aa modes x scenes x sizes; JSON, CSV and SVG plots in `out`.
+struct BenchArgs {
+    std::string data;  // mesh directory; empty: /tmp/cgaldata/data/meshes when present
+    std::string out = "bench-out";
+    std::string algos, aa, sizes;  // comma-separated; empty: all algorithms, the default modes/sizes
+    bool quick = false;
+    bool quiet = false;
+    int threads = 0;
+    int max_facets = 100000;  // meshes with more facets are skipped
+    unsigned seed = 1;
+    AlgoOptions algo_options;
+};
+
 int cmd_render(const RenderArgs& args);
+int cmd_bench(const BenchArgs& args);
 int cmd_check(const CheckArgs& args);
 int cmd_info(const std::string& input);
 // `avis bsp INPUT`: builds the BSP tree of INPUT and prints its statistics.

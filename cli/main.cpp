@@ -51,6 +51,19 @@ int main(int argc, char** argv) {
     check->add_option("--bsp-heuristic", c.algo_options.bsp_heuristic, "BSP partition choice");
     check->add_option("--seed", c.algo_options.seed, "Seed of the randomised heuristics")->capture_default_str();
 
+    BenchArgs bn;
+    CLI::App* bench = app.add_subcommand("bench", "Benchmark every algorithm x aa mode x scene x size (JSON, CSV, SVG plots)");
+    bench->add_option("--data", bn.data, "Directory of meshes (default: /tmp/cgaldata/data/meshes when present)");
+    bench->add_option("--out", bn.out, "Output directory")->capture_default_str();
+    bench->add_flag("--quick", bn.quick, "A small matrix that runs in about a minute");
+    bench->add_option("--algos", bn.algos, "Comma-separated algorithms (default: all; zbuffer always runs)");
+    bench->add_option("--aa", bn.aa, "Comma-separated aa modes (default: none,ssaa:2,ssaa:4,bartlett:3,bartlett:5)");
+    bench->add_option("--sizes", bn.sizes, "Comma-separated image sizes WxH (default: 320x240,640x480,1280x960)");
+    bench->add_option("--max-facets", bn.max_facets, "Skip meshes with more facets")->capture_default_str();
+    bench->add_option("--threads", bn.threads, "Worker threads (0: all cores)")->capture_default_str();
+    bench->add_option("--seed", bn.seed, "Seed of the generated scenes")->capture_default_str();
+    bench->add_flag("-q,--quiet", bn.quiet, "No progress lines");
+
     std::string info_input;
     CLI::App* info = app.add_subcommand("info", "Print what a mesh or scene file holds");
     info->add_option("input", info_input, "Mesh or scene file")->required();
@@ -85,6 +98,12 @@ int main(int argc, char** argv) {
         std::unique_ptr<tbb::global_control> gc;
         if (c.threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, c.threads);
         return cmd_check(c);
+    }
+    if (bench->parsed()) {
+        if (bn.threads < 0) return fail("--threads must be >= 0", 2);
+        std::unique_ptr<tbb::global_control> gc;
+        if (bn.threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, bn.threads);
+        return cmd_bench(bn);
     }
     if (info->parsed()) return cmd_info(info_input);
     if (bsp->parsed()) return cmd_bsp(bsp_input, bsp_heuristic, bsp_seed, bsp_stats);

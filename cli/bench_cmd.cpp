@@ -1,0 +1,286 @@
+// `avis bench` (issue 7): the matrix algorithms x antialiasing modes x scenes x image sizes, timed
+// in one run so that ratios between algorithms are taken on the same machine at the same moment.
+// Scenes: libcgal-demo's meshes (--data DIR, else /tmp/cgaldata/data/meshes when present) and the
+// generated scenes of core/generators.hpp at rising sizes. Writes bench.json (with the machine,
+// build and versions of core/machine.hpp), bench.csv and three SVG plots: time against facets,
+// time against pixels, and error against time per antialiasing mode (error: mean absolute
+// difference of the linear colour and of the alpha from a reference frame, the z-buffer at
+// ssaa:8, at the first image size).
+#include "cli/commands.hpp"
+#include "cli/parse.hpp"
+#include "cli/svg_plot.hpp"
+
+#include "core/generators.hpp"
+#include "core/image.hpp"
+#include "core/io.hpp"
+#include "core/machine.hpp"
+#include "core/render.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <set>
+
+namespace avis::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct BenchScene {
+    std::string name, source;  // source: "generated" or the mesh file
+    Scene scene;
+};
+
+struct Row {
+    std::string scene, source, algo, aa;
+    size_t facets = 0;
+    int width = 0, height = 0;
+    double build_s = 0, render_s = 0, cpu_s = 0;
+    double ratio = std::nan("");  // render_s / the z-buffer's at the same scene, aa and size
+    std::optional<double> err_color, err_alpha;
+};
+
+double cpu_now() { return double(std::clock()) / CLOCKS_PER_SEC; }
+
+std::vector<std::string> split(const std::string& s) {
+    std::vector<std::string> out;
+    size_t a = 0;
+    while (a <= s.size()) {
+        size_t c = s.find(',', a);
+        if (c == std::string::npos) c = s.size();
+        if (c > a) out.push_back(s.substr(a, c - a));
+        a = c + 1;
+    }
+    return out;
+}
+
+double mean_abs(const Image& a, const Image& b) {
+    if (a.data.size() != b.data.size() || a.data.empty()) return std::nan("");
+    double s = 0;
+    for (size_t k = 0; k < a.data.size(); ++k) s += std::abs(double(a.data[k]) - b.data[k]);
+    return s / double(a.data.size());
+}
+
+std::string csv_num(double v) {
+    if (!std::isfinite(v)) return "";
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return b;
+}
+
+}  // namespace
+
+int cmd_bench(const BenchArgs& a) {
+    const auto t_start = std::chrono::steady_clock::now();
+    // Flags first.
+    std::vector<std::pair<int, int>> sizes;
+    for (const std::string& s : split(a.sizes.empty() ? (a.quick ? "160x120,320x240" : "320x240,640x480,1280x960") : a.sizes)) {
+        auto v = parse_size("--sizes", s);
+        if (!v) return fail(v.error().what(), 2);
+        sizes.push_back(*v);
+    }
+    std::vector<AntiAlias> aas;
+    for (const std::string& s : split(a.aa.empty() ? (a.quick ? "none,ssaa:2,bartlett:3" : "none,ssaa:2,ssaa:4,bartlett:3,bartlett:5") : a.aa)) {
+        auto v = AntiAlias::parse(s);
+        if (!v) return fail(v.error().what(), 2);
+        if (v->mode == AAMode::exact) return fail("--aa exact: not available to avis bench in this build yet", 2);
+        aas.push_back(*v);
+    }
+    const std::vector<std::string> known = algorithm_names();
+    std::vector<std::string> algos = a.algos.empty() ? known : split(a.algos);
+    for (const std::string& n : algos)
+        if (std::find(known.begin(), known.end(), n) == known.end()) {
+            Stats ignored;
+            Scene empty;
+            return fail(prepare_algorithm(n, empty, a.algo_options, a.threads, ignored).error().what(), 2);
+        }
+    if (std::find(algos.begin(), algos.end(), "zbuffer") == algos.end()) algos.insert(algos.begin(), "zbuffer");
+    std::error_code ec;
+    fs::create_directories(a.out, ec);
+    if (ec || !fs::is_directory(a.out)) return fail("--out '" + a.out + "': cannot create the directory", 2);
+
+    // Scenes: generated, then meshes.
+    std::vector<BenchScene> scenes;
+    {
+        std::vector<std::pair<std::string, std::vector<int>>> gens =
+            a.quick ? std::vector<std::pair<std::string, std::vector<int>>>{{"soup", {100, 1000}}, {"quads", {8, 24}},
+                                                                            {"holes", {16, 128}}, {"terrain", {16, 48}},
+                                                                            {"icosphere", {2, 4}}}
+                    : std::vector<std::pair<std::string, std::vector<int>>>{{"soup", {100, 1000, 10000}},
+                                                                            {"quads", {8, 32, 96}},
+                                                                            {"holes", {16, 256, 2048}},
+                                                                            {"terrain", {16, 64, 192}},
+                                                                            {"icosphere", {2, 4, 6}},
+                                                                            {"sphere", {16, 64}}};
+        for (const auto& [kind, ns] : gens)
+            for (int n : ns) {
+                gen::Generated g = gen::generate(kind, n, a.seed);
+                scenes.push_back({g.name, "generated", std::move(g.scene)});
+            }
+    }
+    std::string data = a.data;
+    if (data.empty() && fs::is_directory("/tmp/cgaldata/data/meshes")) data = "/tmp/cgaldata/data/meshes";
+    if (!data.empty()) {
+        if (!fs::is_directory(data)) return fail("--data '" + data + "': no such directory", 2);
+        std::vector<fs::path> files;
+        for (const auto& e : fs::directory_iterator(data)) {
+            const std::string ext = extension(e.path().string());
+            if (e.is_regular_file() && (ext == "off" || ext == "obj" || ext == "ply" || ext == "stl")) files.push_back(e.path());
+        }
+        std::sort(files.begin(), files.end());
+        if (a.quick) {  // three representative meshes when present, else the first three
+            std::vector<fs::path> pick;
+            for (const char* n : {"fandisk.off", "bunny00.off", "knot1.off"})
+                if (fs::exists(fs::path(data) / n)) pick.push_back(fs::path(data) / n);
+            for (size_t k = 0; pick.size() < 3 && k < files.size(); ++k)
+                if (std::find(pick.begin(), pick.end(), files[k]) == pick.end()) pick.push_back(files[k]);
+            files = pick;
+        }
+        for (const fs::path& p : files) {
+            auto s = load_input(p.string());
+            if (!s) {
+                std::fprintf(stderr, "avis: warning: bench: skipping %s\n", s.error().what().c_str());
+                continue;
+            }
+            if (s->facets.empty() || s->facets.size() > size_t(a.max_facets)) continue;
+            scenes.push_back({p.stem().string(), p.string(), std::move(*s)});
+        }
+    }
+
+    // The matrix. Per scene and size: a reference frame at the first size, each algorithm prepared
+    // once, then every aa mode (all modes at the first size, none at the others).
+    std::vector<Row> rows;
+    RenderOptions base;
+    base.shading = ShadingMode::phong;
+    base.threads = a.threads;
+    for (BenchScene& bs : scenes) {
+        compute_vertex_normals(bs.scene);
+        const Bounds bounds = bs.scene.bounds();
+        if (!a.quiet) std::fprintf(stderr, "bench: %s (%zu facets)\n", bs.name.c_str(), bs.scene.facets.size());
+        std::optional<Frame> ref;
+        for (const std::string& algo : algos) {
+            Stats st;
+            const auto t0 = std::chrono::steady_clock::now();
+            auto prepared = prepare_algorithm(algo, bs.scene, a.algo_options, a.threads, st);
+            const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            if (!prepared) {
+                std::fprintf(stderr, "avis: warning: bench: %s on %s: %s\n", algo.c_str(), bs.name.c_str(),
+                             prepared.error().what().c_str());
+                continue;
+            }
+            for (size_t si = 0; si < sizes.size(); ++si) {
+                const CameraSpec spec = fit_camera(bounds, sizes[si].first, sizes[si].second, 40, false);
+                auto cam = make_camera(spec, bounds);
+                if (!cam) continue;
+                if (si == 0 && !ref) {
+                    RenderOptions ro = base;
+                    ro.aa = AntiAlias{AAMode::ssaa, 8};
+                    Stats rs;
+                    auto zb = prepare_algorithm("zbuffer", bs.scene, a.algo_options, a.threads, rs);
+                    ref = render_samples(bs.scene, *cam, ro, zb->render);
+                }
+                for (const AntiAlias& aa : aas) {
+                    if (si > 0 && aa.mode != AAMode::none) continue;
+                    RenderOptions ro = base;
+                    ro.aa = aa;
+                    const double c0 = cpu_now();
+                    const auto r0 = std::chrono::steady_clock::now();
+                    const Frame fr = render_samples(bs.scene, *cam, ro, prepared->render);
+                    Row row;
+                    row.render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+                    row.cpu_s = cpu_now() - c0;
+                    row.scene = bs.name;
+                    row.source = bs.source;
+                    row.algo = algo;
+                    row.aa = aa.str();
+                    row.facets = bs.scene.facets.size();
+                    row.width = sizes[si].first;
+                    row.height = sizes[si].second;
+                    row.build_s = build_s;
+                    if (si == 0 && ref) {
+                        row.err_color = mean_abs(fr.color, ref->color);
+                        row.err_alpha = mean_abs(fr.alpha, ref->alpha);
+                    }
+                    rows.push_back(row);
+                }
+            }
+        }
+    }
+    // Ratios within this run: each render against the z-buffer's on the same scene, aa and size.
+    std::map<std::tuple<std::string, std::string, int, int>, double> zb_time;
+    for (const Row& r : rows)
+        if (r.algo == "zbuffer") zb_time[{r.scene, r.aa, r.width, r.height}] = r.render_s;
+    for (Row& r : rows) {
+        auto it = zb_time.find({r.scene, r.aa, r.width, r.height});
+        if (it != zb_time.end() && it->second > 0) r.ratio = r.render_s / it->second;
+    }
+
+    // JSON and CSV.
+    Stats j;
+    j["machine"] = machine_info();
+    j["threads"] = a.threads;
+    j["quick"] = a.quick;
+    j["seed"] = a.seed;
+    j["reference"] = "zbuffer at ssaa:8, first size, phong shading, fitted camera (fov 40)";
+    j["rows"] = Stats::array();
+    std::string csv = "scene,source,facets,algorithm,aa,width,height,pixels,build_s,render_s,cpu_s,ratio_to_zbuffer,error_color,error_alpha\n";
+    for (const Row& r : rows) {
+        Stats e{{"scene", r.scene},     {"source", r.source},         {"facets", r.facets}, {"algorithm", r.algo},
+                {"aa", r.aa},           {"width", r.width},           {"height", r.height}, {"pixels", (long long)r.width * r.height},
+                {"build_s", r.build_s}, {"render_s", r.render_s},     {"cpu_s", r.cpu_s}};
+        e["ratio_to_zbuffer"] = std::isfinite(r.ratio) ? Stats(r.ratio) : Stats();
+        e["error_color"] = r.err_color ? Stats(*r.err_color) : Stats();
+        e["error_alpha"] = r.err_alpha ? Stats(*r.err_alpha) : Stats();
+        j["rows"].push_back(e);
+        csv += r.scene + "," + r.source + "," + std::to_string(r.facets) + "," + r.algo + "," + r.aa + "," +
+               std::to_string(r.width) + "," + std::to_string(r.height) + "," + std::to_string((long long)r.width * r.height) +
+               "," + csv_num(r.build_s) + "," + csv_num(r.render_s) + "," + csv_num(r.cpu_s) + "," + csv_num(r.ratio) + "," +
+               (r.err_color ? csv_num(*r.err_color) : "") + "," + (r.err_alpha ? csv_num(*r.err_alpha) : "") + "\n";
+    }
+    j["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+
+    // Plots.
+    const std::string first_aa = aas.front().str();
+    std::vector<PlotSeries> by_facets, by_pixels, by_error;
+    for (const std::string& algo : algos) {
+        PlotSeries f{algo, {}, true}, p{algo, {}, true};
+        std::map<long long, double> total;  // pixels -> total time over the scenes
+        for (const Row& r : rows) {
+            if (r.algo != algo || r.aa != first_aa) continue;
+            if (r.width == sizes[0].first && r.height == sizes[0].second) f.points.push_back({double(r.facets), r.render_s});
+            total[(long long)r.width * r.height] += r.render_s;
+        }
+        for (auto [px, t] : total) p.points.push_back({double(px), t});
+        by_facets.push_back(f);
+        by_pixels.push_back(p);
+    }
+    for (const AntiAlias& aa : aas) {
+        PlotSeries s{aa.str(), {}, false};
+        for (const Row& r : rows)
+            if (r.aa == aa.str() && r.err_color) s.points.push_back({r.render_s, *r.err_color});
+        by_error.push_back(s);
+    }
+    const std::string size0 = std::to_string(sizes[0].first) + "x" + std::to_string(sizes[0].second);
+    const std::vector<std::pair<std::string, std::string>> files = {
+        {"bench.json", j.dump(2) + "\n"},
+        {"bench.csv", csv},
+        {"time_vs_facets.svg", svg_plot({"render time against facets (" + first_aa + ", " + size0 + ")", "facets", "seconds"}, by_facets)},
+        {"time_vs_pixels.svg", svg_plot({"render time against pixels (" + first_aa + ", sum over scenes)", "pixels", "seconds"}, by_pixels)},
+        {"error_vs_time.svg", svg_plot({"error against time per antialiasing mode (" + size0 + ")", "render seconds",
+                                        "mean |colour - reference|"}, by_error)}};
+    for (const auto& [name, bytes] : files) {
+        const Status s = write_file_atomic((fs::path(a.out) / name).string(), bytes);
+        if (!s) return fail(s.error().what());
+    }
+    std::printf("bench: %zu scenes, %zu algorithms, %zu aa modes, %zu sizes: %zu runs in %.1f s -> %s/{bench.json,bench.csv,*.svg}\n",
+                scenes.size(), algos.size(), aas.size(), sizes.size(), rows.size(), j["seconds"].get<double>(), a.out.c_str());
+    return 0;
+}
+
+}  // namespace avis::cli
