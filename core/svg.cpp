@@ -74,7 +74,8 @@ void group_path(Group& g, std::string& d) {
         }
         const std::vector<double>& cuts = vert ? on_x[a.x] : on_y[a.y];
         const double s = vert ? a.y : a.x, t = vert ? b.y : b.x;
-        auto at = [&](double u) { return vert ? Vec2(a.x, u) : Vec2(u, a.y); };
+        const Vec2 a0 = a;  // clang < 16 cannot capture a structured binding
+        auto at = [&](double u) { return vert ? Vec2(a0.x, u) : Vec2(u, a0.y); };
         Vec2 prev = a;
         if (s < t) {
             for (auto it = std::upper_bound(cuts.begin(), cuts.end(), s); it != cuts.end() && *it < t; ++it)
