@@ -42,7 +42,7 @@ TEST_CASE("camera is glm::lookAt and glm::perspective with the vertical fov", "[
     }
 }
 
-TEST_CASE("--ortho is glm::ortho with h = |target - eye| tan(fov/2)", "[camera]") {
+TEST_CASE("parallel projection (--ortho) is glm::ortho with h = |target - eye| tan(fov/2)", "[camera]") {
     CameraSpec s;
     s.eye = {0, 0, 5};
     s.target = {0, 0, 1};

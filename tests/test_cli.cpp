@@ -122,7 +122,7 @@ TEST_CASE("a good run writes the image, the layers and the stats", "[cli]") {
     CHECK(avis("--help").code == 0);
 }
 
-TEST_CASE("--aa exact with both exact producers, SVG output, and its flag errors", "[cli][exact]") {
+TEST_CASE("exact coverage (--aa exact) with both exact producers, SVG output, and its flag errors", "[cli][exact]") {
     const fs::path mesh = write("tetra3.off", kTetra);
     const fs::path a1 = tmpdir() / "e_bsp.pfm", a2 = tmpdir() / "e_scan.pfm", svg = tmpdir() / "e.svg";
     const std::string base = "render " + mesh.string() + " --size 48x32 --aa exact -q";

@@ -177,7 +177,7 @@ TEST_CASE("supersampling: box and Bartlett weights, ids at the pixel centre", "[
     CHECK(checked > 10);
 }
 
-TEST_CASE("--aa parsing", "[aa]") {
+TEST_CASE("antialiasing modes (--aa) parse", "[aa]") {
     CHECK(AntiAlias::parse("none")->mode == AAMode::none);
     CHECK(AntiAlias::parse("exact")->mode == AAMode::exact);
     CHECK(AntiAlias::parse("ssaa:4")->n == 4);
