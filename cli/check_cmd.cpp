@@ -1,12 +1,15 @@
 // `avis check INPUT` (issue 7): renders the input at the pinned camera with every sample
 // algorithm at one sample per pixel, compares the ids with the z-buffer's (the reference) sample
 // by sample, and sorts each disagreement into an exact depth tie or a real disagreement by the
-// exact rule of core/depth_tie.hpp. Exit code: 0 when every disagreement is a tie, 1 otherwise,
-// 2 for bad flags.
+// exact rule of core/depth_tie.hpp. Then compares the exact producers' VisibleMaps (--aa exact):
+// per pixel, the visible area of every facet (and of every transparent layer) must agree within
+// 1e-9 px^2 with the first producer's. Exit code: 0 when every id disagreement is a tie and the
+// exact coverage agrees, 1 otherwise, 2 for bad flags.
 #include "cli/commands.hpp"
 #include "cli/parse.hpp"
 
 #include "core/depth_tie.hpp"
+#include "core/visible_map.hpp"
 #include "core/image.hpp"
 #include "core/io.hpp"
 #include "core/samples.hpp"
@@ -35,6 +38,43 @@ struct AlgoResult {
 };
 
 constexpr size_t kListed = 1000;
+constexpr double kCoverageTolerance = 1e-9;  // per pixel and facet, in pixels (px^2)
+
+// Per pixel: visible area per facet id (opaque regions) and per transparent layer (key -2 - id).
+using PixelAreas = std::vector<std::vector<std::pair<int, double>>>;
+PixelAreas pixel_areas(const VisibleMap& m) {
+    PixelAreas out(m.pixel_count());
+    for (size_t p = 0; p < m.pixel_count(); ++p) {
+        auto& v = out[p];
+        auto add = [&v](int key, double a) {
+            for (auto& [k, x] : v)
+                if (k == key) return void(x += a);
+            v.push_back({key, a});
+        };
+        for (uint32_t r = m.begin(p); r < m.end(p); ++r) {
+            const VisibleRegion& reg = m.regions[r];
+            const double a = m.area(p, reg);
+            if (reg.id >= 0) add(reg.id, a);
+            for (uint32_t l = reg.layer_first; l < reg.layer_first + reg.layer_count; ++l) add(-2 - m.layers[l].id, a);
+        }
+        std::sort(v.begin(), v.end());
+    }
+    return out;
+}
+
+struct CoverageDiff {
+    int x, y, id;
+    bool layer;
+    double a, b;
+};
+
+struct CoverageResult {
+    std::string name;  // the producer compared with the first one
+    double seconds = 0;
+    size_t differing = 0;  // (pixel, facet) pairs beyond the tolerance
+    double max_diff = 0;
+    std::vector<CoverageDiff> list;
+};
 
 std::vector<std::string> split_list(const std::string& s) {
     std::vector<std::string> out;
@@ -86,6 +126,13 @@ int cmd_check(const CheckArgs& a) {
     if (!a.quiet) std::printf("camera: %s\n", spec.flags().c_str());
 
     const Shader shader(scene, *cam, ShadingMode::flat);
+    // Exact producers (--aa exact): their VisibleMaps, compared with the first one's afterwards.
+    struct ExactMap {
+        std::string name;
+        double seconds;
+        PixelAreas areas;
+    };
+    std::vector<ExactMap> exact_maps;
     auto run = [&](const std::string& name, AlgoResult& res) -> std::optional<SampleImage> {
         const auto t0 = std::chrono::steady_clock::now();
         Stats st;
@@ -96,6 +143,12 @@ int cmd_check(const CheckArgs& a) {
         }
         SampleImage img = prepared->render(shader, st);
         res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (prepared->exact && !a.no_exact) {
+            const auto e0 = std::chrono::steady_clock::now();
+            const VisibleMap map = prepared->exact(shader, st);
+            const double es = std::chrono::duration<double>(std::chrono::steady_clock::now() - e0).count();
+            exact_maps.push_back({name, es, pixel_areas(map)});
+        }
         return img;
     };
 
@@ -124,6 +177,34 @@ int cmd_check(const CheckArgs& a) {
         results.push_back(std::move(res));
     }
 
+    std::vector<CoverageResult> coverage;
+    for (size_t e = 1; e < exact_maps.size(); ++e) {
+        CoverageResult c;
+        c.name = exact_maps[e].name;
+        c.seconds = exact_maps[e].seconds;
+        const PixelAreas &pa = exact_maps[0].areas, &pb = exact_maps[e].areas;
+        for (size_t p = 0; p < pa.size() && p < pb.size(); ++p) {
+            std::vector<std::pair<int, double>> all = pa[p];
+            for (const auto& kv : pb[p]) all.push_back({kv.first, 0.0});
+            std::sort(all.begin(), all.end());
+            for (size_t i = 0; i < all.size(); ++i) {
+                if (i > 0 && all[i].first == all[i - 1].first) continue;
+                const int key = all[i].first;
+                double va = 0, vb = 0;
+                for (const auto& kv : pa[p]) va += kv.first == key ? kv.second : 0;
+                for (const auto& kv : pb[p]) vb += kv.first == key ? kv.second : 0;
+                const double d = std::abs(va - vb);
+                c.max_diff = std::max(c.max_diff, d);
+                if (!(d <= kCoverageTolerance)) {
+                    ++c.differing;
+                    if (c.list.size() < kListed)
+                        c.list.push_back({int(p % zb->width), int(p / zb->width), key >= 0 ? key : -2 - key, key < 0, va, vb});
+                }
+            }
+        }
+        coverage.push_back(std::move(c));
+    }
+
     // Report: the real disagreements first (up to --max-print per algorithm), then the summary.
     bool failed = false;
     for (const AlgoResult& r : results) {
@@ -144,12 +225,28 @@ int cmd_check(const CheckArgs& a) {
             ++printed;
         }
     }
+    for (const CoverageResult& c : coverage) {
+        failed = failed || c.differing > 0;
+        int printed = 0;
+        for (const CoverageDiff& d : c.list) {
+            if (printed++ >= a.max_print) break;
+            std::printf("exact coverage: pixel (%d, %d): %sfacet id %d: %s %.17g px^2, %s %.17g px^2\n", d.x, d.y,
+                        d.layer ? "transparent " : "", d.id, exact_maps[0].name.c_str(), d.a, c.name.c_str(), d.b);
+        }
+    }
     const size_t samples = size_t(zb->width) * zb->height;
     std::printf("%-14s %10s %12s %10s %10s\n", "algorithm", "seconds", "differing", "ties", "real");
     std::printf("%-14s %10.3f %12s %10s %10s\n", "zbuffer", ref.seconds, "(reference)", "", "");
     for (const AlgoResult& r : results) {
         if (!r.error.empty()) std::printf("%-14s %10s %12s\n", r.name.c_str(), "-", "(failed)");
         else std::printf("%-14s %10.3f %12zu %10zu %10zu\n", r.name.c_str(), r.seconds, r.ties + r.real, r.ties, r.real);
+    }
+    if (!exact_maps.empty()) {
+        std::printf("exact coverage (per pixel and facet, tolerance %g px^2):\n", kCoverageTolerance);
+        std::printf("  %-12s %10.3f %s\n", exact_maps[0].name.c_str(), exact_maps[0].seconds, "(reference)");
+        for (const CoverageResult& c : coverage)
+            std::printf("  %-12s %10.3f %zu differing, max difference %.3g px^2\n", c.name.c_str(), c.seconds, c.differing,
+                        c.max_diff);
     }
     std::printf("check: %s (%zu facets, %dx%d samples)\n", failed ? "FAIL" : "pass", scene.facets.size(), zb->width,
                 zb->height);
@@ -180,6 +277,19 @@ int cmd_check(const CheckArgs& a) {
                                            {"class", d.truth.tie() ? "tie" : "real"}, {"exact", d.truth.str()}});
             }
             j["algorithms"].push_back(e);
+        }
+        if (!exact_maps.empty()) {
+            Stats ex{{"tolerance_px2", kCoverageTolerance}, {"reference", exact_maps[0].name},
+                     {"reference_seconds", exact_maps[0].seconds}, {"compared", Stats::array()}};
+            for (const CoverageResult& c : coverage) {
+                Stats e{{"name", c.name}, {"seconds", c.seconds}, {"differing", c.differing}, {"max_diff_px2", c.max_diff},
+                        {"listed", Stats::array()}};
+                for (const CoverageDiff& d : c.list)
+                    e["listed"].push_back({{"x", d.x}, {"y", d.y}, {"id", d.id}, {"transparent", d.layer},
+                                           {"reference_area", d.a}, {"area", d.b}});
+                ex["compared"].push_back(e);
+            }
+            j["exact_coverage"] = ex;
         }
         j["pass"] = !failed;
         const Status s = write_file_atomic(a.json, j.dump(2) + "\n");

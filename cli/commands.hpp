@@ -32,6 +32,7 @@ struct CheckArgs : CameraArgs {
     int threads = 0;
     int max_print = 20;  // disagreements printed per algorithm
     bool print_ties = false;
+    bool no_exact = false;  // skip the exact coverage comparison
     bool quiet = false;
     AlgoOptions algo_options;
 };

@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
     check->add_option("--threads", c.threads, "Worker threads (0: all cores)")->capture_default_str();
     check->add_option("--max-print", c.max_print, "Disagreements printed per algorithm")->capture_default_str();
     check->add_flag("--print-ties", c.print_ties, "Also print the exact depth ties");
+    check->add_flag("--no-exact", c.no_exact, "Skip the comparison of exact coverage between the exact producers");
     check->add_flag("-q,--quiet", c.quiet, "No camera line");
     check->add_option("--bsp-heuristic", c.algo_options.bsp_heuristic, "BSP partition choice");
     check->add_option("--seed", c.algo_options.seed, "Seed of the randomised heuristics")->capture_default_str();

@@ -150,6 +150,13 @@ TEST_CASE("avis check: a scene where every algorithm agrees exits 0", "[check][c
         CHECK(a["differing"] == 0);
         CHECK(a["real"] == 0);
     }
+    // The exact producers (BSP front to back, scanline sweep) agree per pixel and facet.
+    REQUIRE(j.contains("exact_coverage"));
+    CHECK(j["exact_coverage"]["compared"].size() >= 1);
+    for (const auto& c : j["exact_coverage"]["compared"]) {
+        CHECK(c["differing"] == 0);
+        CHECK(c["max_diff_px2"].get<double>() <= 1e-9);
+    }
     // The demo scene (no INPUT) too, at the pinned camera flags.
     const Run d = run_avis("check --eye 5,4,8 --target 0,0.8,0 --size 80x60 -q");
     INFO(d.out << d.err);
@@ -174,6 +181,7 @@ TEST_CASE("avis check: duplicate coplanar facets are exact ties, reported, exit 
             CHECK(std::min(x, y) + std::max(x, y) == 3);
         }
     }
+    for (const auto& c : j["exact_coverage"]["compared"]) CHECK(c["differing"] == 0);
     // The BSP painter draws coplanar facets in its own order, so at least it reports ties.
     CHECK(ties > 0);
     CHECK(r.out.find("tie") != std::string::npos);
