@@ -284,6 +284,11 @@ struct Builder {
             ++trapezoids;
             for (int i = i0; i <= i1; ++i) emit_column(s, t, o.ya, yb, i, j, o.best, o.lay);
         };
+        std::vector<size_t> by_top(segs.size());
+        for (size_t k = 0; k < by_top.size(); ++k) by_top[k] = k;
+        std::sort(by_top.begin(), by_top.end(), [&](size_t u, size_t v) { return segs[u].a.y < segs[v].a.y; });
+        size_t top = 0;
+        std::vector<std::pair<double, size_t>> keyed;
         std::vector<int> parity(facets.size(), 0);
         std::vector<size_t> live;
         std::vector<int> cover, lay, run_lay;
@@ -307,15 +312,18 @@ struct Builder {
         for (size_t e = 0; e + 1 < ys.size(); ++e) {
             ya = ys[e];
             const double yb = ys[e + 1], ym = 0.5 * (ya + yb);
+            // The segments across [ya, yb] (every endpoint is an event: a segment that has begun
+            // either ended at or before ya or lasts past yb), by x at mid-height; coincident
+            // segments (an edge shared by two facets) by index, so that the order, and with it the
+            // trapezoids, stay the same from one event to the next.
+            while (top < by_top.size() && segs[by_top[top]].a.y <= ya) keyed.push_back({0.0, by_top[top++]});
+            size_t w = 0;
+            for (const auto& kv : keyed)
+                if (segs[kv.second].b.y >= yb) keyed[w++] = {x_at(segs[kv.second], ym), kv.second};
+            keyed.resize(w);
+            std::sort(keyed.begin(), keyed.end());
             live.clear();
-            for (size_t k = 0; k < segs.size(); ++k)
-                if (segs[k].a.y <= ya && segs[k].b.y >= yb) live.push_back(k);
-            // By x at mid-height; coincident segments (an edge shared by two facets) by index, so
-            // that the order, and with it the trapezoids, stay the same from one event to the next.
-            std::sort(live.begin(), live.end(), [&](size_t u, size_t v) {
-                const double xu = x_at(segs[u], ym), xv = x_at(segs[v], ym);
-                return xu < xv || (xu == xv && u < v);
-            });
+            for (const auto& kv : keyed) live.push_back(kv.second);
             cover.clear();
             for (size_t k = 0; k + 1 < live.size(); ++k) {
                 const Seg& s = segs[live[k]];
