@@ -157,7 +157,7 @@ int cmd_check(const CheckArgs& a) {
     const std::optional<SampleImage> zb = run("zbuffer", ref);
     if (!zb) return fail("zbuffer: " + ref.error);
     const ProjectedScene proj = project_scene(shader);
-    const DepthTieRule rule(proj);
+    const DepthTieRule rule(scene, proj);
 
     std::vector<AlgoResult> results;
     for (const std::string& name : algos) {

@@ -34,7 +34,7 @@ std::optional<Q> depth_at(const ScreenFacet& f, const Vec2& s) {
 }  // namespace
 
 std::string SampleTruth::str() const {
-    if (a_covers && b_covers) return order == 0 ? "tie" : order < 0 ? "a nearer" : "b nearer";
+    if (a_covers && b_covers) return order == 0 ? "tie" : coplanar ? "coplanar tie" : order < 0 ? "a nearer" : "b nearer";
     if (a_covers) return "a only";
     if (b_covers) return "b only";
     return "neither";
@@ -69,7 +69,22 @@ bool DepthTieRule::compare_depth(const ScreenFacet& f, const ScreenFacet& g, con
     return true;
 }
 
-DepthTieRule::DepthTieRule(const ProjectedScene& proj) : proj_(proj) {
+bool DepthTieRule::coplanar(const Facet& f, const Facet& g) {
+    if (f.rings.empty()) return false;
+    const Ring3& r = f.rings[0];
+    for (size_t i = 0; i < r.size(); ++i)
+        for (size_t j = i + 1; j < r.size(); ++j)
+            for (size_t k = j + 1; k < r.size(); ++k) {
+                if (exact::collinear(r[i], r[j], r[k])) continue;
+                for (const Ring3& gr : g.rings)
+                    for (const Vec3& v : gr)
+                        if (exact::orient3d(r[i], r[j], r[k], v) != 0) return false;
+                return true;
+            }
+    return false;
+}
+
+DepthTieRule::DepthTieRule(const Scene& scene, const ProjectedScene& proj) : scene_(scene), proj_(proj) {
     for (const std::vector<int>* list : {&proj.opaque, &proj.transparent})
         for (int f : *list) {
             const int id = proj.facets[f].id;
@@ -114,6 +129,7 @@ SampleTruth DepthTieRule::classify(int x, int y, int id_a, int id_b) const {
         return t;
     }
     compare_depth(proj_.facets[na], proj_.facets[nb], s, t.order);
+    if (t.order != 0) t.coplanar = coplanar(scene_.facets[proj_.facets[na].facet], scene_.facets[proj_.facets[nb].facet]);
     return t;
 }
 

@@ -7,13 +7,17 @@
 //    (exact orientation tests on the doubles, so an edge sample counts for both facets sharing it);
 //  - f's depth at s is the ndc z at s of the plane through the first three vertices of f's outer
 //    ring that are not collinear in (x, y), evaluated exactly in rational arithmetic.
-// Two ids tie at s when a facet of each covers s and the nearest such depths are exactly equal.
+// Two ids tie at s when a facet of each covers s and the nearest such depths are exactly equal, or
+// when those two facets are coplanar in world space (every vertex of one on the plane of three
+// non-collinear vertices of the other, by exact orient3d): their depths are then equal everywhere
+// in exact arithmetic, and only the rounding of the projection separates them.
 // Ties are where the pinned rules (not geometry) decide, e.g. duplicate coplanar facets; every
 // other disagreement is real: at least one of the two algorithms is wrong at s by this rule, or
 // lost a sample to rounding that this rule does not forgive.
 #pragma once
 
 #include "core/samples.hpp"
+#include "core/scene.hpp"
 
 #include <string>
 #include <vector>
@@ -23,15 +27,16 @@ namespace avis {
 struct SampleTruth {
     bool a_covers = false, b_covers = false;  // a facet with that id covers the sample
     int order = 0;     // both cover: -1 a is nearer, 0 exactly equal depth, +1 b is nearer
-    bool tie() const { return a_covers && b_covers && order == 0; }
-    // "tie", "a nearer", "b nearer", "a only", "b only", "neither".
+    bool coplanar = false;  // both cover, with world-space coplanar facets
+    bool tie() const { return a_covers && b_covers && (order == 0 || coplanar); }
+    // "tie", "coplanar tie", "a nearer", "b nearer", "a only", "b only", "neither".
     std::string str() const;
 };
 
 class DepthTieRule {
 public:
-    // `proj` must outlive the rule.
-    explicit DepthTieRule(const ProjectedScene& proj);
+    // `scene` and `proj` (its projection) must outlive the rule.
+    DepthTieRule(const Scene& scene, const ProjectedScene& proj);
     // Ids a and b (-1: background) at the centre of pixel (x, y) of the raster.
     SampleTruth classify(int x, int y, int id_a, int id_b) const;
 
@@ -40,8 +45,11 @@ public:
     // Compares the depths of two facets at s: -1 f nearer, 0 equal, +1 g nearer. False when either
     // has no three non-collinear vertices (it covers no area).
     static bool compare_depth(const ScreenFacet& f, const ScreenFacet& g, const Vec2& s, int& order);
+    // True when every vertex of g lies on the plane of three non-collinear vertices of f (exact).
+    static bool coplanar(const Facet& f, const Facet& g);
 
 private:
+    const Scene& scene_;
     const ProjectedScene& proj_;
     std::vector<std::vector<int>> by_id_;  // id -> facet indices in view
 };

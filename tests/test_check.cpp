@@ -116,7 +116,7 @@ TEST_CASE("depth tie rule on a rendered scene: duplicates tie, a piercing pair d
     const Camera cam = test::camera(sc, 32, 32, {0, 0, 4});
     const Shader sh(sc, cam, ShadingMode::flat);
     const ProjectedScene proj = project_scene(sh);
-    const DepthTieRule rule(proj);
+    const DepthTieRule rule(sc, proj);
     const SampleTruth t01 = rule.classify(16, 20, 0, 1);
     CHECK(t01.tie());
     CHECK(t01.str() == "tie");
@@ -185,6 +185,30 @@ TEST_CASE("avis check: duplicate coplanar facets are exact ties, reported, exit 
     // The BSP painter draws coplanar facets in its own order, so at least it reports ties.
     CHECK(ties > 0);
     CHECK(r.out.find("tie") != std::string::npos);
+}
+
+// Found by fuzz/fuzz_render (crash-7dcd00cd): two triangles in the plane y = 0 that share only an
+// edge direction, a degenerate face and a zero-area face. Seen from the fitted orthographic camera
+// the BSP painter and the z-buffer pick different coplanar facets at two samples; their projected
+// planes differ by rounding, so only world-space coplanarity makes it a tie.
+const char* kFuzzCoplanar = "OFF\n4 4 0\n0 0 1\n1 0 0\n0 0 0\n0 0 9\n3 0 2 1\n3 0 0 3\n3 0 3 2\n3 1 2 3\n";
+
+TEST_CASE("regression (fuzz): coplanar facets with different vertices tie", "[check][tie][regression]") {
+    const fs::path off = write("fuzz_coplanar.off", kFuzzCoplanar), json = tmpdir() / "fuzz_coplanar.json";
+    const Run r = run_avis("check " + off.string() + " --size 16x16 --ortho --no-exact --print-ties --json " + json.string());
+    INFO(r.out << r.err);
+    CHECK(r.code == 0);
+    const auto j = nlohmann::json::parse(slurp(json));
+    for (const auto& a : j["algorithms"]) {
+        CHECK(a["real"] == 0);
+        for (const auto& d : a["listed"]) CHECK(d["exact"] == "coplanar tie");
+    }
+    Facet f, g;
+    f.rings = {{{0, 0, 1}, {0, 0, 0}, {1, 0, 0}}};
+    g.rings = {{{1, 0, 0}, {0, 0, 0}, {0, 0, 9}}};
+    CHECK(DepthTieRule::coplanar(f, g));
+    g.rings[0][2].y = 1e-300;
+    CHECK_FALSE(DepthTieRule::coplanar(f, g));
 }
 
 TEST_CASE("avis check: bad flags exit 2 with one line", "[check][cli]") {

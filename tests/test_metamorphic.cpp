@@ -49,7 +49,7 @@ SampleImage render(const Scene& sc, const Camera& cam, Algo a) {
 size_t real_differences(const Scene& ref_scene, const Camera& cam, const SampleImage& a, const SampleImage& b) {
     const Shader sh(ref_scene, cam, ShadingMode::flat);
     const ProjectedScene proj = project_scene(sh);
-    const DepthTieRule rule(proj);
+    const DepthTieRule rule(ref_scene, proj);
     size_t n = 0;
     for (int y = 0; y < a.height; ++y)
         for (int x = 0; x < a.width; ++x) {

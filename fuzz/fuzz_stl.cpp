@@ -1,0 +1,9 @@
+// libFuzzer target: the STL parser (core/mesh_soup.hpp parse_stl) on arbitrary bytes, then the soup
+// into a scene. Run: build-fuzz/fuzz/fuzz_stl fuzz/corpus/stl (see README, "Fuzzing").
+#include "fuzz_common.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+    auto soup = avis::parse_stl("fuzz.stl", avis::fuzz::bytes(data, size));
+    if (soup) avis::fuzz::consume(*soup);
+    return 0;
+}
