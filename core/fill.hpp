@@ -38,16 +38,23 @@ void fill(const ScreenFacet& f, int width, int y0, int y1, PixelFn&& pixel, bool
     thread_local std::vector<FillEdge*> active;
     build_edges(f, y0, y1, edges);
     if (edges.empty()) return;
-    std::sort(edges.begin(), edges.end(), [](const FillEdge& a, const FillEdge& b) { return a.first < b.first; });
+    // The edge table: by first scanline, and by x within it, so that the edges entering at a
+    // scanline arrive sorted and merge into the active list in linear time.
+    std::sort(edges.begin(), edges.end(),
+              [](const FillEdge& a, const FillEdge& b) { return a.first != b.first ? a.first < b.first : a.x < b.x; });
     active.clear();
     size_t next = 0;
     int j = edges.front().first;
+    const auto by_x = [](const FillEdge* a, const FillEdge* b) { return a->x < b->x; };
     while (j < y1 && (next < edges.size() || !active.empty())) {
         if (active.empty() && next < edges.size() && edges[next].first > j) j = edges[next].first;
-        while (next < edges.size() && edges[next].first == j) active.push_back(&edges[next++]);
-        // Active edge list sorted by x at this scanline (insertion sort: nearly sorted already).
+        // The active edges stay sorted from line to line but where two of them cross
+        // (insertion sort: nearly sorted already); then the entering edges are merged in.
         for (size_t a = 1; a < active.size(); ++a)
             for (size_t b = a; b > 0 && active[b]->x < active[b - 1]->x; --b) std::swap(active[b], active[b - 1]);
+        const size_t old = active.size();
+        while (next < edges.size() && edges[next].first == j) active.push_back(&edges[next++]);
+        if (old > 0 && active.size() > old) std::inplace_merge(active.begin(), active.begin() + old, active.end(), by_x);
         for (size_t k = 0; k + 1 < active.size(); k += 2) {
             const FillEdge& L = *active[k];
             const FillEdge& R = *active[k + 1];
