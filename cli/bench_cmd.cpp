@@ -10,6 +10,7 @@
 #include "cli/parse.hpp"
 #include "cli/svg_plot.hpp"
 
+#include "core/exact_render.hpp"
 #include "core/generators.hpp"
 #include "core/image.hpp"
 #include "core/io.hpp"
@@ -89,7 +90,6 @@ int cmd_bench(const BenchArgs& a) {
     for (const std::string& s : split(a.aa.empty() ? (a.quick ? "none,ssaa:2,bartlett:3" : "none,ssaa:2,ssaa:4,bartlett:3,bartlett:5") : a.aa)) {
         auto v = AntiAlias::parse(s);
         if (!v) return fail(v.error().what(), 2);
-        if (v->mode == AAMode::exact) return fail("--aa exact: not available to avis bench in this build yet", 2);
         aas.push_back(*v);
     }
     const std::vector<std::string> known = algorithm_names();
@@ -187,11 +187,19 @@ int cmd_bench(const BenchArgs& a) {
                 }
                 for (const AntiAlias& aa : aas) {
                     if (si > 0 && aa.mode != AAMode::none) continue;
+                    if (aa.mode == AAMode::exact && !prepared->exact) continue;  // no exact producer
                     RenderOptions ro = base;
                     ro.aa = aa;
                     const double c0 = cpu_now();
                     const auto r0 = std::chrono::steady_clock::now();
-                    const Frame fr = render_samples(bs.scene, *cam, ro, prepared->render);
+                    Frame fr;
+                    if (aa.mode == AAMode::exact) {  // the VisibleMap, then its exact box-filtered pixels
+                        const Shader sh(bs.scene, *cam, ro.shading);
+                        Stats es;
+                        fr = render_exact(prepared->exact(sh, es), sh, a.threads);
+                    } else {
+                        fr = render_samples(bs.scene, *cam, ro, prepared->render);
+                    }
                     Row row;
                     row.render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
                     row.cpu_s = cpu_now() - c0;
