@@ -168,7 +168,7 @@ struct Builder {
         const ScreenRing &rf = facets[f].rings[0], &rg = facets[g].rings[0];
         if (rf.size() > 8 || rg.size() > 8) return false;
         int on = 0;
-        Vec2 first;
+        Vec2 first(0);
         for (const ScreenVertex& u : rf)
             for (const ScreenVertex& v : rg)
                 if (u.p.x == v.p.x && u.p.y == v.p.y) {
