@@ -1,6 +1,7 @@
 // `avis check`: every algorithm against the z-buffer, with exact depth ties told from real
 // disagreements (core/depth_tie.hpp). The rule is tested directly on projected facets; the command
 // through the binary (AVIS_BINARY), as tests/test_cli.cpp does.
+#include "cli_testing.hpp"
 #include "support.hpp"
 
 #include "core/depth_tie.hpp"
@@ -19,42 +20,9 @@
 
 namespace fs = std::filesystem;
 using namespace avis;
+using namespace avis::test;
 
 namespace {
-
-struct Run {
-    int code;
-    std::string out, err;
-};
-
-fs::path tmpdir() {
-    static const fs::path d = [] {
-        fs::path p = fs::temp_directory_path() / ("avis_check_test_" + std::to_string(::getpid()));
-        fs::create_directories(p);
-        return p;
-    }();
-    return d;
-}
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-Run run_avis(const std::string& args) {
-    const fs::path o = tmpdir() / "stdout", e = tmpdir() / "stderr";
-    const std::string cmd = std::string(AVIS_BINARY) + " " + args + " >" + o.string() + " 2>" + e.string() + " </dev/null";
-    const int st = std::system(cmd.c_str());
-    return {WIFEXITED(st) ? WEXITSTATUS(st) : 128, slurp(o), slurp(e)};
-}
-
-fs::path write(const std::string& name, const std::string& text) {
-    const fs::path p = tmpdir() / name;
-    std::ofstream(p) << text;
-    return p;
-}
 
 ScreenFacet screen(int id, std::vector<Vec3> pts) {
     ScreenFacet f;

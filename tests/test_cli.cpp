@@ -1,5 +1,7 @@
 // The `avis` command: bad input and bad flags give a one-line error naming the file and the
 // problem, a non-zero exit, and no output file; good runs write exactly what was asked.
+#include "cli_testing.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cstdio>
@@ -13,49 +15,16 @@
 #include <unistd.h>
 
 namespace fs = std::filesystem;
+using namespace avis::test;
 
 namespace {
-
-struct Run {
-    int code;
-    std::string out, err;
-};
-
-fs::path tmpdir() {
-    static const fs::path d = [] {
-        fs::path p = fs::temp_directory_path() / ("avis_cli_test_" + std::to_string(::getpid()));
-        fs::create_directories(p);
-        return p;
-    }();
-    return d;
-}
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-Run avis(const std::string& args) {
-    const fs::path o = tmpdir() / "stdout", e = tmpdir() / "stderr";
-    const std::string cmd = std::string(AVIS_BINARY) + " " + args + " >" + o.string() + " 2>" + e.string() + " </dev/null";
-    const int st = std::system(cmd.c_str());
-    return {WIFEXITED(st) ? WEXITSTATUS(st) : 128, slurp(o), slurp(e)};
-}
-
-fs::path write(const std::string& name, const std::string& text) {
-    const fs::path p = tmpdir() / name;
-    std::ofstream(p) << text;
-    return p;
-}
 
 const char* kTetra = "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
 
 // A failed run: non-zero exit, one line on stderr naming `name`, and no output file.
 void check_fails(const std::string& args, const std::string& name, const fs::path& output) {
     fs::remove(output);
-    const Run r = avis(args);
+    const Run r = run_avis(args);
     INFO("avis " << args << "\nstderr: " << r.err);
     CHECK(r.code != 0);
     CHECK(r.err.find(name) != std::string::npos);
@@ -106,7 +75,7 @@ TEST_CASE("a good run writes the image, the layers and the stats", "[cli]") {
     const fs::path mesh = write("tetra2.off", kTetra);
     const fs::path png = tmpdir() / "t.png", ids = tmpdir() / "t_ids.pfm", alpha = tmpdir() / "t_alpha.pfm",
                    stats = tmpdir() / "t.json";
-    const Run r = avis("render " + mesh.string() + " -o " + png.string() + " --ids " + ids.string() + " --alpha " +
+    const Run r = run_avis("render " + mesh.string() + " -o " + png.string() + " --ids " + ids.string() + " --alpha " +
                        alpha.string() + " --stats " + stats.string() + " --size 40x30 --aa ssaa:2");
     INFO(r.err);
     REQUIRE(r.code == 0);
@@ -118,16 +87,16 @@ TEST_CASE("a good run writes the image, the layers and the stats", "[cli]") {
     for (const char* key : {"\"load\"", "\"visibility\"", "\"shading\"", "\"output\"", "\"facets\""}) CHECK(js.find(key) != std::string::npos);
     // No temporary files are left behind.
     for (const auto& e : fs::directory_iterator(tmpdir())) CHECK(e.path().string().find(".tmp") == std::string::npos);
-    CHECK(avis("--version").out.find("avis ") == 0);
-    CHECK(avis("--help").code == 0);
+    CHECK(run_avis("--version").out.find("avis ") == 0);
+    CHECK(run_avis("--help").code == 0);
 }
 
 TEST_CASE("exact coverage (--aa exact) with both exact producers, SVG output, and its flag errors", "[cli][exact]") {
     const fs::path mesh = write("tetra3.off", kTetra);
     const fs::path a1 = tmpdir() / "e_bsp.pfm", a2 = tmpdir() / "e_scan.pfm", svg = tmpdir() / "e.svg";
     const std::string base = "render " + mesh.string() + " --size 48x32 --aa exact -q";
-    REQUIRE(avis(base + " --algo bsp -o " + (tmpdir() / "e1.png").string() + " --alpha " + a1.string()).code == 0);
-    REQUIRE(avis(base + " --algo scanline -o " + (tmpdir() / "e2.png").string() + " --alpha " + a2.string()).code == 0);
+    REQUIRE(run_avis(base + " --algo bsp -o " + (tmpdir() / "e1.png").string() + " --alpha " + a1.string()).code == 0);
+    REQUIRE(run_avis(base + " --algo scanline -o " + (tmpdir() / "e2.png").string() + " --alpha " + a2.string()).code == 0);
     // The two independent producers give the same exact coverage.
     const std::string p1 = slurp(a1), p2 = slurp(a2);
     REQUIRE(p1.size() == p2.size());
@@ -142,7 +111,7 @@ TEST_CASE("exact coverage (--aa exact) with both exact producers, SVG output, an
     }
     CHECK(maxdiff < 1e-6);  // float output of values that agree to 1e-9
     CHECK(sum > 10);
-    REQUIRE(avis(base + " --algo bsp -o " + svg.string()).code == 0);
+    REQUIRE(run_avis(base + " --algo bsp -o " + svg.string()).code == 0);
     CHECK(slurp(svg).find("<path") != std::string::npos);
     check_fails("render " + mesh.string() + " --aa exact --algo zbuffer -o " + (tmpdir() / "e3.png").string(), "--aa exact",
                 tmpdir() / "e3.png");

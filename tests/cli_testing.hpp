@@ -1,0 +1,54 @@
+// Running the `avis` binary (AVIS_BINARY) from a test: exit code, stdout and stderr, and files in
+// a per-process temporary directory.
+#pragma once
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace avis::test {
+
+namespace fs = std::filesystem;
+
+struct Run {
+    int code;
+    std::string out, err;
+};
+
+// A temporary directory of this test process, named after `prefix`.
+inline fs::path tmpdir(const std::string& prefix = "avis_test") {
+    static const fs::path d = [&] {
+        fs::path p = fs::temp_directory_path() / (prefix + "_" + std::to_string(::getpid()));
+        fs::create_directories(p);
+        return p;
+    }();
+    return d;
+}
+
+inline std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// Runs `avis ARGS` with no standard input.
+inline Run run_avis(const std::string& args) {
+    const fs::path o = tmpdir() / "stdout", e = tmpdir() / "stderr";
+    const std::string cmd = std::string(AVIS_BINARY) + " " + args + " >" + o.string() + " 2>" + e.string() + " </dev/null";
+    const int st = std::system(cmd.c_str());
+    return {WIFEXITED(st) ? WEXITSTATUS(st) : 128, slurp(o), slurp(e)};
+}
+
+// Writes `text` to a file of the temporary directory and returns its path.
+inline fs::path write(const std::string& name, const std::string& text) {
+    const fs::path p = tmpdir() / name;
+    std::ofstream(p) << text;
+    return p;
+}
+
+}  // namespace avis::test
