@@ -1,0 +1,85 @@
+// Shadows as the rest of the pipeline sees them (the course's "ombres portées"). The shadow
+// geometry itself (shadow-volume polygons, the counter, the shadow map) lives in shadowvol/;
+// core only defines what a visibility algorithm and the shading exchange with it:
+//   - per sample, a mask of the lights the visible point is in the shadow of (bit j: light j of
+//     Shader::lights()), which Shader::color() honours;
+//   - per VisibleMap region, the same mask (VisibleRegion::shadow), after the exact path has
+//     split regions into lit and shadowed pieces;
+//   - the shadow-volume polygons, for algorithms that count them themselves (the scanline).
+// A point is in the shadow of light j when the open segment from it to the light crosses a facet
+// (DESIGN.md, --shadow-mask). Every facet casts shadows, transparent ones included; only the
+// opaque visible surface receives them (transparent layers in front are lit without shadows).
+#pragma once
+
+#include "core/error.hpp"
+#include "core/geometry.hpp"
+#include "core/stats.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace avis {
+
+class Shader;
+struct ProjectedScene;
+struct VisibleMap;
+
+enum class ShadowMethod { none, volume, map };
+
+struct ShadowOptions {
+    ShadowMethod method = ShadowMethod::none;
+    double bias = 1e-3;  // shadow map: depth bias, as a fraction of the light frustum's depth range
+    int map_size = 2048;  // shadow map: resolution per side
+    static Result<ShadowMethod> parse(const std::string& s);  // none | volume | map
+};
+
+// At most this many lights can cast shadows (one bit each in a mask).
+constexpr int kMaxShadowLights = 32;
+
+// One shadow polygon ("polygone d'ombre") of light `light`: a planar convex polygon in world space
+// bounding the shadow volume of `volume`. `sign` is the course's value seen from the eye: +1 when
+// it faces the eye (a ray from the eye enters the volume through it: "PO visible"), -1 when it
+// faces away ("PO non visible"), 0 when the eye is in its plane (it then counts nowhere).
+struct ShadowPolygon {
+    Ring3 ring;
+    int light = 0;
+    int volume = -1;   // index of the volume (into ShadowVolumes::volumes)
+    int caster = -1;   // index into Scene::facets of the facet whose cap or edge it is, -1: none
+    int sign = 0;
+};
+
+// The shadow state of the scene for one camera: built once per camera by shadowvol/ and queried
+// by the algorithms. Implementations must be thread-safe for concurrent const calls.
+class Shadows {
+public:
+    virtual ~Shadows() = default;
+
+    virtual ShadowMethod method() const = 0;
+
+    // Per sample k of the shader's raster (row-major), sets mask[k] to the lights the visible
+    // point is in the shadow of. The visible point of sample k is on opaque facet winner[k] (an
+    // index into Scene::facets, -1: none, mask 0) at ndc depth depth[k] (the ray through the
+    // sample centre). `mask` is resized to the sample count. Adds stats["shadows"].
+    virtual void classify(const Shader& shader, const ProjectedScene& proj, const std::vector<int>& winner,
+                          const std::vector<double>& depth, std::vector<uint32_t>& mask, Stats& stats,
+                          int threads) const = 0;
+
+    // The exact path: `map` with every opaque region split into pieces that are either lit or in
+    // the shadow of each light (VisibleRegion::shadow set), so that shadow edges are exactly
+    // antialiased. Adds stats["shadows"].
+    virtual VisibleMap split(const VisibleMap& map, const Shader& shader, Stats& stats) const = 0;
+
+    // Shadow-volume polygons of all lights (empty for the shadow map), for algorithms that count
+    // them along their spans, and the count C0 the counter starts from at sample k for light j:
+    // the number of volumes of light j that contain the point where the ray of sample k enters
+    // the view volume (the eye for a perspective camera, unless the near plane crosses a volume
+    // boundary).
+    virtual const std::vector<ShadowPolygon>& polygons() const = 0;
+    virtual int start_count(int light, double x, double y) const = 0;
+};
+
+using ShadowsPtr = std::shared_ptr<const Shadows>;
+
+}  // namespace avis
