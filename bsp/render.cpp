@@ -6,6 +6,8 @@
 
 #include "core/fill.hpp"
 #include "core/project.hpp"
+#include "core/samples.hpp"
+#include "core/shadow.hpp"
 
 #include <chrono>
 
@@ -38,6 +40,35 @@ SampleImage render_bsp(const BspTree& tree, const Shader& shader, Stats& stats, 
     });
     const double t_project = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
+    // Shadows need the visible point of every sample before anything is shaded: a first
+    // painter's pass over the opaque fragments records, per sample, the last one drawn (the
+    // visible one) and its depth; the shadows classify them; the shading pass below then shades
+    // a sample of the visible facet with its mask (earlier, overdrawn fragments are not shaded
+    // with it: they are painted over).
+    std::vector<uint32_t> mask;
+    std::vector<int> winner;
+    if (const Shadows* sh = shader.shadows()) {
+        const size_t N = size_t(cam.width) * cam.height;
+        winner.assign(N, -1);
+        std::vector<double> depth(N, std::numeric_limits<double>::infinity());
+        parallel_rows(cam.height, threads, [&](int r0, int r1) {
+            for (size_t i = 0; i < order.size(); ++i) {
+                if (y1[i] <= r0 || y0[i] >= r1 || screen[i].rings.empty()) continue;
+                const ScreenFacet& sf = screen[i];
+                if (scene.materials[scene.facets[sf.facet].material].kt < 1) continue;
+                fill(sf, cam.width, std::max(r0, y0[i]), std::min(r1, y1[i]), [&](int x, int y, double z, const Attr&) {
+                    const size_t s = size_t(y) * cam.width + x;
+                    winner[s] = sf.facet;
+                    depth[s] = z;
+                }, false);
+            }
+        });
+        ProjectedScene none;
+        sh->classify(shader, none, winner, depth, mask, stats, threads);
+        img.shadow.assign(N, 0.f);
+        for (size_t s = 0; s < N; ++s) img.shadow[s] = winner[s] >= 0 && (mask[s] & 1u) ? 1.f : 0.f;
+    }
+
     // Fill back to front, row block by row block: each sample sees the same sequence of writes
     // whatever the number of threads.
     t0 = std::chrono::steady_clock::now();
@@ -49,7 +80,7 @@ SampleImage render_bsp(const BspTree& tree, const Shader& shader, Stats& stats, 
             const double kt = scene.materials[facet.material].kt;
             fill(sf, cam.width, std::max(r0, y0[i]), std::min(r1, y1[i]), [&](int x, int y, double, const Attr& a) {
                 const size_t s = size_t(y) * cam.width + x;
-                const Vec3 c = shader.color(sf.facet, a);
+                const Vec3 c = shader.color(sf.facet, a, !mask.empty() && winner[s] == sf.facet ? mask[s] : 0u);
                 img.color[s] = kt < 1 ? kt * c + (1 - kt) * img.color[s] : c;
                 img.cover[s] = 1.f;
                 img.id[s] = sf.id;

@@ -10,6 +10,9 @@
 #ifdef AVIS_HAVE_BSP
 #include "bsp/bsp.hpp"
 #endif
+#ifdef AVIS_HAVE_SHADOWVOL
+#include "shadowvol/shadowvol.hpp"
+#endif
 
 namespace avis::cli {
 
@@ -78,6 +81,21 @@ Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene
     std::string known;
     for (const std::string& n : algorithm_names()) known += (known.empty() ? "" : ", ") + n;
     return Error{"", 0, "--algo '" + name + "': unknown algorithm (known: " + known + ")"};
+}
+
+Result<ShadowFactory> shadow_factory(const ShadowOptions& opt, std::shared_ptr<std::optional<Error>> error) {
+    if (opt.method == ShadowMethod::none) return ShadowFactory{};
+#ifdef AVIS_HAVE_SHADOWVOL
+    return ShadowFactory{[opt, error](const Shader& shader, Stats& stats) -> ShadowsPtr {
+        auto s = make_shadows(shader, opt, stats);
+        if (s) return *s;
+        if (!*error) *error = s.error();
+        return nullptr;
+    }};
+#else
+    (void)error;
+    return Error{"", 0, "--shadows: this build has no shadowvol/ library"};
+#endif
 }
 
 }  // namespace avis::cli

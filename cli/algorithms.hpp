@@ -5,9 +5,11 @@
 #include "core/error.hpp"
 #include "core/render.hpp"
 #include "core/scene.hpp"
+#include "core/shadow.hpp"
 #include "core/visible_map.hpp"
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,5 +40,10 @@ Status check_algorithm(const std::string& name, const AlgoOptions& opt, bool exa
 // Prepares `name` for `scene` (which must outlive the result); build stats go to `stats`.
 Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene& scene, const AlgoOptions& opt,
                                             int threads, Stats& stats);
+
+// The shadows of --shadows (shadowvol's make_shadows) as a factory for RenderOptions::shadows.
+// make_shadows' first error (e.g. too many lights) is kept in `*error`; the factory then returns
+// null, and the caller must report `*error` after rendering. An error here: shadows not built in.
+Result<ShadowFactory> shadow_factory(const ShadowOptions& opt, std::shared_ptr<std::optional<Error>> error);
 
 }  // namespace avis::cli

@@ -18,6 +18,9 @@ struct RenderArgs : CameraArgs {  // the camera flags, then the rest
     std::string shading = "phong";
     std::vector<std::string> lights;
     std::string alpha, ids, stats, shadow_mask;
+    std::string shadows = "none";  // none | volume | map
+    double shadow_bias = ShadowOptions{}.bias;
+    int shadow_map_size = ShadowOptions{}.map_size;
     int threads = 0;
     bool quiet = false;
     int views = 0;  // > 0: that many views orbiting the target, output names numbered

@@ -33,7 +33,13 @@ int main(int argc, char** argv) {
     render->add_flag("-q,--quiet", r.quiet, "No progress bar, no camera line");
     render->add_option("--bsp-heuristic", r.algo_options.bsp_heuristic, "BSP partition choice: first | random | minsplit:K | balanced");
     render->add_option("--views", r.views, "Render N views orbiting the target from one prepared scene (out-000.png, ...)");
-    render->add_option("--shadow-mask", r.shadow_mask, "Write the shadowed fraction of each pixel (.pfm)");
+    render->add_option("--shadows", r.shadows, "Cast shadows: none | volume (shadow volumes, exact with --aa exact) | map")
+        ->capture_default_str();
+    render->add_option("--shadow-bias", r.shadow_bias, "Shadow map depth bias (fraction of the light's depth range)")
+        ->capture_default_str();
+    render->add_option("--shadow-map-size", r.shadow_map_size, "Shadow map resolution per side")->capture_default_str();
+    render->add_option("--shadow-mask", r.shadow_mask,
+                       "Write the fraction of each pixel covered and in the shadow of the first light (.pfm)");
     render->add_option("--seed", r.algo_options.seed, "Seed of the randomised heuristics")->capture_default_str();
 
     CheckArgs c;

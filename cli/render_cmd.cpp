@@ -11,6 +11,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -73,7 +74,22 @@ int cmd_render(const RenderArgs& a) {
                                  check_output("--ids", a.ids, {"pfm"}), check_output("--shadow-mask", a.shadow_mask, {"pfm"}),
                                  check_output("--stats", a.stats, {"json"})})
         if (!e.empty()) return fail(e, 2);
-    if (!a.shadow_mask.empty()) return fail("--shadow-mask: shadows are not implemented yet in this build", 2);
+    ShadowOptions shadow_opt;
+    {
+        auto m = ShadowOptions::parse(a.shadows);
+        if (!m) return fail(m.error().what(), 2);
+        shadow_opt.method = *m;
+    }
+    if (!std::isfinite(a.shadow_bias) || a.shadow_bias < 0 || a.shadow_bias >= 1)
+        return fail("--shadow-bias must be a finite number in [0, 1)", 2);
+    if (a.shadow_map_size < 1 || a.shadow_map_size > 16384) return fail("--shadow-map-size must be in 1..16384", 2);
+    shadow_opt.bias = a.shadow_bias;
+    shadow_opt.map_size = a.shadow_map_size;
+    if (!a.shadow_mask.empty() && shadow_opt.method == ShadowMethod::none)
+        return fail("--shadow-mask '" + a.shadow_mask + "': needs --shadows volume or --shadows map", 2);
+    auto shadow_error = std::make_shared<std::optional<Error>>();
+    auto shadows = shadow_factory(shadow_opt, shadow_error);
+    if (!shadows) return fail(shadows.error().what(), 2);
     if (a.views < 0 || a.views > 10000) return fail("--views must be in 0..10000", 2);
     std::vector<Light> lights;
     for (const std::string& s : a.lights) {
@@ -97,6 +113,7 @@ int cmd_render(const RenderArgs& a) {
     stats["aa"] = aa->str();
     stats["shading"] = a.shading;
     stats["threads"] = a.threads;
+    stats["shadows"] = a.shadows;
     stats["time"] = Stats::object();
 
     // 2. Load.
@@ -126,6 +143,7 @@ int cmd_render(const RenderArgs& a) {
     opt.aa = *aa;
     opt.shading = *shading;
     opt.threads = a.threads;
+    opt.shadows = *shadows;
 
     // 4. View-independent preparation (e.g. the BSP tree), once for all views.
     ProgressBar bar(!a.quiet);
@@ -150,12 +168,18 @@ int cmd_render(const RenderArgs& a) {
         std::optional<Shader> exact_shader;
         if (aa->mode == AAMode::exact) {  // the VisibleMap, then its exact box-filtered pixels
             exact_shader.emplace(scene, *cam, opt.shading);
+            if (opt.shadows) exact_shader->set_shadows(opt.shadows(*exact_shader, frame.stats));
             map = prepared->exact(*exact_shader, frame.stats);
+            if (const Shadows* sh = exact_shader->shadows()) map = sh->split(map, *exact_shader, frame.stats);
             Frame f = render_exact(map, *exact_shader, opt.threads);
             f.stats.update(frame.stats, true);
             frame = std::move(f);
         } else {
             frame = render_samples(scene, *cam, opt, prepared->render);
+        }
+        if (*shadow_error) {
+            const Error& e = **shadow_error;
+            return fail(e.file.empty() && !a.input.empty() ? a.input + ": " + e.what() : e.what());
         }
 
         // 5. Output: every file through a temporary file and a rename.
@@ -166,7 +190,7 @@ int cmd_render(const RenderArgs& a) {
                 if (!s) return fail(s.error().what());
             }
             for (auto [path, img] : {std::pair{svg ? std::string() : a.output, &frame.color}, std::pair{a.alpha, &frame.alpha},
-                                     std::pair{a.ids, &frame.ids}}) {
+                                     std::pair{a.ids, &frame.ids}, std::pair{a.shadow_mask, &frame.shadow}}) {
                 if (path.empty()) continue;
                 const Status s = write_image(view_name(path, v, nviews), *img);
                 if (!s) return fail(s.error().what());

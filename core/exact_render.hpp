@@ -5,7 +5,9 @@
 // evaluated at that centroid. Transparent layers are composited front to back with
 // I = Kt Ir + (1 - Kt) I_behind. alpha is the covered fraction (transparent coverage counts);
 // ids are those of the region containing the pixel centre (its nearest facet, transparent or not),
-// by exact point-in-polygon with a consistent boundary rule.
+// by exact point-in-polygon with a consistent boundary rule. Shadows: each region is shaded with its
+// shadow mask (VisibleRegion::shadow, set by Shadows::split); when the shader has shadows, the
+// frame's shadow layer is the area of the regions in the shadow of light 0.
 #pragma once
 
 #include "core/render.hpp"

@@ -176,7 +176,7 @@ SampleImage render_raycast(const Shader& shader, Stats& stats, int threads) {
     {
         PhaseTimer t(stats, "shading");
         proj = project_scene(shader);
-        shade_visible(shader, proj, winner, depth, img, threads);
+        shade_visible(shader, proj, winner, depth, img, threads, &stats);
     }
     // Ids and coverage are the ray caster's own decisions.
     for (size_t k = 0; k < nearest.size(); ++k) {

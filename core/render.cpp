@@ -80,6 +80,7 @@ Frame render_samples(const Scene& scene, const Camera& cam, const RenderOptions&
     SampleImage s;
     {
         Shader shader(scene, sc, opt.shading);
+        if (opt.shadows) shader.set_shadows(opt.shadows(shader, fr.stats));
         s = algo(shader, fr.stats);
     }
     PhaseTimer timer(fr.stats, "resolve");
@@ -87,6 +88,8 @@ Frame render_samples(const Scene& scene, const Camera& cam, const RenderOptions&
     fr.color = Image(W, H, 3);
     fr.alpha = Image(W, H, 1);
     fr.ids = Image(W, H, 1, -1.f);
+    const bool shadow = !s.shadow.empty();
+    if (shadow) fr.shadow = Image(W, H, 1);
     std::vector<double> w(n);
     double wsum = 0;
     for (int i = 0; i < n; ++i) w[i] = opt.aa.mode == AAMode::bartlett ? std::min(i + 1, n - i) : 1;
@@ -96,16 +99,18 @@ Frame render_samples(const Scene& scene, const Camera& cam, const RenderOptions&
         for (int y = y0; y < y1; ++y)
             for (int x = 0; x < W; ++x) {
                 Vec3 c(0);
-                double a = 0;
+                double a = 0, sh = 0;
                 for (int j = 0; j < n; ++j)
                     for (int i = 0; i < n; ++i) {
                         const size_t k = size_t(y * n + j) * s.width + (x * n + i);
                         c += s.color[k] * (w[i] * w[j]);
                         a += s.cover[k] * (w[i] * w[j]);
+                        if (shadow) sh += s.shadow[k] * (w[i] * w[j]);
                     }
                 float* p = fr.color.at(x, y);
                 for (int ch = 0; ch < 3; ++ch) p[ch] = float(c[ch] / wsum);
                 *fr.alpha.at(x, y) = float(a / wsum);
+                if (shadow) *fr.shadow.at(x, y) = float(sh / wsum);
                 if (n % 2 == 1) *fr.ids.at(x, y) = float(s.id[size_t(y * n + n / 2) * s.width + (x * n + n / 2)]);
             }
     });

@@ -24,10 +24,15 @@ struct AntiAlias {
     std::string str() const;
 };
 
+// Builds the shadows of the scene for a shader's camera (shadowvol's make_shadows, bound to its
+// options by the caller, who also keeps any error it meets); empty, or returning null: no shadows.
+using ShadowFactory = std::function<ShadowsPtr(const Shader& shader, Stats& stats)>;
+
 struct RenderOptions {
     ShadingMode shading = ShadingMode::phong;
     AntiAlias aa;
     int threads = 0;  // 0: all cores; the output is the same for any value
+    ShadowFactory shadows;
 };
 
 // One value per sample of the sample grid (the camera's raster).
@@ -36,6 +41,8 @@ struct SampleImage {
     std::vector<Vec3> color;   // shaded, transparency composited, background where uncovered
     std::vector<float> cover;  // 1 where a facet covers the sample, else 0
     std::vector<int> id;       // facet id of the nearest facet (transparent or not), or -1
+    std::vector<float> shadow; // 1 where the opaque visible point is in the shadow of light 0
+                               // (empty when the renderer had no shadows)
 
     SampleImage() = default;
     SampleImage(int w, int h, const Vec3& background)
@@ -47,6 +54,8 @@ struct Frame {
     Image color;  // linear RGB
     Image alpha;  // covered fraction
     Image ids;    // facet id at the pixel centre, or -1
+    Image shadow; // --shadow-mask: fraction of the pixel covered by a facet in the shadow of light 0
+                  // (empty without shadows)
     Stats stats;
 };
 
@@ -56,7 +65,8 @@ using SampleRenderer = std::function<SampleImage(const Shader& shader, Stats& st
 // Renders through `algo` at n x n samples per pixel and filters: box for ssaa, tent weights
 // w(i) = min(i + 1, n - i) per axis for bartlett (the course's filter: the largest weight at
 // the centre). The ids are those of the sample at the pixel centre (an extra 1-spp pass when n
-// is even).
+// is even). With opt.shadows, the shadows are built for the sample grid's camera and handed to
+// the algorithm through its Shader; the shadow mask is filtered like the alpha.
 Frame render_samples(const Scene& scene, const Camera& cam, const RenderOptions& opt, const SampleRenderer& algo);
 
 // Runs `body(row_begin, row_end)` over [0, height) in fixed blocks of rows, in parallel. Blocks

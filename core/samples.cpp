@@ -45,8 +45,19 @@ struct Layer {
 }  // namespace
 
 long long shade_visible(const Shader& shader, const ProjectedScene& proj, const std::vector<int>& winner,
-                        const std::vector<double>& depth, SampleImage& img, int threads) {
+                        const std::vector<double>& depth, SampleImage& img, int threads, Stats* stats,
+                        const std::vector<uint32_t>* shadow) {
     const int W = img.width;
+    std::vector<uint32_t> classified;
+    if (!shadow && shader.shadows()) {
+        Stats ignored;
+        shader.shadows()->classify(shader, proj, winner, depth, classified, stats ? *stats : ignored, threads);
+        shadow = &classified;
+    }
+    if (shadow) {
+        img.shadow.assign(winner.size(), 0.f);
+        for (size_t k = 0; k < winner.size(); ++k) img.shadow[k] = winner[k] >= 0 && ((*shadow)[k] & 1u) ? 1.f : 0.f;
+    }
     std::atomic<long long> layers{0};
     parallel_rows(img.height, threads, [&](int y0, int y1) {
         for (int f : proj.opaque) {
@@ -55,7 +66,7 @@ long long shade_visible(const Shader& shader, const ProjectedScene& proj, const 
             fill(proj.facets[f], W, y0, y1, [&](int i, int j, double, const Attr& a) {
                 const size_t k = size_t(j) * W + i;
                 if (winner[k] != f) return;
-                img.color[k] = shader.color(f, a);
+                img.color[k] = shader.color(f, a, shadow ? (*shadow)[k] : 0u);
                 img.id[k] = id;
                 img.cover[k] = 1;
             });

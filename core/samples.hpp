@@ -27,7 +27,11 @@ ProjectedScene project_scene(const Shader& shader);
 // opaque depth, composited back to front per sample with I = Kt Ir + (1 - Kt) I_behind (equal
 // depths: the facet first in the scene ends in front). Sets color, cover and id of `img`.
 // Returns the number of transparent layers composited.
+// Shadows: when shader.shadows() is set, the opaque samples are shaded with the light masks its
+// classify() gives (its statistics go to `stats`; img.shadow is set from light 0); `shadow`, when given, is a mask per
+// sample computed by the algorithm itself (the scanline's own counter) and used instead.
 long long shade_visible(const Shader& shader, const ProjectedScene& proj, const std::vector<int>& winner,
-                        const std::vector<double>& depth, SampleImage& img, int threads);
+                        const std::vector<double>& depth, SampleImage& img, int threads, Stats* stats = nullptr,
+                        const std::vector<uint32_t>* shadow = nullptr);
 
 }  // namespace avis

@@ -20,21 +20,25 @@ Vec3 facet_normal(const Facet& f) {
     return l > 0 ? n / l : Vec3(0);
 }
 
+Vec3 light_term(const Light& L, const Material& m, const Vec3& p, const Vec3& n, const Vec3& to_eye) {
+    Vec3 l = L.kind == Light::Kind::point ? L.position - p : L.position;
+    const double ll = glm::length(l);
+    if (!(ll > 0)) return Vec3(0);
+    l /= ll;
+    const double nl = glm::dot(n, l);
+    if (nl <= 0) return Vec3(0);
+    Vec3 I = m.kd * nl * m.color * L.intensity;
+    const Vec3 r = 2.0 * nl * n - l;
+    const double rv = glm::dot(r, to_eye);
+    if (rv > 0 && m.ks > 0) I += m.ks * std::pow(rv, m.n) * L.intensity;
+    return I;
+}
+
 Vec3 illuminate(const std::vector<Light>& lights, const Vec3& ambient, const Material& m, const Vec3& p,
-                const Vec3& n, const Vec3& to_eye) {
+                const Vec3& n, const Vec3& to_eye, uint32_t shadowed) {
     Vec3 I = m.ka * ambient * m.color;
-    for (const Light& L : lights) {
-        Vec3 l = L.kind == Light::Kind::point ? L.position - p : L.position;
-        const double ll = glm::length(l);
-        if (!(ll > 0)) continue;
-        l /= ll;
-        const double nl = glm::dot(n, l);
-        if (nl <= 0) continue;
-        I += m.kd * nl * m.color * L.intensity;
-        const Vec3 r = 2.0 * nl * n - l;
-        const double rv = glm::dot(r, to_eye);
-        if (rv > 0 && m.ks > 0) I += m.ks * std::pow(rv, m.n) * L.intensity;
-    }
+    for (size_t j = 0; j < lights.size(); ++j)
+        if (j >= 32 || !(shadowed >> j & 1u)) I += light_term(lights[j], m, p, n, to_eye);
     return I;
 }
 
@@ -61,7 +65,10 @@ Shader::Shader(const Scene& scene, const Camera& cam, ShadingMode mode) : scene_
     const size_t n = scene.facets.size();
     side_.resize(n);
     normal_.resize(n);
-    if (mode == ShadingMode::flat) flat_.resize(n);
+    if (mode == ShadingMode::flat) {
+        flat_.resize(n);
+        flat_at_.resize(n);
+    }
     for (size_t i = 0; i < n; ++i) {
         const Facet& f = scene.facets[i];
         normal_[i] = facet_normal(f);
@@ -71,6 +78,7 @@ Shader::Shader(const Scene& scene, const Camera& cam, ShadingMode mode) : scene_
             Vec3 c(0);
             for (const Vec3& p : f.rings.empty() ? Ring3{} : f.rings[0]) c += p;
             if (!f.rings.empty() && !f.rings[0].empty()) c /= double(f.rings[0].size());
+            flat_at_[i] = c;
             flat_[i] = illuminate(lights_, scene.ambient, material(i), c, normal_[i] * side_[i], cam.to_eye(c));
         }
     }
@@ -188,14 +196,31 @@ Attr Shader::attr_at(int facet, const Vec2& raster) const {
     return interpolate(facet, p + (q - p) * t);
 }
 
-Vec3 Shader::color(int facet, const Attr& a) const {
+Vec3 Shader::color(int facet, const Attr& a, uint32_t shadowed) const {
     switch (mode_) {
-        case ShadingMode::flat: return flat_[facet];
-        case ShadingMode::gouraud: return a.color;
+        case ShadingMode::flat: {
+            if (!shadowed) return flat_[facet];
+            const Vec3& c = flat_at_[facet];
+            return illuminate(lights_, scene_.ambient, material(facet), c, normal_[facet] * side_[facet], cam_.to_eye(c),
+                              shadowed);
+        }
+        case ShadingMode::gouraud: {
+            if (!shadowed) return a.color;
+            const Material& m = material(facet);
+            const Vec3 ambient = m.ka * scene_.ambient * m.color;
+            const uint32_t all = lights_.size() >= 32 ? ~0u : (1u << lights_.size()) - 1;
+            if ((shadowed & all) == all) return ambient;
+            const double l = glm::length(a.normal);
+            const Vec3 n = l > 0 ? a.normal / l : normal_[facet] * side_[facet];
+            Vec3 c = a.color;
+            for (size_t j = 0; j < lights_.size() && j < 32; ++j)
+                if (shadowed >> j & 1u) c -= light_term(lights_[j], m, a.world, n, cam_.to_eye(a.world));
+            return glm::max(c, ambient);
+        }
         case ShadingMode::phong: {
             const double l = glm::length(a.normal);
             const Vec3 n = l > 0 ? a.normal / l : normal_[facet] * side_[facet];
-            return illuminate(lights_, scene_.ambient, material(facet), a.world, n, cam_.to_eye(a.world));
+            return illuminate(lights_, scene_.ambient, material(facet), a.world, n, cam_.to_eye(a.world), shadowed);
         }
     }
     return Vec3(0);

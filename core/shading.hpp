@@ -7,7 +7,9 @@
 #include "core/camera.hpp"
 #include "core/project.hpp"
 #include "core/scene.hpp"
+#include "core/shadow.hpp"
 
+#include <cstdint>
 #include <vector>
 
 namespace avis {
@@ -15,9 +17,12 @@ namespace avis {
 enum class ShadingMode { flat, gouraud, phong };
 
 // Intensity at a point with normal `n` (unit, facing the viewer) seen along `to_eye` (unit).
-// `ambient` is Ia; point lights have no distance attenuation.
+// `ambient` is Ia; point lights have no distance attenuation. Lights whose bit is set in
+// `shadowed` (light j: bit j) add nothing: the point is in their shadow.
 Vec3 illuminate(const std::vector<Light>& lights, const Vec3& ambient, const Material& m, const Vec3& p,
-                const Vec3& n, const Vec3& to_eye);
+                const Vec3& n, const Vec3& to_eye, uint32_t shadowed = 0);
+// The diffuse + specular term of one light at that point (what the light adds to the ambient).
+Vec3 light_term(const Light& light, const Material& m, const Vec3& p, const Vec3& n, const Vec3& to_eye);
 
 // Sets up the per-vertex attributes of facets for a camera and shades their samples.
 class Shader {
@@ -37,8 +42,18 @@ public:
     // the ray through (x, y) meets the plane at the world point, whose attributes are
     // interpolated as for clip_rings(facet, piece). For region shading (exact coverage).
     Attr attr_at(int facet, const Vec2& raster) const;
-    // The colour of a sample of facet `facet` with interpolated attributes `a`.
-    Vec3 color(int facet, const Attr& a) const;
+    // The colour of a sample of facet `facet` with interpolated attributes `a`, in the shadow of
+    // the lights whose bits are set in `shadowed`. Flat and Phong drop those lights' terms
+    // exactly. Gouraud interpolates one intensity for all lights: in the shadow of every light
+    // the sample gets the ambient term exactly; in the shadow of some of them, their terms are
+    // evaluated at the sample (position, interpolated normal) and subtracted, never going below
+    // the ambient term.
+    Vec3 color(int facet, const Attr& a, uint32_t shadowed = 0) const;
+
+    // The shadows the visibility algorithms and color() consult (none by default). Built for
+    // this shader's camera by shadowvol/ (RenderOptions::shadows).
+    void set_shadows(ShadowsPtr s) { shadows_ = std::move(s); }
+    const Shadows* shadows() const { return shadows_.get(); }
 
     const Scene& scene() const { return scene_; }
     const Camera& camera() const { return cam_; }
@@ -60,6 +75,8 @@ private:
     std::vector<double> side_;       // +1 front face towards the eye, -1 back face
     std::vector<Vec3> normal_;       // geometric unit normal per facet
     std::vector<Vec3> flat_;         // flat intensity per facet (flat mode)
+    std::vector<Vec3> flat_at_;      // the point it is evaluated at (the outer ring's vertex mean)
+    ShadowsPtr shadows_;
     Mat4 inv_viewproj_{1.0};
 };
 

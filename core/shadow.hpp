@@ -61,7 +61,9 @@ public:
     // Per sample k of the shader's raster (row-major), sets mask[k] to the lights the visible
     // point is in the shadow of. The visible point of sample k is on opaque facet winner[k] (an
     // index into Scene::facets, -1: none, mask 0) at ndc depth depth[k] (the ray through the
-    // sample centre). `mask` is resized to the sample count. Adds stats["shadows"].
+    // sample centre). `mask` is resized to the sample count. `proj` is the algorithm's projected
+    // scene when it has one; it may be empty (the BSP has fragments instead): implementations
+    // must not need it. Adds stats["shadows"].
     virtual void classify(const Shader& shader, const ProjectedScene& proj, const std::vector<int>& winner,
                           const std::vector<double>& depth, std::vector<uint32_t>& mask, Stats& stats,
                           int threads) const = 0;

@@ -40,7 +40,8 @@ std::string hex_color(const Vec3& c) {
 
 struct Key {
     std::vector<int> ids;  // facet, then layer facets
-    bool operator<(const Key& o) const { return ids < o.ids; }
+    uint32_t shadow = 0;   // lit and shadowed parts of a facet are separate paths
+    bool operator<(const Key& o) const { return ids != o.ids ? ids < o.ids : shadow < o.shadow; }
 };
 
 struct Group {
@@ -136,6 +137,7 @@ std::string encode_svg(const VisibleMap& map, const Shader& shader) {
             Key key;
             key.ids.push_back(r.facet);
             for (uint32_t l = 0; l < r.layer_count; ++l) key.ids.push_back(map.layers[r.layer_first + l].facet);
+            key.shadow = r.shadow;
             Group& g = groups[key];
             const double a = map.area(p, r);
             g.area += a;

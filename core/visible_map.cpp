@@ -118,7 +118,7 @@ namespace avis {
 VisibleMapBuilder::VisibleMapBuilder(int width, int height) : width_(std::max(0, width)), height_(std::max(0, height)) {}
 
 void VisibleMapBuilder::add_piece(int i, int j, const Vec2* v, size_t n, int facet, int id,
-                                  const std::vector<VisibleLayer>& layers) {
+                                  const std::vector<VisibleLayer>& layers, uint32_t shadow) {
     if (i < 0 || j < 0 || i >= width_ || j >= height_ || n < 3) return;
     const double a = ring_area_local(v, n, Vec2(i, j));
     if (a == 0 || !std::isfinite(a)) return;
@@ -127,6 +127,7 @@ void VisibleMapBuilder::add_piece(int i, int j, const Vec2* v, size_t n, int fac
     e.region.id = id;
     e.region.first = uint32_t(points_.size());
     e.region.count = uint32_t(n);
+    e.region.shadow = shadow;
     if (a > 0) points_.insert(points_.end(), v, v + n);
     else points_.insert(points_.end(), std::make_reverse_iterator(v + n), std::make_reverse_iterator(v));
     e.region.layer_first = uint32_t(layers_.size());
@@ -135,11 +136,13 @@ void VisibleMapBuilder::add_piece(int i, int j, const Vec2* v, size_t n, int fac
     entries_.push_back(e);
 }
 
-void VisibleMapBuilder::add_full_pixel(int i, int j, int facet, int id, const std::vector<VisibleLayer>& layers) {
+void VisibleMapBuilder::add_full_pixel(int i, int j, int facet, int id, const std::vector<VisibleLayer>& layers,
+                                       uint32_t shadow) {
     if (i < 0 || j < 0 || i >= width_ || j >= height_) return;
     Entry e{uint32_t(size_t(j) * width_ + i), {}};
     e.region.facet = facet;
     e.region.id = id;
+    e.region.shadow = shadow;
     e.region.layer_first = uint32_t(layers_.size());
     e.region.layer_count = uint32_t(layers.size());
     layers_.insert(layers_.end(), layers.begin(), layers.end());
@@ -172,7 +175,7 @@ void clip_axis(const Ring2& in, int axis, double c, bool keep_above, Ring2& out)
 }  // namespace
 
 void VisibleMapBuilder::add_convex_region(const Vec2* v, size_t n, int facet, int id,
-                                          const std::vector<VisibleLayer>& layers) {
+                                          const std::vector<VisibleLayer>& layers, uint32_t shadow) {
     if (n < 3) return;
     Ring2 poly(v, v + n);
     if (signed_area(poly) < 0) std::reverse(poly.begin(), poly.end());
@@ -191,8 +194,8 @@ void VisibleMapBuilder::add_convex_region(const Vec2* v, size_t n, int facet, in
             clip_axis(strip, 0, i, true, tmp);
             clip_axis(tmp, 0, i + 1, false, cell);
             if (cell.empty()) continue;
-            if (ring_area_local(cell.data(), cell.size(), Vec2(i, j)) == 1.0) add_full_pixel(i, j, facet, id, layers);
-            else add_piece(i, j, cell.data(), cell.size(), facet, id, layers);
+            if (ring_area_local(cell.data(), cell.size(), Vec2(i, j)) == 1.0) add_full_pixel(i, j, facet, id, layers, shadow);
+            else add_piece(i, j, cell.data(), cell.size(), facet, id, layers, shadow);
         }
     }
 }

@@ -26,6 +26,8 @@ struct VisibleRegion {
     int id = -1;     // its facet id, -1 with facet
     uint32_t first = 0, count = 0;              // vertices in VisibleMap::points; count 0: the whole pixel
     uint32_t layer_first = 0, layer_count = 0;  // transparent facets in front, front to back
+    uint32_t shadow = 0;  // bit j: the region is in the shadow of light j (core/shadow.hpp); set by
+                          // Shadows::split, which cuts regions at shadow boundaries first
 };
 
 struct VisibleMap {
@@ -71,13 +73,16 @@ public:
     VisibleMapBuilder(int width, int height);
     // A convex region inside pixel (i, j) (either orientation; zero-area regions are ignored).
     // `layers`: the transparent facets in front of it, front to back.
+    // `shadow`: the region's shadow mask (VisibleRegion::shadow).
     void add_piece(int i, int j, const Vec2* v, size_t n, int facet, int id,
-                   const std::vector<VisibleLayer>& layers = {});
-    void add_full_pixel(int i, int j, int facet, int id, const std::vector<VisibleLayer>& layers = {});
+                   const std::vector<VisibleLayer>& layers = {}, uint32_t shadow = 0);
+    void add_full_pixel(int i, int j, int facet, int id, const std::vector<VisibleLayer>& layers = {},
+                        uint32_t shadow = 0);
     // A convex polygon anywhere (either orientation): split at the pixel grid into per-pixel
     // pieces, clipped to the raster. Cut points lie exactly on the grid line that cuts them; pixels
     // wholly inside are stored as whole pixels.
-    void add_convex_region(const Vec2* v, size_t n, int facet, int id, const std::vector<VisibleLayer>& layers = {});
+    void add_convex_region(const Vec2* v, size_t n, int facet, int id, const std::vector<VisibleLayer>& layers = {},
+                           uint32_t shadow = 0);
     VisibleMap finish();
 
 private:

@@ -52,7 +52,7 @@ SampleImage render_zbuffer(const Shader& shader, Stats& stats, int threads) {
     long long layers;
     {
         PhaseTimer t(stats, "shading");
-        layers = shade_visible(shader, proj, winner, depth, img, threads);
+        layers = shade_visible(shader, proj, winner, depth, img, threads, &stats);
     }
     stats["algorithm"] = "zbuffer";
     stats["facets_in_view"] = proj.opaque.size() + proj.transparent.size();
