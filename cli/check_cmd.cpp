@@ -110,14 +110,9 @@ int cmd_check(const CheckArgs& a) {
         }
     algos.erase(std::remove(algos.begin(), algos.end(), "zbuffer"), algos.end());
 
-    Scene scene;
-    if (a.input.empty()) {
-        scene = demo_scene();
-    } else {
-        auto s = load_input(a.input);
-        if (!s) return fail(s.error().what());
-        scene = std::move(*s);
-    }
+    auto loaded = load_input_or_demo(a.input);
+    if (!loaded) return fail(loaded.error().what());
+    Scene scene = std::move(*loaded);
     const Bounds bounds = scene.bounds();
     bool fitted = false;
     const CameraSpec spec = choose_camera(*view, scene, bounds, fitted);

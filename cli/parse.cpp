@@ -1,5 +1,7 @@
 #include "cli/parse.hpp"
 
+#include "core/io.hpp"
+
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -66,6 +68,11 @@ std::string extension(const std::string& path) {
     std::string e = path.substr(dot + 1);
     for (char& c : e) c = char(std::tolower((unsigned char)c));
     return e;
+}
+
+Result<Scene> load_input_or_demo(const std::string& input) {
+    if (input.empty()) return demo_scene();
+    return load_input(input);
 }
 
 }  // namespace avis::cli

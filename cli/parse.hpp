@@ -14,5 +14,7 @@ Result<std::pair<int, int>> parse_size(const std::string& flag, const std::strin
 Result<Light> parse_light(const std::string& flag, const std::string& s);
 // Lower-case extension without the dot ("" when none).
 std::string extension(const std::string& path);
+// The scene of a command's INPUT argument: the built-in demo scene when `input` is empty.
+Result<Scene> load_input_or_demo(const std::string& input);
 
 }  // namespace avis::cli

@@ -120,13 +120,9 @@ int cmd_render(const RenderArgs& a) {
     Scene scene;
     {
         PhaseTimer t(stats, "load");
-        if (a.input.empty()) {
-            scene = demo_scene();
-        } else {
-            auto s = load_input(a.input);
-            if (!s) return fail(s.error().what());
-            scene = std::move(*s);
-        }
+        auto s = load_input_or_demo(a.input);
+        if (!s) return fail(s.error().what());
+        scene = std::move(*s);
         if (!lights.empty()) scene.lights = lights;
         if (*shading != ShadingMode::flat) compute_vertex_normals(scene);
     }
