@@ -1,0 +1,49 @@
+// The shadow-volume counter for sample-based algorithms (course: "OMBRES PORTEES", volumes d'ombre,
+// the counter C): C = C0 (volumes containing the start of the ray) + the signs of the shadow
+// polygons strictly in front of the visible point (+1 "PO visible", -1 "PO non visible");
+// the point is in the shadow when C > 0.
+#pragma once
+
+#include "core/shading.hpp"
+#include "core/shadow.hpp"
+#include "shadowvol/volumes.hpp"
+
+#include <vector>
+
+namespace avis::shadow {
+
+class VolumeShadows final : public Shadows {
+public:
+    // Builds the volumes of shader.lights() for shader.camera() and projects their polygons on its
+    // raster. The shader (its scene and camera) must outlive this object.
+    VolumeShadows(const Shader& shader, Stats& stats);
+
+    ShadowMethod method() const override { return ShadowMethod::volume; }
+    void classify(const Shader& shader, const ProjectedScene& proj, const std::vector<int>& winner,
+                  const std::vector<double>& depth, std::vector<uint32_t>& mask, Stats& stats,
+                  int threads) const override;
+    VisibleMap split(const VisibleMap& map, const Shader& shader, Stats& stats) const override;
+    const std::vector<ShadowPolygon>& polygons() const override { return vol_.polygons; }
+    int start_count(int light, double x, double y) const override;
+
+    // The counter C of light `light` at every sample (0 where winner[k] < 0): what classify()
+    // thresholds. Rasterizes every polygon of the light with core's clip/project/fill and adds its
+    // sign where it is strictly in front of the visible depth, except on its own caster facet.
+    std::vector<int> counts(int light, const std::vector<int>& winner, const std::vector<double>& depth,
+                            int threads) const;
+
+    // The counter at world point p, exactly, without rasterizing: the sum over the light's volumes
+    // of the caps crossed by the segment p -> light (a point on a boundary is not inside). What
+    // counts() gives at a visible point p away from exact ties.
+    int count_at(int light, const Vec3& p) const;
+
+    const ShadowVolumes& volumes() const { return vol_; }
+
+private:
+    const Camera& cam_;
+    ShadowVolumes vol_;
+    std::vector<ScreenFacet> screen_;  // per polygon, projected (empty rings: outside the view)
+    std::vector<int> ylo_, yhi_;
+};
+
+}  // namespace avis::shadow

@@ -1,0 +1,439 @@
+// Shadow-volume construction (course: "OMBRES PORTEES", volumes d'ombre; Crow 1977, "Shadow
+// algorithms for computer graphics"; Bergeron 1986, "A general version of Crow's shadow volumes"
+// for the count of a point: the number of light-facing caps between it and the light).
+#include "shadowvol/volumes.hpp"
+
+#include "core/convex_pieces.hpp"
+#include "core/exact.hpp"
+#include "core/triangulate.hpp"
+
+#include <CGAL/FPU.h>
+#include <CGAL/Interval_nt.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <tuple>
+
+namespace avis::shadow {
+namespace {
+
+// Removes repeated consecutive vertices and vertices collinear with their neighbours (exact).
+std::vector<Vec3> clean_ring3(const Ring3& in) {
+    std::vector<Vec3> r;
+    for (const Vec3& p : in)
+        if (r.empty() || p != r.back()) r.push_back(p);
+    while (r.size() > 1 && r.front() == r.back()) r.pop_back();
+    bool changed = true;
+    while (changed && r.size() >= 3) {
+        changed = false;
+        for (size_t i = 0; i < r.size() && r.size() >= 3; ++i) {
+            const size_t n = r.size();
+            const Vec3& a = r[(i + n - 1) % n];
+            const Vec3& c = r[(i + 1) % n];
+            if (a == c || exact::collinear(a, r[i], c)) {
+                r.erase(r.begin() + long(i));
+                changed = true;
+                break;
+            }
+        }
+    }
+    return r;
+}
+
+bool lexless(const Vec3& a, const Vec3& b) { return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z); }
+
+// Sign of a piece's plane (by its winding) at x: +1 on the side its normal points to.
+int plane_side(const Cap& c, const HPoint& x) {
+    return orient(HPoint::finite(c.v[0]), HPoint::finite(c.v[1]), HPoint::finite(c.v[2]), x);
+}
+
+// The signed volume of a closed object's pieces, by interval arithmetic: +1 outward, -1 inward,
+// 0 undecided (or zero).
+int volume_sign(const std::vector<Cap>& caps, const Vec3& ref) {
+    using IA = CGAL::Interval_nt<false>;
+    CGAL::Protect_FPU_rounding<true> guard;
+    IA sum(0);
+    for (const Cap& c : caps) {
+        const Vec3& a = c.v[0];
+        for (size_t i = 1; i + 1 < c.v.size(); ++i) {
+            const Vec3& b = c.v[i];
+            const Vec3& d = c.v[i + 1];
+            const IA ax = IA(a.x) - ref.x, ay = IA(a.y) - ref.y, az = IA(a.z) - ref.z;
+            const IA bx = IA(b.x) - ref.x, by = IA(b.y) - ref.y, bz = IA(b.z) - ref.z;
+            const IA dx = IA(d.x) - ref.x, dy = IA(d.y) - ref.y, dz = IA(d.z) - ref.z;
+            sum += ax * (by * dz - bz * dy) - ay * (bx * dz - bz * dx) + az * (bx * dy - by * dx);
+        }
+    }
+    if (sum.inf() > 0) return 1;
+    if (sum.sup() < 0) return -1;
+    return 0;
+}
+
+// Half-edges of an object's pieces, matched into edges: true when every directed edge (a, b)
+// appears once and its twin (b, a) once (a closed, consistently oriented 2-manifold surface).
+// twin[piece][i] = (piece', i') of the twin of edge i of piece.
+bool match_edges(const std::vector<Cap>& caps, std::vector<std::vector<std::pair<int, int>>>& twin) {
+    struct Half {
+        Vec3 lo, hi;
+        bool forward;  // a == lo
+        int piece, edge;
+    };
+    std::vector<Half> h;
+    twin.assign(caps.size(), {});
+    for (size_t p = 0; p < caps.size(); ++p) {
+        const auto& v = caps[p].v;
+        twin[p].assign(v.size(), {-1, -1});
+        for (size_t i = 0; i < v.size(); ++i) {
+            const Vec3& a = v[i];
+            const Vec3& b = v[(i + 1) % v.size()];
+            const bool fw = lexless(a, b);
+            h.push_back({fw ? a : b, fw ? b : a, fw, int(p), int(i)});
+        }
+    }
+    std::sort(h.begin(), h.end(), [](const Half& x, const Half& y) {
+        if (x.lo != y.lo) return lexless(x.lo, y.lo);
+        if (x.hi != y.hi) return lexless(x.hi, y.hi);
+        return x.forward > y.forward;
+    });
+    for (size_t i = 0; i < h.size();) {
+        size_t j = i;
+        while (j < h.size() && h[j].lo == h[i].lo && h[j].hi == h[i].hi) ++j;
+        if (j - i != 2 || !h[i].forward || h[i + 1].forward) return false;
+        twin[h[i].piece][h[i].edge] = {h[i + 1].piece, h[i + 1].edge};
+        twin[h[i + 1].piece][h[i + 1].edge] = {h[i].piece, h[i].edge};
+        i = j;
+    }
+    return true;
+}
+
+// The winding number of a closed, outward-oriented object around a finite point l: minus the signed
+// crossings of a ray from l to infinity (entering +1). Tries a few fixed directions until one meets
+// no edge or vertex exactly; returns false when none does.
+bool winding_at(const std::vector<Cap>& caps, const HPoint& l, int& w) {
+    static const std::array<Vec3, 6> dirs = {Vec3(0.5772156649, 0.3183098862, 0.7071067812),
+                                             Vec3(-0.2718281828, 0.8414709848, -0.1414213562),
+                                             Vec3(0.6931471806, -0.5403023059, 0.2236067977),
+                                             Vec3(-0.3010299957, -0.4342944819, 0.9129452507),
+                                             Vec3(0.1234567891, 0.9876543211, 0.3333333333),
+                                             Vec3(-0.7777777777, 0.1111111111, -0.6180339887)};
+    for (const Vec3& d : dirs) {
+        const HPoint far = HPoint::at_infinity(d);
+        int sum = 0;
+        bool tie = false;
+        for (const Cap& c : caps) {
+            const Crossing x = cross_convex(l, far, c.v);
+            if (x.tie) {
+                tie = true;
+                break;
+            }
+            if (x.inside) sum += plane_side(c, l) > 0 ? 1 : -1;  // from the front side: entering
+        }
+        if (!tie) {
+            w = -sum;
+            return true;
+        }
+    }
+    return false;
+}
+
+struct Builder {
+    explicit Builder(ShadowVolumes& o) : out(o) {}
+    ShadowVolumes& out;
+    double extrude = 1;                 // distance beyond every relevant point
+    std::array<HPoint, 8> near_box;     // corners of a box around the near rectangle
+    Bounds near_bounds;
+    Vec3 near_centre{0};
+    bool perspective = true;
+
+    Vec3 extruded(const HPoint& l, const Vec3& a) const {
+        const Vec3 d = l.w ? a - l.v : -l.v;
+        const double len = glm::length(d);
+        return a + d * (extrude / len);
+    }
+
+    // The quad of edge (a, b) of cap c (next vertex c3), with the volume's inside on orient(L, a, b, c3)'s side.
+    void add_quad(int vol, int light, const HPoint& l, const Vec3& a, const Vec3& b, const Vec3& c3, int caster) {
+        const int in = orient(l, HPoint::finite(a), HPoint::finite(b), HPoint::finite(c3));
+        const int se = orient(l, HPoint::finite(a), HPoint::finite(b), out.eye);
+        ShadowPolygon p;
+        p.ring = {a, b, extruded(l, b), extruded(l, a)};
+        p.light = light;
+        p.volume = vol;
+        p.caster = caster;
+        p.sign = se == 0 ? 0 : (se == in ? -1 : 1);
+        out.polygons.push_back(std::move(p));
+        out.quad.push_back(1);
+    }
+    void add_cap(int vol, int light, const HPoint& l, const Cap& c) {
+        const int sl = plane_side(c, l);
+        const int se = plane_side(c, out.eye);
+        ShadowPolygon p;
+        p.ring = c.v;
+        p.light = light;
+        p.volume = vol;
+        p.caster = c.facet;
+        p.sign = se == 0 ? 0 : (se == sl ? 1 : -1);
+        out.polygons.push_back(std::move(p));
+        out.quad.push_back(0);
+    }
+
+    // How the near box meets a per-piece volume: 1 inside, 0 outside, -1 mixed.
+    int near_state_piece(const HPoint& l, const Cap& c) const {
+        bool all_in = true;
+        const int sl = plane_side(c, l);
+        const auto test = [&](auto&& side_in) {  // returns false when the whole box is outside
+            int in = 0;
+            for (const HPoint& k : near_box) in += side_in(k) ? 1 : 0;
+            if (in != 8) all_in = false;
+            return in != 0;
+        };
+        if (!test([&](const HPoint& k) { return plane_side(c, k) == -sl; })) return 0;
+        const size_t n = c.v.size();
+        const int s_in = orient(l, HPoint::finite(c.v[0]), HPoint::finite(c.v[1]), HPoint::finite(c.v[2]));
+        for (size_t i = 0; i < n; ++i) {
+            const HPoint a = HPoint::finite(c.v[i]), b = HPoint::finite(c.v[(i + 1) % n]);
+            if (!test([&](const HPoint& k) { return orient(l, a, b, k) == s_in; })) return 0;
+        }
+        return all_in ? 1 : -1;
+    }
+
+    // True when polygon p may meet the near box: the box straddles (or touches) its plane and their
+    // bounding boxes overlap.
+    bool near_meets(const ShadowPolygon& p, const HPoint& l, bool quad) const {
+        int pos = 0, neg = 0;
+        for (const HPoint& k : near_box) {
+            const int s = quad ? orient(l, HPoint::finite(p.ring[0]), HPoint::finite(p.ring[1]), k)
+                               : orient(HPoint::finite(p.ring[0]), HPoint::finite(p.ring[1]),
+                                        HPoint::finite(p.ring[2]), k);
+            pos += s >= 0;
+            neg += s <= 0;
+        }
+        if (pos == 0 || neg == 0) return false;
+        Bounds b;
+        for (const Vec3& v : p.ring) b.add(v);
+        return !(b.hi.x < near_bounds.lo.x || b.lo.x > near_bounds.hi.x || b.hi.y < near_bounds.lo.y ||
+                 b.lo.y > near_bounds.hi.y || b.hi.z < near_bounds.lo.z || b.lo.z > near_bounds.hi.z);
+    }
+
+    void finish_volume(int vol, const HPoint& l) {
+        ShadowVolume& v = out.volumes[vol];
+        v.polygon_count = int(out.polygons.size()) - v.first_polygon;
+        v.eye = perspective ? out.count(v, out.eye) : -1;
+        int state;
+        if (v.object < 0) {
+            state = near_state_piece(l, v.caps[0]);
+        } else {
+            bool meets = false;
+            for (int k = v.first_polygon; k < v.first_polygon + v.polygon_count && !meets; ++k) {
+                meets = near_meets(out.polygons[k], l, out.quad[k] != 0);
+            }
+            state = meets ? -1 : out.count(v, HPoint::finite(near_centre));
+        }
+        if (state < 0) {
+            v.per_pixel = true;
+            // Caps a segment from the near box to the light can cross: their boxes meet the box of
+            // the near box and the light (or the near box swept towards a directional light).
+            Bounds reach = near_bounds;
+            if (l.w) reach.add(l.v);
+            else
+                for (int i = 0; i < 8; ++i) reach.add(near_bounds.corner(i) + l.v * (extrude / glm::length(l.v)));
+            for (size_t c = 0; c < v.caps.size(); ++c) {
+                Bounds b;
+                for (const Vec3& p : v.caps[c].v) b.add(p);
+                if (!(b.hi.x < reach.lo.x || b.lo.x > reach.hi.x || b.hi.y < reach.lo.y || b.lo.y > reach.hi.y ||
+                      b.hi.z < reach.lo.z || b.lo.z > reach.hi.z))
+                    v.near_caps.push_back(int(c));
+            }
+            out.per_pixel[v.light].push_back(vol);
+            ++out.stats.per_pixel;
+        } else {
+            v.near = state;
+            out.near_count[v.light] += state;
+        }
+        if (v.eye > 0) out.eye_count[v.light] += v.eye;
+    }
+    void per_piece(int light, const HPoint& l, const Cap& c) {
+        const int sl = plane_side(c, l);
+        if (sl == 0) {
+            ++out.stats.in_plane;
+            return;
+        }
+        const int vol = int(out.volumes.size());
+        ShadowVolume v;
+        v.light = light;
+        v.caps = {c};
+        v.first_polygon = int(out.polygons.size());
+        out.volumes.push_back(std::move(v));
+        add_cap(vol, light, l, c);
+        const size_t n = c.v.size();
+        for (size_t i = 0; i < n; ++i) add_quad(vol, light, l, c.v[i], c.v[(i + 1) % n], c.v[(i + 2) % n], c.facet);
+        finish_volume(vol, l);
+    }
+
+    void silhouette(int light, const HPoint& l, int object, const std::vector<Cap>& caps,
+                    const std::vector<std::vector<std::pair<int, int>>>& twin) {
+        std::vector<int> side(caps.size());
+        for (size_t p = 0; p < caps.size(); ++p) {
+            side[p] = plane_side(caps[p], l);
+            if (side[p] == 0) ++out.stats.in_plane;
+        }
+        const int vol = int(out.volumes.size());
+        ShadowVolume v;
+        v.light = light;
+        v.object = object;
+        v.first_polygon = int(out.polygons.size());
+        for (size_t p = 0; p < caps.size(); ++p)
+            if (side[p] > 0) v.caps.push_back(caps[p]);
+        if (v.caps.empty()) return;
+        out.volumes.push_back(std::move(v));
+        for (size_t p = 0; p < caps.size(); ++p) {
+            if (side[p] <= 0) continue;
+            add_cap(vol, light, l, caps[p]);
+            const auto& cv = caps[p].v;
+            const size_t n = cv.size();
+            for (size_t i = 0; i < n; ++i) {
+                if (side[twin[p][i].first] > 0) continue;
+                add_quad(vol, light, l, cv[i], cv[(i + 1) % n], cv[(i + 2) % n], caps[p].facet);
+                ++out.stats.silhouette_edges;
+            }
+        }
+        finish_volume(vol, l);
+    }
+};
+
+}  // namespace
+
+std::vector<Cap> facet_caps(const Facet& f, int facet_index) {
+    std::vector<Cap> caps;
+    if (f.rings.empty()) return caps;
+    if (f.rings.size() == 1) {
+        std::vector<Vec3> r = clean_ring3(f.rings[0]);
+        if (r.size() < 3) return caps;
+        Ring3 rr(r.begin(), r.end());
+        std::vector<Ring2> p2 = project_face({rr});
+        if (p2.size() == 1 && is_convex(p2[0])) {
+            caps.push_back({std::move(r), facet_index});
+            return caps;
+        }
+    }
+    for (const auto& t : triangulate_face(f.rings)) {
+        const Vec3& a = f.rings[t[0].ring][t[0].index];
+        const Vec3& b = f.rings[t[1].ring][t[1].index];
+        const Vec3& c = f.rings[t[2].ring][t[2].index];
+        if (a == b || b == c || a == c || exact::collinear(a, b, c)) continue;
+        caps.push_back({{a, b, c}, facet_index});
+    }
+    return caps;
+}
+
+HPoint light_point(const Light& l) {
+    return l.kind == Light::Kind::directional ? HPoint::at_infinity(l.position) : HPoint::finite(l.position);
+}
+
+HPoint eye_point(const Camera& cam) {
+    return cam.ortho() ? HPoint::at_infinity(cam.to_eye(Vec3(0))) : HPoint::finite(cam.eye);
+}
+
+Vec3 near_point(const Camera& cam, double x, double y) {
+    const Vec4 ndc(2.0 * x / cam.width - 1.0, 1.0 - 2.0 * y / cam.height, -1.0, 1.0);
+    const Vec4 w = glm::inverse(cam.viewproj) * ndc;
+    return Vec3(w) / w.w;
+}
+
+int ShadowVolumes::count(const ShadowVolume& v, const HPoint& x) const {
+    const HPoint& l = lights[v.light];
+    int n = 0;
+    for (const Cap& c : v.caps) n += cross_convex(x, l, c.v).inside ? 1 : 0;
+    return n;
+}
+
+int ShadowVolumes::start_count(int light, const Vec3& p) const {
+    int n = near_count[light];
+    const HPoint x = HPoint::finite(p);
+    for (int vi : per_pixel[light]) {
+        const ShadowVolume& v = volumes[vi];
+        for (int c : v.near_caps) n += cross_convex(x, lights[light], v.caps[c].v).inside ? 1 : 0;
+    }
+    return n;
+}
+
+ShadowVolumes build_shadow_volumes(const Scene& scene, const std::vector<Light>& lights, const Camera& cam) {
+    ShadowVolumes out;
+    out.eye = eye_point(cam);
+    for (const Light& l : lights) out.lights.push_back(light_point(l));
+    out.near_count.assign(lights.size(), 0);
+    out.eye_count.assign(lights.size(), 0);
+    out.per_pixel.assign(lights.size(), {});
+
+    Builder b(out);
+    b.perspective = !cam.ortho();
+    // The near rectangle, with a margin, boxed: every near point start_count() is asked about lies
+    // inside this box (they are rounded points of the rectangle).
+    Bounds nb;
+    const Mat4 inv = glm::inverse(cam.viewproj);
+    for (int i = 0; i < 4; ++i) {
+        const double d = 1 + 1e-6;
+        const Vec4 w = inv * Vec4((i & 1) ? d : -d, (i & 2) ? d : -d, -1.0, 1.0);
+        nb.add(Vec3(w) / w.w);
+    }
+    {
+        const Vec4 w = inv * Vec4(0, 0, -1, 1);
+        b.near_centre = Vec3(w) / w.w;
+    }
+    const double margin = 1e-9 * std::max(nb.diagonal(), glm::length(nb.hi) + glm::length(nb.lo)) + 1e-300;
+    nb.lo -= Vec3(margin);
+    nb.hi += Vec3(margin);
+    b.near_bounds = nb;
+    for (int i = 0; i < 8; ++i) b.near_box[i] = HPoint::finite(nb.corner(i));
+    // Extrusion: beyond the box of the scene, the eye and the near rectangle.
+    Bounds all = scene.bounds();
+    all.add(nb);
+    if (b.perspective) all.add(cam.eye);
+    b.extrude = all.diagonal() > 0 ? 2 * all.diagonal() : 1;
+
+    // Pieces per object; objects that are closed, consistently oriented 2-manifolds get silhouettes.
+    std::vector<std::pair<size_t, size_t>> objects;
+    for (const Object& o : scene.objects) objects.push_back({o.first_facet, o.facet_count});
+    if (objects.empty()) objects.push_back({0, scene.facets.size()});
+    for (size_t oi = 0; oi < objects.size(); ++oi) {
+        std::vector<Cap> caps;
+        for (size_t f = objects[oi].first; f < objects[oi].first + objects[oi].second && f < scene.facets.size(); ++f)
+            for (Cap& c : facet_caps(scene.facets[f], int(f))) caps.push_back(std::move(c));
+        if (caps.empty()) continue;
+        std::vector<std::vector<std::pair<int, int>>> twin;
+        bool closed = match_edges(caps, twin);
+        if (closed) {
+            Bounds ob;
+            for (const Cap& c : caps)
+                for (const Vec3& p : c.v) ob.add(p);
+            const int vs = volume_sign(caps, ob.center());
+            if (vs < 0) {  // inward: reverse every piece (and the twins follow)
+                for (Cap& c : caps) std::reverse(c.v.begin(), c.v.end());
+                closed = match_edges(caps, twin);
+            }
+            closed = closed && vs != 0;
+        }
+        for (size_t li = 0; li < lights.size(); ++li) {
+            const HPoint& l = out.lights[li];
+            int w = 0;
+            bool silhouette = closed;
+            if (silhouette && l.w) {
+                if (!winding_at(caps, l, w) || w != 0) {
+                    silhouette = false;
+                    ++out.stats.light_inside;
+                }
+            }
+            if (silhouette) {
+                ++out.stats.closed_meshes;
+                b.silhouette(int(li), l, int(oi), caps, twin);
+            } else {
+                if (!closed) ++out.stats.open_fallback;
+                for (const Cap& c : caps) b.per_piece(int(li), l, c);
+            }
+        }
+    }
+    return out;
+}
+
+}  // namespace avis::shadow
