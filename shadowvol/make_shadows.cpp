@@ -1,6 +1,7 @@
 // The entry point of shadowvol/: option checks and the choice of method.
 #include "shadowvol/shadowvol.hpp"
 
+#include "shadowvol/shadow_map.hpp"
 #include "shadowvol/volume_shadows.hpp"
 
 #include <cmath>
@@ -19,7 +20,7 @@ Result<ShadowsPtr> make_shadows(const Shader& shader, const ShadowOptions& opt, 
         return Error{"", 0, "--shadow-map-size " + std::to_string(opt.map_size) + ": expected 1..16384"};
     if (!(std::isfinite(opt.bias) && opt.bias >= 0))
         return Error{"", 0, "--shadow-bias: expected a finite value >= 0"};
-    return Error{"", 0, "--shadows map: not built yet in this revision"};
+    return ShadowsPtr(std::make_shared<shadow::ShadowMap>(shader, opt, stats));
 }
 
 }  // namespace avis
