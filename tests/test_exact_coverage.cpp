@@ -3,7 +3,7 @@
 // fans and meshes (shifted, rotated, clipped at the border), shared edges summing to the union.
 #include "core/coverage.hpp"
 #include "core/exact.hpp"
-#include "oracle.hpp"
+#include "exact_testing.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -12,93 +12,17 @@
 #include <random>
 
 using namespace avis;
+using namespace avis::exacttest;
 
 namespace {
 
-// A raster-space facet with depth z = a x + b y + c.
-ScreenFacet make_facet(int index, const std::vector<Ring2>& rings, double a, double b, double c) {
-    ScreenFacet f;
-    f.facet = index;
-    f.id = 100 + index;
-    for (const Ring2& r : rings) {
-        ScreenRing sr;
-        for (const Vec2& p : r) {
-            ScreenVertex v;
-            v.p = {p.x, p.y, a * p.x + b * p.y + c};
-            sr.push_back(v);
-        }
-        f.rings.push_back(sr);
-    }
-    return f;
-}
-
-std::map<oracle::AreaKey, double> map_by_key(const VisibleMap& m) {
-    std::map<oracle::AreaKey, double> out;
-    for (size_t p = 0; p < m.pixel_count(); ++p)
-        for (uint32_t k = m.begin(p); k < m.end(p); ++k) {
-            const VisibleRegion& r = m.regions[k];
-            std::vector<int> key{r.facet};
-            for (uint32_t l = 0; l < r.layer_count; ++l) key.push_back(m.layers[r.layer_first + l].facet);
-            out[{p, key}] += m.area(p, r);
-        }
-    return out;
-}
-
-// Feeds `facets` in the given (front-to-back) order and compares every (pixel, facet, layers) area
-// with the oracle, and every pixel's per-facet area.
+// Feeds `facets` in the given (front-to-back) order and compares the map with the oracle.
 void check_against_oracle(const std::vector<ScreenFacet>& facets, const std::vector<bool>& transparent, int w, int h) {
     CoverageAccumulator acc(w, h);
     for (size_t k = 0; k < facets.size(); ++k) acc.add(facets[k], transparent[k]);
     const CoverageStats st = acc.stats();
-    const VisibleMap m = acc.finish();
-    const auto want = oracle::by_key(oracle::visible_pieces(facets, transparent, w, h));
-    const auto got = map_by_key(m);
     INFO("slivers dropped " << st.slivers << " area " << st.sliver_area);
-    std::map<oracle::AreaKey, std::pair<double, double>> all;
-    for (const auto& [k, a] : want) all[k].first = a;
-    for (const auto& [k, a] : got) all[k].second = a;
-    size_t bad = 0;
-    for (const auto& [k, a] : all) {
-        if (std::fabs(a.first - a.second) <= 1e-9) continue;
-        if (++bad > 5) break;
-        std::string key;
-        for (int x : k.second) key += std::to_string(x) + " ";
-        INFO("pixel " << k.first % w << "," << k.first / w << " key [" << key << "] oracle " << a.first << " got "
-                      << a.second);
-        CHECK(std::fabs(a.first - a.second) <= 1e-9);
-    }
-    CHECK(bad == 0);
-    // Per facet (opaque visible area), summed over the image.
-    std::map<int, std::pair<double, double>> per;
-    for (const auto& [k, a] : all) {
-        per[k.second[0]].first += a.first;
-        per[k.second[0]].second += a.second;
-    }
-    for (const auto& [f, a] : per) {
-        INFO("facet " << f);
-        CHECK(a.first == Approx(a.second).margin(1e-9 * (1 + m.pixel_count())));
-    }
-}
-
-Ring2 random_triangle(std::mt19937_64& rng, double lo, double hi) {
-    std::uniform_real_distribution<double> u(lo, hi);
-    return {{u(rng), u(rng)}, {u(rng), u(rng)}, {u(rng), u(rng)}};
-}
-
-// A star-shaped polygon around a random centre: concave for random radii.
-Ring2 random_star(std::mt19937_64& rng, double lo, double hi, int n, bool convex) {
-    std::uniform_real_distribution<double> u(lo, hi), r01(0.2, 1.0), ang(0, 2 * M_PI);
-    const Vec2 c(u(rng), u(rng));
-    const double radius = (hi - lo) * 0.3;
-    std::vector<double> a(n);
-    for (double& x : a) x = ang(rng);
-    std::sort(a.begin(), a.end());
-    Ring2 r;
-    for (double t : a) {
-        const double rr = convex ? radius : radius * r01(rng);
-        r.push_back(c + rr * Vec2(std::cos(t), std::sin(t)));
-    }
-    return r;
+    check_map_against_oracle(acc.finish(), facets, transparent, w, h);
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 // The exact scanline sweep (scanline_visible_map: trapezoids in strips) against the exact rational
 // oracle (tests/oracle.hpp), including facets that pierce each other, holes and transparency; and
 // partition of unity on a triangle fan.
-#include "oracle.hpp"
+#include "exact_testing.hpp"
 #include "scanline/scanline.hpp"
 
 #include <catch2/catch.hpp>
@@ -11,64 +11,12 @@
 #include <random>
 
 using namespace avis;
+using namespace avis::exacttest;
 
 namespace {
 
-ScreenFacet make_facet(int index, const std::vector<Ring2>& rings, double a, double b, double c) {
-    ScreenFacet f;
-    f.facet = index;
-    f.id = 100 + index;
-    for (const Ring2& r : rings) {
-        ScreenRing sr;
-        for (const Vec2& p : r) {
-            ScreenVertex v;
-            v.p = {p.x, p.y, a * p.x + b * p.y + c};
-            sr.push_back(v);
-        }
-        f.rings.push_back(sr);
-    }
-    return f;
-}
-
 void check_against_oracle(const std::vector<ScreenFacet>& facets, const std::vector<bool>& transparent, int w, int h) {
-    const VisibleMap m = scanline_visible_map(facets, transparent, w, h);
-    const auto want = oracle::by_key(oracle::visible_pieces(facets, transparent, w, h));
-    std::map<oracle::AreaKey, std::pair<double, double>> all;
-    for (const auto& [k, a] : want) all[k].first = a;
-    for (size_t p = 0; p < m.pixel_count(); ++p)
-        for (uint32_t k = m.begin(p); k < m.end(p); ++k) {
-            const VisibleRegion& r = m.regions[k];
-            std::vector<int> key{r.facet};
-            for (uint32_t l = 0; l < r.layer_count; ++l) key.push_back(m.layers[r.layer_first + l].facet);
-            all[{p, key}].second += m.area(p, r);
-        }
-    size_t bad = 0;
-    for (const auto& [k, a] : all) {
-        if (std::fabs(a.first - a.second) <= 1e-9) continue;
-        if (++bad > 5) break;
-        std::string key;
-        for (int x : k.second) key += std::to_string(x) + " ";
-        INFO("pixel " << k.first % w << "," << k.first / w << " key [" << key << "] oracle " << a.first << " got "
-                      << a.second);
-        CHECK(std::fabs(a.first - a.second) <= 1e-9);
-    }
-    CHECK(bad == 0);
-}
-
-Ring2 random_triangle(std::mt19937_64& rng, double lo, double hi) {
-    std::uniform_real_distribution<double> u(lo, hi);
-    return {{u(rng), u(rng)}, {u(rng), u(rng)}, {u(rng), u(rng)}};
-}
-
-Ring2 random_star(std::mt19937_64& rng, double lo, double hi, int n) {
-    std::uniform_real_distribution<double> u(lo, hi), r01(0.2, 1.0), ang(0, 2 * M_PI);
-    const Vec2 c(u(rng), u(rng));
-    std::vector<double> a(n);
-    for (double& x : a) x = ang(rng);
-    std::sort(a.begin(), a.end());
-    Ring2 r;
-    for (double t : a) r.push_back(c + (hi - lo) * 0.3 * r01(rng) * Vec2(std::cos(t), std::sin(t)));
-    return r;
+    check_map_against_oracle(scanline_visible_map(facets, transparent, w, h), facets, transparent, w, h);
 }
 
 }  // namespace
@@ -92,7 +40,7 @@ TEST_CASE("exact sweep: random facets piercing each other, with holes and transp
         std::vector<bool> tr;
         const int n = 2 + scene % 5;
         for (int k = 0; k < n; ++k) {
-            std::vector<Ring2> rings{k % 2 ? random_triangle(rng, -1, 8) : random_star(rng, -1, 8, 7)};
+            std::vector<Ring2> rings{k % 2 ? random_triangle(rng, -1, 8) : random_star(rng, -1, 8, 7, false)};
             if (k % 3 == 2) {  // a hole: a small triangle around the outer ring's first vertex's centroid side
                 const Vec2 c = (rings[0][0] + rings[0][1] + rings[0][2]) / 3.0;
                 rings.push_back({c + Vec2(-0.3, -0.2), c + Vec2(0.3, -0.2), c + Vec2(0, 0.3)});
