@@ -11,6 +11,19 @@
 namespace avis {
 
 void clean_ring(Ring2& r) {
+    // Repeated vertices go first, cyclically (a ring may repeat its first vertex at the end): the
+    // collinearity test needs neighbours distinct from the vertex. With next == r[k] it is always
+    // 0, and a closing duplicate used to remove both copies of the vertex, hence a whole
+    // triangle (a BSP fragment whose split vertex rounds onto an input vertex).
+    auto drop_repeats = [&r] {
+        Ring2 out;
+        out.reserve(r.size());
+        for (const Vec2& p : r)
+            if (out.empty() || out.back() != p) out.push_back(p);
+        while (out.size() > 1 && out.front() == out.back()) out.pop_back();
+        r.swap(out);
+    };
+    drop_repeats();
     bool changed = true;
     while (changed && r.size() >= 3) {
         changed = false;
@@ -20,21 +33,14 @@ void clean_ring(Ring2& r) {
         for (size_t k = 0; k < n; ++k) {
             const Vec2& prev = out.empty() ? r[(k + n - 1) % n] : out.back();
             const Vec2& next = r[(k + 1) % n];
-            if (r[k] == prev || exact::orient2d(prev, r[k], next) == 0) {
+            if (exact::orient2d(prev, r[k], next) == 0) {
                 changed = true;
                 continue;
             }
             out.push_back(r[k]);
         }
         r.swap(out);
-    }
-    // Drop consecutive duplicates that survive in degenerate rings (fewer than 3 vertices).
-    if (r.size() < 3) {
-        Ring2 out;
-        for (const Vec2& p : r)
-            if (out.empty() || out.back() != p) out.push_back(p);
-        if (out.size() > 1 && out.front() == out.back()) out.pop_back();
-        r.swap(out);
+        drop_repeats();
     }
 }
 

@@ -2,6 +2,7 @@
 // (tests/oracle.hpp), and the no-conflation properties of issue 5: partition of unity on triangle
 // fans and meshes (shifted, rotated, clipped at the border), shared edges summing to the union.
 #include "core/coverage.hpp"
+#include "core/convex_pieces.hpp"
 #include "core/exact.hpp"
 #include "exact_testing.hpp"
 
@@ -89,6 +90,35 @@ TEST_CASE("regression: a facet edge on a pixel corner, edges along grid lines", 
                           make_facet(1, {{{1, 1}, {4, 1}, {4, 4}}}, 0, 0, 0.1),
                           make_facet(2, {{{0.5, 0.5}, {4.5, 0.5}, {4.5, 4.5}, {0.5, 4.5}}}, 0, 0, 0.5)},
                          {false, true, false}, 5, 5);
+}
+
+// avis check rotor_small.off --size 200x150 (pixels (114..116, 39..41), translated by (-113, -38)):
+// a BSP fragment of facet 534 whose ring repeats its first vertex at the end (a split vertex
+// rounding onto the input vertex, with another z). clean_ring dropped both copies, so the whole
+// triangle covered nothing and the fragments behind it (facets 403, 2409, 2410) showed through.
+TEST_CASE("regression: a ring repeating its first vertex at the end keeps it", "[exact][oracle]") {
+    Ring2 r{{3.8807298465978306, 1.7288662561735677}, {1.1884982498284842, 3.7258051455836068},
+            {3.6145959302122179, 2.5594817983358595}, {3.8807298465978306, 1.7288662561735677}};
+    clean_ring(r);
+    CHECK(r.size() == 3);
+    Ring2 closed{{0, 0}, {1, 0}, {1, 1}, {0, 0}, {0, 0}};
+    clean_ring(closed);
+    CHECK(closed.size() == 3);
+    const std::vector<ScreenFacet> facets{
+        literal_facet(0, {{3.8807298465978306, 1.7288662561735677, -0.33254036135936782},
+                          {1.1884982498284842, 3.7258051455836068, -0.34237549802936512},
+                          {3.6145959302122179, 2.5594817983358595, -0.34441774176258472},
+                          {3.8807298465978306, 1.7288662561735677, -0.33254036135936799}}),
+        literal_facet(1, {{5.6333911620341297, 0.29942111102292301, -0.22983829348433388},
+                          {4.6023647042028415, 2.7844469985310525, -0.28029257195126223},
+                          {-13.48643332516852, 2.0910005717839084, -0.17977466068950435}}),
+        literal_facet(2, {{4.6023647042028415, 2.7844469985310525, -0.28029257195126223},
+                          {3.5407169223913115, 5.3430925927260091, -0.33224645650196516},
+                          {-14.77796226209874, 4.565063223186506, -0.22876470288300171}}),
+        literal_facet(3, {{4.6023647042028415, 2.7844469985310525, -0.28029257195126223},
+                          {-14.77796226209874, 4.565063223186506, -0.22876470288300171},
+                          {-13.48643332516852, 2.0910005717839084, -0.17977466068950435}})};
+    check_against_oracle(facets, std::vector<bool>(4, false), 5, 5);
 }
 
 namespace {
