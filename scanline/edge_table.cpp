@@ -4,6 +4,7 @@
 #include "scanline/edge_table.hpp"
 
 #include "core/render.hpp"
+#include "scanline/shadow_count.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -51,10 +52,12 @@ void depth_edges(const ScreenFacet& f, int facet, int y0, int y1, std::vector<Sc
 
 }  // namespace
 
-void build_edge_table(const ProjectedScene& proj, const std::vector<int>& facets, int y0, int y1, EdgeTable& et) {
+void build_edge_table(const ProjectedScene& proj, const std::vector<int>& facets, int y0, int y1, EdgeTable& et,
+                      const ShadowSpans* shadows) {
     thread_local std::vector<ScanEdge> all;
     all.clear();
     for (int f : facets) depth_edges(proj.facets[f], f, y0, y1, all);
+    if (shadows && shadows->active()) shadow_edges(*shadows, y0 / kRowBlock, int(proj.facets.size()), y0, y1, all);
     // Counting sort by first scanline (stable).
     const int rows = y1 - y0;
     et.row_start.assign(rows + 1, 0);

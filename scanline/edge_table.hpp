@@ -21,6 +21,10 @@ struct EdgeTable {
     std::vector<ScanEdge> edges;
     std::vector<int> row_start;  // edges of row y0 + r are [row_start[r], row_start[r + 1])
 };
-void build_edge_table(const ProjectedScene& proj, const std::vector<int>& facets, int y0, int y1, EdgeTable& et);
+// With `shadows` (active), the shadow polygons of block y0 / kRowBlock join the table as invisible
+// polygons, after the facets: ScanEdge::facet = proj.facets.size() + their index in shadows->polys.
+struct ShadowSpans;
+void build_edge_table(const ProjectedScene& proj, const std::vector<int>& facets, int y0, int y1, EdgeTable& et,
+                      const ShadowSpans* shadows = nullptr);
 
 }  // namespace avis::scan

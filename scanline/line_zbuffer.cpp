@@ -12,6 +12,7 @@ namespace avis::scan {
 void resolve_line_zbuffer(Line& line, Counters& c) {
     const int W = line.width;
     for (const FacetSpan& s : line.spans) {
+        if (s.facet >= line.scene_facets) continue;  // a shadow polygon: invisible
         const ScanEdge& L = *s.L;
         const ScanEdge& R = *s.R;
         const int i0 = std::max(0, (int)std::ceil(L.x - 0.5));

@@ -4,8 +4,10 @@
 #pragma once
 
 #include "core/render.hpp"
+#include "core/samples.hpp"
 #include "core/visible_map.hpp"
 
+#include <cstdint>
 #include <vector>
 
 namespace avis {
@@ -24,7 +26,22 @@ enum class ScanlineMode {
 // I = Kt Ir + (1 - Kt) I_behind; the id is that of the nearest facet, transparent or not.
 // Writes stats["scanline"] (active edges max/mean, spans, depth comparisons, crossings found)
 // and stats["time"]. The output does not depend on `threads` (0: all cores).
+// Shadows: when shader.shadows() is a volume method, its polygons join the edge table and the
+// active edge list as invisible polygons and the course's counter is evaluated along their spans
+// (C = start_count + the signs of the polygons strictly in front of the visible point, except on
+// their own caster; in the shadow when C > 0); the masks equal the generic Shadows::classify's
+// (core fill's depths over the same row blocks). Other methods go through classify().
 SampleImage render_scanline(const Shader& shader, Stats& stats, ScanlineMode mode, int threads = 0);
+
+// What render_scanline shades: the projected scene, per sample the opaque facet visible (-1: none)
+// and its ndc depth, and with volume shadows the scanline counter's masks (else empty).
+struct ScanlineSamples {
+    ProjectedScene proj;
+    std::vector<int> winner;
+    std::vector<double> depth;
+    std::vector<uint32_t> shadow;
+};
+ScanlineSamples scanline_samples(const Shader& shader, Stats& stats, ScanlineMode mode, int threads = 0);
 
 // Exact visibility by trapezoids in pixel-row strips (notes/exact-visibility.md section 4): the
 // VisibleMap of raster-space facets (rings[0] outer, others holes, even-odd; depth = ndc z on the

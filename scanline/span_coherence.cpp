@@ -97,7 +97,8 @@ void resolve_spans(Line& line, Counters& c) {
     for (size_t k = 0; k + 1 < n; ++k) {
         if (const int ev = line.event[k]; ev >= 0) {
             const int s = ev >> 1;
-            if (line.spans[s].i0 < line.spans[s].i1) {  // spans covering no pixel centre never enter
+            // Spans covering no pixel centre never enter, nor do shadow polygons' (invisible).
+            if (line.spans[s].i0 < line.spans[s].i1 && line.spans[s].facet < line.scene_facets) {
                 if ((ev & 1) == 0) set.insert(s);
                 else set.erase(s);
             }

@@ -14,6 +14,8 @@ void Counters::add(const Counters& o) {
     spans += o.spans;
     comparisons += o.comparisons;
     crossings += o.crossings;
+    shadow_spans += o.shadow_spans;
+    shadow_tests += o.shadow_tests;
 }
 
 void pair_crossings(Line& line) {

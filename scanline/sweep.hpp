@@ -33,6 +33,7 @@ struct FacetSpan {
 
 struct Counters {
     uint64_t lines = 0, active_sum = 0, active_max = 0, spans = 0, comparisons = 0, crossings = 0;
+    uint64_t shadow_spans = 0, shadow_tests = 0;  // shadow polygons' spans counted, samples tested
     void add(const Counters& o);
 };
 
@@ -45,6 +46,8 @@ struct Line {
     std::vector<int> open;                   // scratch, per facet: open crossing or -1
     int* winner = nullptr;                   // output row: facet visible at each pixel centre, or -1
     double* depth = nullptr;                 // output row: its ndc depth (+inf where none)
+    // Crossings of facets >= scene_facets are shadow polygons (invisible: counted, never seen).
+    int scene_facets = 0;
 };
 
 // The first pixel centre at or right of x (i + 0.5 >= x), clamped to [0, width]: core fill's
