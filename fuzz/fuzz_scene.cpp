@@ -6,14 +6,29 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <system_error>
 #include <unistd.h>
 
+namespace {
+
+// The private directory, removed with its file when the fuzzer exits normally (libFuzzer ends a
+// -max_total_time or -runs session with exit(), which runs this destructor; a crash keeps it).
+struct ScratchDir {
+    std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                ("avis_fuzz_scene_" + std::to_string(::getpid()));
+    std::string path = (dir / "scene.json").string();
+    ScratchDir() { std::filesystem::create_directories(dir); }
+    ~ScratchDir() {
+        std::error_code ec;
+        std::filesystem::remove_all(dir, ec);
+    }
+};
+
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-    static const std::string path = [] {
-        const auto dir = std::filesystem::temp_directory_path() / ("avis_fuzz_scene_" + std::to_string(::getpid()));
-        std::filesystem::create_directories(dir);
-        return (dir / "scene.json").string();
-    }();
+    static const ScratchDir scratch;
+    const std::string& path = scratch.path;
     {
         std::ofstream out(path, std::ios::binary | std::ios::trunc);
         out.write(reinterpret_cast<const char*>(data), std::streamsize(size));

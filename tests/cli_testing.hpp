@@ -1,6 +1,8 @@
 // Running the `avis` binary (AVIS_BINARY) from a test: exit code, stdout and stderr, and files in
-// a per-process temporary directory.
+// a per-process temporary directory (removed when the test process ends).
 #pragma once
+
+#include "temp_dir.hpp"
 
 #include <cstdlib>
 #include <filesystem>
@@ -19,15 +21,8 @@ struct Run {
     std::string out, err;
 };
 
-// A temporary directory of this test process, named after `prefix`.
-inline fs::path tmpdir(const std::string& prefix = "avis_test") {
-    static const fs::path d = [&] {
-        fs::path p = fs::temp_directory_path() / (prefix + "_" + std::to_string(::getpid()));
-        fs::create_directories(p);
-        return p;
-    }();
-    return d;
-}
+// The temporary directory of this test process (`<tmp>/avis_<name>_<pid>`), removed at exit.
+inline fs::path tmpdir(const std::string& name = "test") { return process_temp_dir(name); }
 
 inline std::string slurp(const fs::path& p) {
     std::ifstream in(p);

@@ -1,5 +1,7 @@
-// Helpers shared by the I/O tests: a per-test temporary directory and file writers.
+// Helpers shared by the I/O tests: a per-process temporary directory and file writers.
 #pragma once
+
+#include "temp_dir.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -8,11 +10,8 @@
 
 namespace avis::test {
 
-inline std::filesystem::path temp_dir(const std::string& name) {
-    auto d = std::filesystem::temp_directory_path() / ("avis_" + name + "_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-}
+// `<tmp>/avis_<name>_<pid>`, created on first use and removed with its files when the process ends.
+inline std::filesystem::path temp_dir(const std::string& name) { return process_temp_dir(name); }
 
 inline std::string write_file(const std::filesystem::path& dir, const std::string& name, const std::string& bytes) {
     const auto p = dir / name;
