@@ -10,6 +10,7 @@
 // The BSP painter is skipped at larger sizes of a scene once one of its renders took over 20 s.
 #include "machine.hpp"
 
+#include "core/generators.hpp"
 #include "core/io.hpp"
 #include "core/render.hpp"
 #include "core/zbuffer.hpp"
@@ -67,26 +68,6 @@ Scene holes_scene(int layers, int g) {
     return s;
 }
 
-Scene torus(int nu, int nv) {
-    Scene s;
-    auto p = [&](int i, int j) {
-        const double u = 2 * M_PI * (i % nu) / nu, v = 2 * M_PI * (j % nv) / nv;
-        return Vec3((1 + 0.4 * std::cos(v)) * std::cos(u), (1 + 0.4 * std::cos(v)) * std::sin(u), 0.4 * std::sin(v));
-    };
-    int id = 0;
-    for (int i = 0; i < nu; ++i)
-        for (int j = 0; j < nv; ++j) {
-            Facet a, b;
-            a.id = id++;
-            a.rings = {{p(i, j), p(i + 1, j), p(i + 1, j + 1)}};
-            b.id = id++;
-            b.rings = {{p(i, j), p(i + 1, j + 1), p(i, j + 1)}};
-            s.facets.push_back(a);
-            s.facets.push_back(b);
-        }
-    return s;
-}
-
 struct Algo {
     std::string name;
     std::function<SampleImage(const Shader&, Stats&)> render;
@@ -135,7 +116,7 @@ int main(int argc, char** argv) {
         scenes.emplace_back("holes_4x" + std::to_string(g * g), holes_scene(4, g));
     if (!quick) scenes.emplace_back("holes_12x1600", holes_scene(12, 40));
     for (int n : quick ? std::vector<int>{32} : std::vector<int>{32, 64, 128, 256})
-        scenes.emplace_back("torus_" + std::to_string(2 * n * n / 2), torus(n, n / 2));
+        scenes.emplace_back("torus_" + std::to_string(2 * n * n / 2), gen::torus(n, n / 2));
     for (const char* m : {"bunny00.off", "armadillo.off", "ChineseDragon-10kv.off", "elephant.off"}) {
         if (quick && std::string(m) != "bunny00.off") continue;
         auto s = load_input(dir + "/" + m);

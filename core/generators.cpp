@@ -96,6 +96,22 @@ Scene icosphere(int level) {
     return sc;
 }
 
+Scene torus(int nu, int nv, double R, double r) {
+    Scene sc;
+    auto p = [&](int i, int j) {
+        const double u = 2 * M_PI * (i % nu) / nu, v = 2 * M_PI * (j % nv) / nv;
+        return Vec3((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v));
+    };
+    int id = 0;
+    for (int i = 0; i < nu; ++i)
+        for (int j = 0; j < nv; ++j) {
+            sc.facets.push_back(triangle(id++, p(i, j), p(i + 1, j), p(i + 1, j + 1)));
+            sc.facets.push_back(triangle(id++, p(i, j), p(i + 1, j + 1), p(i, j + 1)));
+        }
+    finish(sc);
+    return sc;
+}
+
 Scene piercing_quads(int n) {
     Scene sc;
     const double cell = 2.0 / n, half = 0.75 * cell;  // quads overlap their neighbours

@@ -22,6 +22,11 @@ Scene uv_sphere(int m, double r = 1, Vec3 c = Vec3(0));
 // triangles), vertices pushed to the unit sphere.
 Scene icosphere(int level);
 
+// A closed torus about the z axis (major radius R, minor r), nu x nv cells of two triangles each
+// (2 nu nv triangles, every edge shared by exactly two): the wrap-around vertices are computed from
+// the same indices modulo nu and nv, so they are bit-identical.
+Scene torus(int nu, int nv, double R = 1, double r = 0.4);
+
 // An n x n grid of quads in [-1, 1]^2, each larger than its cell and tilted in z about its x edges
 // (exactly planar: two edges parallel to x), alternately forwards and backwards, so that every quad
 // pierces its neighbours: 2n(n-1) piercing lines.

@@ -6,6 +6,7 @@
 #include "core/camera.hpp"
 #include "core/error.hpp"
 #include "core/fill.hpp"
+#include "core/generators.hpp"
 #include "core/samples.hpp"
 #include "core/scene.hpp"
 #include "core/shading.hpp"
@@ -75,26 +76,9 @@ inline Scene random_scene(uint64_t seed, int n, int max_holes) {
     return s;
 }
 
-// A closed torus of triangles (every edge shared by exactly two facets).
-inline Scene torus(int nu, int nv, double R, double r) {
-    Scene s;
-    auto p = [&](int i, int j) {
-        const double u = 2 * M_PI * (i % nu) / nu, v = 2 * M_PI * (j % nv) / nv;
-        return Vec3((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v));
-    };
-    int id = 0;
-    for (int i = 0; i < nu; ++i)
-        for (int j = 0; j < nv; ++j) {
-            Facet a, b;
-            a.id = id++;
-            a.rings = {{p(i, j), p(i + 1, j), p(i + 1, j + 1)}};
-            b.id = id++;
-            b.rings = {{p(i, j), p(i + 1, j + 1), p(i, j + 1)}};
-            s.facets.push_back(a);
-            s.facets.push_back(b);
-        }
-    return s;
-}
+// A closed torus of triangles (every edge shared by exactly two facets): core/generators, shared
+// with bench/scanline_bench.
+using gen::torus;
 
 inline Camera camera_for(const Scene& s, int w, int h, bool ortho = false, double fov = 40) {
     Result<Camera> c = make_camera(fit_camera(s.bounds(), w, h, fov, ortho), s.bounds());
