@@ -19,9 +19,9 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   add_compile_options(-Wno-restrict)
 endif()
 if(AVIS_SANITIZE)
-  # -fno-sanitize=vptr: CGAL's Arrangement_2 iterators downcast list nodes to Face before the object
-  # is one (Arrangement_2_iterators.h:293, reached from the tests' exact oracle), a CGAL idiom.
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # The vptr check stays on: CGAL's Arrangement_2 downcast (reached from the tests' exact oracle) is
+  # suppressed at run time by scripts/ubsan.supp, which scripts/sanitize.sh passes in UBSAN_OPTIONS.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(AVIS_FUZZ)

@@ -20,3 +20,12 @@ foreach(src ${AVIS_TESTS})
                                              AVIS_BINARY="$<TARGET_FILE:avis>")
   catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES TIMEOUT 300)
 endforeach()
+
+# Everything ctest runs, as one target: every test executable and the avis binary the CLI tests
+# call (scripts/sanitize.sh builds this; several --target goals would be built one at a time).
+add_custom_target(avis_test_suite)
+add_dependencies(avis_test_suite avis)
+foreach(src ${AVIS_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_dependencies(avis_test_suite ${name})
+endforeach()
