@@ -46,6 +46,7 @@ VolumeShadows::VolumeShadows(const Shader& shader, Stats& stats) : cam_(shader.c
     for (int c : vol_.eye_count) eye += c;
     st["volumes_containing_eye"] = cam_.ortho() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(eye);
     st["per_pixel_volumes"] = vol_.stats.per_pixel;
+    st["per_pixel_caps"] = vol_.stats.per_pixel_caps;
     st["closed_meshes"] = vol_.stats.closed_meshes;
     st["open_fallback"] = vol_.stats.open_fallback;
     st["light_inside_closed"] = vol_.stats.light_inside;

@@ -141,9 +141,9 @@ struct Builder {
     explicit Builder(ShadowVolumes& o) : out(o) {}
     ShadowVolumes& out;
     double extrude = 1;                 // distance beyond every relevant point
-    std::array<HPoint, 8> near_box;     // corners of a box around the near rectangle
-    Bounds near_bounds;
-    Vec3 near_centre{0};
+    std::array<HPoint, 8> near_box;     // corners of a thin slab around the near rectangle
+    std::array<Vec3, 3> axes;           // its edge directions (camera right, up, backwards)
+    Bounds near_bounds;                 // its axis-aligned box
     bool perspective = true;
 
     Vec3 extruded(const HPoint& l, const Vec3& a) const {
@@ -178,7 +178,56 @@ struct Builder {
         out.quad.push_back(0);
     }
 
-    // How the near box meets a per-piece volume: 1 inside, 0 outside, -1 mixed.
+    // True when a separating plane between the near box and cap c's volume (beyond the cap, up to
+    // the extrusion distance) is found in double precision with a wide margin: the separating axis
+    // test over the face normals and edge cross products of the two convex bodies. The volume's
+    // part within reach is inside the hull of the cap and its vertices pushed away from the light
+    // by a common factor (a frustum; a prism for a directional light).
+    bool separated(const HPoint& l, const Cap& c) const {
+        const size_t n = c.v.size();
+        std::vector<Vec3> body(c.v.begin(), c.v.end());
+        if (l.w) {
+            double dmin = INFINITY;
+            for (const Vec3& v : c.v) dmin = std::min(dmin, glm::length(v - l.v));
+            const double t = 1 + 2 * extrude / dmin;
+            for (const Vec3& v : c.v) body.push_back(l.v + (v - l.v) * t);
+        } else {
+            const Vec3 d = -l.v * (2 * extrude / glm::length(l.v));
+            for (const Vec3& v : c.v) body.push_back(v + d);
+        }
+        std::vector<Vec3> edges;
+        for (size_t i = 0; i < n; ++i) {
+            edges.push_back(c.v[(i + 1) % n] - c.v[i]);
+            edges.push_back(body[n + i] - c.v[i]);
+        }
+        std::vector<Vec3> axes = {this->axes[0], this->axes[1], this->axes[2], glm::cross(edges[0], edges[2])};
+        for (size_t i = 0; i < n; ++i) axes.push_back(glm::cross(edges[2 * i], edges[2 * i + 1]));
+        for (const Vec3& e : edges)
+            for (int a = 0; a < 3; ++a) axes.push_back(glm::cross(e, axes[a]));
+        double scale = 0;
+        for (const Vec3& p : body) scale = std::max(scale, glm::length(p));
+        for (const HPoint& k : near_box) scale = std::max(scale, glm::length(k.v));
+        for (const Vec3& a : axes) {
+            const double len = glm::length(a);
+            if (!(len > 0)) continue;
+            double blo = INFINITY, bhi = -INFINITY, klo = INFINITY, khi = -INFINITY;
+            for (const Vec3& p : body) {
+                const double d = glm::dot(p, a);
+                blo = std::min(blo, d);
+                bhi = std::max(bhi, d);
+            }
+            for (const HPoint& k : near_box) {
+                const double d = glm::dot(k.v, a);
+                klo = std::min(klo, d);
+                khi = std::max(khi, d);
+            }
+            const double margin = 1e-6 * len * scale;
+            if (bhi + margin < klo || khi + margin < blo) return true;
+        }
+        return false;
+    }
+
+    // How the near box meets a per-piece volume: 1 inside, 0 outside, -1 mixed (or undecided).
     int near_state_piece(const HPoint& l, const Cap& c) const {
         bool all_in = true;
         const int sl = plane_side(c, l);
@@ -195,64 +244,33 @@ struct Builder {
             const HPoint a = HPoint::finite(c.v[i]), b = HPoint::finite(c.v[(i + 1) % n]);
             if (!test([&](const HPoint& k) { return orient(l, a, b, k) == s_in; })) return 0;
         }
-        return all_in ? 1 : -1;
+        if (all_in) return 1;
+        return separated(l, c) ? 0 : -1;
     }
 
-    // True when polygon p may meet the near box: the box straddles (or touches) its plane and their
-    // bounding boxes overlap.
-    bool near_meets(const ShadowPolygon& p, const HPoint& l, bool quad) const {
-        int pos = 0, neg = 0;
-        for (const HPoint& k : near_box) {
-            const int s = quad ? orient(l, HPoint::finite(p.ring[0]), HPoint::finite(p.ring[1]), k)
-                               : orient(HPoint::finite(p.ring[0]), HPoint::finite(p.ring[1]),
-                                        HPoint::finite(p.ring[2]), k);
-            pos += s >= 0;
-            neg += s <= 0;
-        }
-        if (pos == 0 || neg == 0) return false;
-        Bounds b;
-        for (const Vec3& v : p.ring) b.add(v);
-        return !(b.hi.x < near_bounds.lo.x || b.lo.x > near_bounds.hi.x || b.hi.y < near_bounds.lo.y ||
-                 b.lo.y > near_bounds.hi.y || b.hi.z < near_bounds.lo.z || b.lo.z > near_bounds.hi.z);
-    }
-
+    // The count of a volume is a sum over its caps of per-cap convex volumes (the segment x -> L
+    // crosses the cap): caps whose volume holds the whole near box add to the constant part, caps
+    // whose volume may meet it are evaluated per raster point.
     void finish_volume(int vol, const HPoint& l) {
         ShadowVolume& v = out.volumes[vol];
         v.polygon_count = int(out.polygons.size()) - v.first_polygon;
         v.eye = perspective ? out.count(v, out.eye) : -1;
-        int state;
-        if (v.object < 0) {
-            state = near_state_piece(l, v.caps[0]);
-        } else {
-            bool meets = false;
-            for (int k = v.first_polygon; k < v.first_polygon + v.polygon_count && !meets; ++k) {
-                meets = near_meets(out.polygons[k], l, out.quad[k] != 0);
-            }
-            state = meets ? -1 : out.count(v, HPoint::finite(near_centre));
+        v.near = 0;
+        for (size_t c = 0; c < v.caps.size(); ++c) {
+            const int state = near_state_piece(l, v.caps[c]);
+            if (state > 0) ++v.near;
+            else if (state < 0) v.near_caps.push_back(int(c));
         }
-        if (state < 0) {
+        out.near_count[v.light] += v.near;
+        if (!v.near_caps.empty()) {
             v.per_pixel = true;
-            // Caps a segment from the near box to the light can cross: their boxes meet the box of
-            // the near box and the light (or the near box swept towards a directional light).
-            Bounds reach = near_bounds;
-            if (l.w) reach.add(l.v);
-            else
-                for (int i = 0; i < 8; ++i) reach.add(near_bounds.corner(i) + l.v * (extrude / glm::length(l.v)));
-            for (size_t c = 0; c < v.caps.size(); ++c) {
-                Bounds b;
-                for (const Vec3& p : v.caps[c].v) b.add(p);
-                if (!(b.hi.x < reach.lo.x || b.lo.x > reach.hi.x || b.hi.y < reach.lo.y || b.lo.y > reach.hi.y ||
-                      b.hi.z < reach.lo.z || b.lo.z > reach.hi.z))
-                    v.near_caps.push_back(int(c));
-            }
             out.per_pixel[v.light].push_back(vol);
             ++out.stats.per_pixel;
-        } else {
-            v.near = state;
-            out.near_count[v.light] += state;
+            out.stats.per_pixel_caps += v.near_caps.size();
         }
         if (v.eye > 0) out.eye_count[v.light] += v.eye;
     }
+
     void per_piece(int light, const HPoint& l, const Cap& c) {
         const int sl = plane_side(c, l);
         if (sl == 0) {
@@ -368,24 +386,27 @@ ShadowVolumes build_shadow_volumes(const Scene& scene, const std::vector<Light>&
 
     Builder b(out);
     b.perspective = !cam.ortho();
-    // The near rectangle, with a margin, boxed: every near point start_count() is asked about lies
-    // inside this box (they are rounded points of the rectangle).
+    // The near rectangle, slightly enlarged, as a thin slab: its corners moved by +-margin along the
+    // view axis. Every near point start_count() is asked about (a rounded point of the rectangle)
+    // lies inside it.
     Bounds nb;
     const Mat4 inv = glm::inverse(cam.viewproj);
+    std::array<Vec3, 4> rect;
     for (int i = 0; i < 4; ++i) {
         const double d = 1 + 1e-6;
         const Vec4 w = inv * Vec4((i & 1) ? d : -d, (i & 2) ? d : -d, -1.0, 1.0);
-        nb.add(Vec3(w) / w.w);
+        rect[i] = Vec3(w) / w.w;
+        nb.add(rect[i]);
     }
-    {
-        const Vec4 w = inv * Vec4(0, 0, -1, 1);
-        b.near_centre = Vec3(w) / w.w;
+    const Mat4 vt = glm::transpose(cam.view);
+    b.axes = {glm::normalize(Vec3(vt[0])), glm::normalize(Vec3(vt[1])), glm::normalize(Vec3(vt[2]))};
+    const double margin = 1e-9 * (nb.diagonal() + glm::length(nb.hi) + glm::length(nb.lo)) + 1e-300;
+    for (int i = 0; i < 8; ++i) {
+        const Vec3 p = rect[i & 3] + b.axes[2] * ((i & 4) ? margin : -margin);
+        b.near_box[i] = HPoint::finite(p);
+        nb.add(p);
     }
-    const double margin = 1e-9 * std::max(nb.diagonal(), glm::length(nb.hi) + glm::length(nb.lo)) + 1e-300;
-    nb.lo -= Vec3(margin);
-    nb.hi += Vec3(margin);
     b.near_bounds = nb;
-    for (int i = 0; i < 8; ++i) b.near_box[i] = HPoint::finite(nb.corner(i));
     // Extrusion: beyond the box of the scene, the eye and the near rectangle.
     Bounds all = scene.bounds();
     all.add(nb);

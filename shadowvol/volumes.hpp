@@ -37,9 +37,9 @@ struct ShadowVolume {
                               // the segment from it to the light crosses (1 or 0 for a per-piece volume)
     int first_polygon = 0, polygon_count = 0;
     int eye = 0;              // count at the eye (perspective cameras; -1 for parallel ones)
-    int near = 0;             // count on the near rectangle when it is constant
+    int near = 0;             // caps whose volume holds the whole near rectangle: the constant part of C0
     bool per_pixel = false;   // the near rectangle may meet the volume's boundary: count per raster point
-    std::vector<int> near_caps;  // per_pixel: the caps a segment from the near rectangle to the light can meet
+    std::vector<int> near_caps;  // the caps whose volume may meet the near rectangle (per raster point)
 };
 
 struct VolumeStats {
@@ -49,6 +49,7 @@ struct VolumeStats {
     size_t in_plane = 0;          // pieces whose plane contains the light: they cast nothing
     size_t silhouette_edges = 0;
     size_t per_pixel = 0;         // volumes whose count varies over the near rectangle
+    size_t per_pixel_caps = 0;    // caps evaluated per raster point for those
 };
 
 // Every volume of every light for one camera.
@@ -58,7 +59,7 @@ struct ShadowVolumes {
     std::vector<ShadowVolume> volumes;
     std::vector<ShadowPolygon> polygons;      // ShadowPolygon::volume indexes `volumes`
     std::vector<char> quad;                   // per polygon: 1 a quad through the light, 0 a cap
-    std::vector<int> near_count;              // per light: sum of `near` over volumes not per pixel
+    std::vector<int> near_count;              // per light: sum of `near` over its volumes
     std::vector<int> eye_count;               // per light: sum of `eye` (perspective), C0 of the course
     std::vector<std::vector<int>> per_pixel;  // per light: the per-pixel volumes
     VolumeStats stats;
