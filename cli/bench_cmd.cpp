@@ -5,7 +5,10 @@
 // build and versions of core/machine.hpp), bench.csv and three SVG plots: time against facets,
 // time against pixels, and error against time per antialiasing mode (error: mean absolute
 // difference of the linear colour and of the alpha from a reference frame, the z-buffer at
-// ssaa:8, at the first image size).
+// ssaa:8, at the first image size). Shadows are one more dimension (--shadows, default none and
+// volume): a scene without lights gets one point light beside the camera (35 degrees about the up
+// axis, raised) so that its shadows are visible, for every run alike; each row with shadows also
+// gets its time ratio to the same run without them.
 #include "cli/commands.hpp"
 #include "cli/parse.hpp"
 #include "cli/svg_plot.hpp"
@@ -16,6 +19,8 @@
 #include "core/io.hpp"
 #include "core/machine.hpp"
 #include "core/render.hpp"
+
+#include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -39,11 +44,12 @@ struct BenchScene {
 };
 
 struct Row {
-    std::string scene, source, algo, aa;
+    std::string scene, source, algo, aa, shadows = "none";
     size_t facets = 0;
     int width = 0, height = 0;
     double build_s = 0, render_s = 0, cpu_s = 0;
-    double ratio = std::nan("");  // render_s / the z-buffer's at the same scene, aa and size
+    double ratio = std::nan("");  // render_s / the z-buffer's at the same scene, aa, size and shadows
+    double shadow_ratio = std::nan("");  // render_s / the same run's without shadows
     std::optional<double> err_color, err_alpha;
 };
 
@@ -101,6 +107,20 @@ int cmd_bench(const BenchArgs& a) {
             return fail(prepare_algorithm(n, empty, a.algo_options, a.threads, ignored).error().what(), 2);
         }
     if (std::find(algos.begin(), algos.end(), "zbuffer") == algos.end()) algos.insert(algos.begin(), "zbuffer");
+    std::vector<std::pair<std::string, ShadowFactory>> shadow_modes;
+    auto shadow_error = std::make_shared<std::optional<Error>>();
+    for (const std::string& s : split(a.shadows.empty() ? "none,volume" : a.shadows)) {
+        auto m = ShadowOptions::parse(s);
+        if (!m) return fail(m.error().what(), 2);
+        ShadowOptions so;
+        so.method = *m;
+        auto f = shadow_factory(so, shadow_error);
+        if (!f) {
+            if (!a.shadows.empty()) return fail(f.error().what(), 2);
+            continue;  // the default, in a build without shadows
+        }
+        shadow_modes.push_back({s, *f});
+    }
     std::error_code ec;
     fs::create_directories(a.out, ec);
     if (ec || !fs::is_directory(a.out)) return fail("--out '" + a.out + "': cannot create the directory", 2);
@@ -162,6 +182,14 @@ int cmd_bench(const BenchArgs& a) {
     for (BenchScene& bs : scenes) {
         compute_vertex_normals(bs.scene);
         const Bounds bounds = bs.scene.bounds();
+        if (bs.scene.lights.empty()) {  // one light beside the fitted camera, so that shadows show
+            const CameraSpec spec = fit_camera(bounds, sizes[0].first, sizes[0].second, 40, false);
+            const Mat4 rot = glm::rotate(Mat4(1.0), glm::radians(35.0), spec.up);
+            Light l;
+            l.position = spec.target + Vec3(rot * Vec4(spec.eye - spec.target, 0.0)) +
+                         spec.up * (0.5 * glm::length(spec.eye - spec.target));
+            bs.scene.lights.push_back(l);
+        }
         if (!a.quiet) std::fprintf(stderr, "bench: %s (%zu facets)\n", bs.name.c_str(), bs.scene.facets.size());
         std::optional<Frame> ref;
         for (const std::string& algo : algos) {
@@ -185,48 +213,65 @@ int cmd_bench(const BenchArgs& a) {
                     auto zb = prepare_algorithm("zbuffer", bs.scene, a.algo_options, a.threads, rs);
                     ref = render_samples(bs.scene, *cam, ro, zb->render);
                 }
-                for (const AntiAlias& aa : aas) {
-                    if (si > 0 && aa.mode != AAMode::none) continue;
-                    if (aa.mode == AAMode::exact && !prepared->exact) continue;  // no exact producer
-                    RenderOptions ro = base;
-                    ro.aa = aa;
-                    const double c0 = cpu_now();
-                    const auto r0 = std::chrono::steady_clock::now();
-                    Frame fr;
-                    if (aa.mode == AAMode::exact) {  // the VisibleMap, then its exact box-filtered pixels
-                        const Shader sh(bs.scene, *cam, ro.shading);
-                        Stats es;
-                        fr = render_exact(prepared->exact(sh, es), sh, a.threads);
-                    } else {
-                        fr = render_samples(bs.scene, *cam, ro, prepared->render);
+                for (const AntiAlias& aa : aas)
+                    for (const auto& [shadow_name, shadows] : shadow_modes) {
+                        if (si > 0 && aa.mode != AAMode::none) continue;
+                        if (aa.mode == AAMode::exact && !prepared->exact) continue;  // no exact producer
+                        RenderOptions ro = base;
+                        ro.aa = aa;
+                        ro.shadows = shadows;
+                        const double c0 = cpu_now();
+                        const auto r0 = std::chrono::steady_clock::now();
+                        Frame fr;
+                        if (aa.mode == AAMode::exact) {  // the VisibleMap, then its exact box-filtered pixels
+                            Shader sh(bs.scene, *cam, ro.shading);
+                            Stats es;
+                            if (shadows) sh.set_shadows(shadows(sh, es));
+                            VisibleMap map = prepared->exact(sh, es);
+                            if (sh.shadows()) map = sh.shadows()->split(map, sh, es);
+                            fr = render_exact(map, sh, a.threads);
+                        } else {
+                            fr = render_samples(bs.scene, *cam, ro, prepared->render);
+                        }
+                        if (*shadow_error) {
+                            std::fprintf(stderr, "avis: warning: bench: %s on %s: %s\n", algo.c_str(), bs.name.c_str(),
+                                         (*shadow_error)->what().c_str());
+                            shadow_error->reset();
+                            continue;
+                        }
+                        Row row;
+                        row.render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+                        row.cpu_s = cpu_now() - c0;
+                        row.scene = bs.name;
+                        row.source = bs.source;
+                        row.algo = algo;
+                        row.aa = aa.str();
+                        row.shadows = shadow_name;
+                        row.facets = bs.scene.facets.size();
+                        row.width = sizes[si].first;
+                        row.height = sizes[si].second;
+                        row.build_s = build_s;
+                        if (si == 0 && ref && shadow_name == "none") {
+                            row.err_color = mean_abs(fr.color, ref->color);
+                            row.err_alpha = mean_abs(fr.alpha, ref->alpha);
+                        }
+                        rows.push_back(row);
                     }
-                    Row row;
-                    row.render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
-                    row.cpu_s = cpu_now() - c0;
-                    row.scene = bs.name;
-                    row.source = bs.source;
-                    row.algo = algo;
-                    row.aa = aa.str();
-                    row.facets = bs.scene.facets.size();
-                    row.width = sizes[si].first;
-                    row.height = sizes[si].second;
-                    row.build_s = build_s;
-                    if (si == 0 && ref) {
-                        row.err_color = mean_abs(fr.color, ref->color);
-                        row.err_alpha = mean_abs(fr.alpha, ref->alpha);
-                    }
-                    rows.push_back(row);
-                }
             }
         }
     }
     // Ratios within this run: each render against the z-buffer's on the same scene, aa and size.
-    std::map<std::tuple<std::string, std::string, int, int>, double> zb_time;
-    for (const Row& r : rows)
-        if (r.algo == "zbuffer") zb_time[{r.scene, r.aa, r.width, r.height}] = r.render_s;
+    std::map<std::tuple<std::string, std::string, int, int, std::string>, double> zb_time;
+    std::map<std::tuple<std::string, std::string, int, int, std::string>, double> unshadowed;
+    for (const Row& r : rows) {
+        if (r.algo == "zbuffer") zb_time[{r.scene, r.aa, r.width, r.height, r.shadows}] = r.render_s;
+        if (r.shadows == "none") unshadowed[{r.scene, r.aa, r.width, r.height, r.algo}] = r.render_s;
+    }
     for (Row& r : rows) {
-        auto it = zb_time.find({r.scene, r.aa, r.width, r.height});
+        auto it = zb_time.find({r.scene, r.aa, r.width, r.height, r.shadows});
         if (it != zb_time.end() && it->second > 0) r.ratio = r.render_s / it->second;
+        auto un = unshadowed.find({r.scene, r.aa, r.width, r.height, r.algo});
+        if (r.shadows != "none" && un != unshadowed.end() && un->second > 0) r.shadow_ratio = r.render_s / un->second;
     }
 
     // JSON and CSV.
@@ -237,18 +282,21 @@ int cmd_bench(const BenchArgs& a) {
     j["seed"] = a.seed;
     j["reference"] = "zbuffer at ssaa:8, first size, phong shading, fitted camera (fov 40)";
     j["rows"] = Stats::array();
-    std::string csv = "scene,source,facets,algorithm,aa,width,height,pixels,build_s,render_s,cpu_s,ratio_to_zbuffer,error_color,error_alpha\n";
+    std::string csv = "scene,source,facets,algorithm,aa,shadows,width,height,pixels,build_s,render_s,cpu_s,ratio_to_zbuffer,"
+                      "ratio_to_no_shadows,error_color,error_alpha\n";
     for (const Row& r : rows) {
         Stats e{{"scene", r.scene},     {"source", r.source},         {"facets", r.facets}, {"algorithm", r.algo},
-                {"aa", r.aa},           {"width", r.width},           {"height", r.height}, {"pixels", (long long)r.width * r.height},
+                {"aa", r.aa},           {"shadows", r.shadows},       {"width", r.width},           {"height", r.height}, {"pixels", (long long)r.width * r.height},
                 {"build_s", r.build_s}, {"render_s", r.render_s},     {"cpu_s", r.cpu_s}};
         e["ratio_to_zbuffer"] = std::isfinite(r.ratio) ? Stats(r.ratio) : Stats();
+        e["ratio_to_no_shadows"] = std::isfinite(r.shadow_ratio) ? Stats(r.shadow_ratio) : Stats();
         e["error_color"] = r.err_color ? Stats(*r.err_color) : Stats();
         e["error_alpha"] = r.err_alpha ? Stats(*r.err_alpha) : Stats();
         j["rows"].push_back(e);
-        csv += r.scene + "," + r.source + "," + std::to_string(r.facets) + "," + r.algo + "," + r.aa + "," +
+        csv += r.scene + "," + r.source + "," + std::to_string(r.facets) + "," + r.algo + "," + r.aa + "," + r.shadows + "," +
                std::to_string(r.width) + "," + std::to_string(r.height) + "," + std::to_string((long long)r.width * r.height) +
                "," + csv_num(r.build_s) + "," + csv_num(r.render_s) + "," + csv_num(r.cpu_s) + "," + csv_num(r.ratio) + "," +
+               csv_num(r.shadow_ratio) + "," +
                (r.err_color ? csv_num(*r.err_color) : "") + "," + (r.err_alpha ? csv_num(*r.err_alpha) : "") + "\n";
     }
     j["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
@@ -260,7 +308,7 @@ int cmd_bench(const BenchArgs& a) {
         PlotSeries f{algo, {}, true}, p{algo, {}, true};
         std::map<long long, double> total;  // pixels -> total time over the scenes
         for (const Row& r : rows) {
-            if (r.algo != algo || r.aa != first_aa) continue;
+            if (r.algo != algo || r.aa != first_aa || r.shadows != "none") continue;
             if (r.width == sizes[0].first && r.height == sizes[0].second) f.points.push_back({double(r.facets), r.render_s});
             total[(long long)r.width * r.height] += r.render_s;
         }
@@ -271,7 +319,7 @@ int cmd_bench(const BenchArgs& a) {
     for (const AntiAlias& aa : aas) {
         PlotSeries s{aa.str(), {}, false};
         for (const Row& r : rows)
-            if (r.aa == aa.str() && r.err_color) s.points.push_back({r.render_s, *r.err_color});
+            if (r.aa == aa.str() && r.err_color && r.shadows == "none") s.points.push_back({r.render_s, *r.err_color});
         by_error.push_back(s);
     }
     const std::string size0 = std::to_string(sizes[0].first) + "x" + std::to_string(sizes[0].second);
@@ -286,8 +334,8 @@ int cmd_bench(const BenchArgs& a) {
         const Status s = write_file_atomic((fs::path(a.out) / name).string(), bytes);
         if (!s) return fail(s.error().what());
     }
-    std::printf("bench: %zu scenes, %zu algorithms, %zu aa modes, %zu sizes: %zu runs in %.1f s -> %s/{bench.json,bench.csv,*.svg}\n",
-                scenes.size(), algos.size(), aas.size(), sizes.size(), rows.size(), j["seconds"].get<double>(), a.out.c_str());
+    std::printf("bench: %zu scenes, %zu algorithms, %zu aa modes, %zu shadow modes, %zu sizes: %zu runs in %.1f s -> %s/{bench.json,bench.csv,*.svg}\n",
+                scenes.size(), algos.size(), aas.size(), shadow_modes.size(), sizes.size(), rows.size(), j["seconds"].get<double>(), a.out.c_str());
     return 0;
 }
 

@@ -3,8 +3,11 @@
 // by sample, and sorts each disagreement into an exact depth tie or a real disagreement by the
 // exact rule of core/depth_tie.hpp. Then compares the exact producers' VisibleMaps (--aa exact):
 // per pixel, the visible area of every facet (and of every transparent layer) must agree within
-// 1e-9 px^2 with the first producer's. Exit code: 0 when every id disagreement is a tie and the
-// exact coverage agrees, 1 otherwise, 2 for bad flags.
+// 1e-9 px^2 with the first producer's. With shadows (--shadows, volume by default when shadowvol/
+// is built), every algorithm's per-sample shadow mask of the first light must equal the
+// z-buffer's wherever both see the same facet, and the exact producers' shadowed area per pixel
+// and facet must agree within 1e-9 px^2. Exit code: 0 when every id disagreement is a tie, the
+// shadow masks agree and the exact coverage agrees, 1 otherwise, 2 for bad flags.
 #include "cli/commands.hpp"
 #include "cli/parse.hpp"
 
@@ -29,19 +32,30 @@ struct Disagreement {
     SampleTruth truth;
 };
 
+struct ShadowDisagreement {
+    int x, y, id;
+    bool ref_shadowed;  // the z-buffer's mask; the algorithm's is the opposite
+};
+
 struct AlgoResult {
     std::string name;
     double seconds = 0;
     std::string error;  // the algorithm could not run (prepare failed)
     size_t ties = 0, real = 0;
     std::vector<Disagreement> list;  // the first kListed
+    size_t shadow_differing = 0;     // samples with the z-buffer's id whose shadow mask differs
+    std::vector<ShadowDisagreement> shadow_list;
 };
 
 constexpr size_t kListed = 1000;
+// Shadows compared by default (when shadowvol/ is built).
+constexpr const char* kDefaultShadows = "none";
 constexpr double kCoverageTolerance = 1e-9;  // per pixel and facet, in pixels (px^2)
 
-// Per pixel: visible area per facet id (opaque regions) and per transparent layer (key -2 - id).
+// Per pixel: visible area per facet id (opaque regions), per transparent layer (key -2 - id) and
+// the area in the shadow of the first light per facet id (key kShadowKey + id).
 using PixelAreas = std::vector<std::vector<std::pair<int, double>>>;
+constexpr int kShadowKey = -1'000'000'000;
 PixelAreas pixel_areas(const VisibleMap& m) {
     PixelAreas out(m.pixel_count());
     for (size_t p = 0; p < m.pixel_count(); ++p) {
@@ -55,6 +69,7 @@ PixelAreas pixel_areas(const VisibleMap& m) {
             const VisibleRegion& reg = m.regions[r];
             const double a = m.area(p, reg);
             if (reg.id >= 0) add(reg.id, a);
+            if (reg.id >= 0 && (reg.shadow & 1u)) add(kShadowKey + reg.id, a);
             for (uint32_t l = reg.layer_first; l < reg.layer_first + reg.layer_count; ++l) add(-2 - m.layers[l].id, a);
         }
         std::sort(v.begin(), v.end());
@@ -64,7 +79,7 @@ PixelAreas pixel_areas(const VisibleMap& m) {
 
 struct CoverageDiff {
     int x, y, id;
-    bool layer;
+    bool layer, shadow;
     double a, b;
 };
 
@@ -109,6 +124,18 @@ int cmd_check(const CheckArgs& a) {
             return fail(prepare_algorithm(n, empty, a.algo_options, a.threads, ignored).error().what(), 2);
         }
     algos.erase(std::remove(algos.begin(), algos.end(), "zbuffer"), algos.end());
+    ShadowOptions shadow_opt;
+    {
+        auto m = ShadowOptions::parse(a.shadows.empty() ? kDefaultShadows : a.shadows);
+        if (!m) return fail(m.error().what(), 2);
+        shadow_opt.method = *m;
+    }
+    auto shadow_error = std::make_shared<std::optional<Error>>();
+    auto shadow_factory_r = shadow_factory(shadow_opt, shadow_error);
+    if (!shadow_factory_r) {
+        if (!a.shadows.empty()) return fail(shadow_factory_r.error().what(), 2);
+        shadow_factory_r = ShadowFactory{};  // the default, when this build has no shadows
+    }
 
     auto loaded = load_input_or_demo(a.input);
     if (!loaded) return fail(loaded.error().what());
@@ -120,7 +147,13 @@ int cmd_check(const CheckArgs& a) {
     if (!cam) return fail(cam.error().what(), 2);
     if (!a.quiet) std::printf("camera: %s\n", spec.flags().c_str());
 
-    const Shader shader(scene, *cam, ShadingMode::flat);
+    Shader shader(scene, *cam, ShadingMode::flat);
+    Stats shadow_stats;
+    if (*shadow_factory_r) {
+        shader.set_shadows((*shadow_factory_r)(shader, shadow_stats));
+        if (*shadow_error) return fail(a.input.empty() ? (*shadow_error)->what() : a.input + ": " + (*shadow_error)->what());
+    }
+    const bool shadows = shader.shadows() != nullptr;
     // Exact producers (--aa exact): their VisibleMaps, compared with the first one's afterwards.
     struct ExactMap {
         std::string name;
@@ -140,7 +173,8 @@ int cmd_check(const CheckArgs& a) {
         res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (prepared->exact && !a.no_exact) {
             const auto e0 = std::chrono::steady_clock::now();
-            const VisibleMap map = prepared->exact(shader, st);
+            VisibleMap map = prepared->exact(shader, st);
+            if (shadows) map = shader.shadows()->split(map, shader, st);
             const double es = std::chrono::duration<double>(std::chrono::steady_clock::now() - e0).count();
             exact_maps.push_back({name, es, pixel_areas(map)});
         }
@@ -163,7 +197,14 @@ int cmd_check(const CheckArgs& a) {
             for (int y = 0; y < zb->height; ++y)
                 for (int x = 0; x < zb->width; ++x) {
                     const size_t k = size_t(y) * zb->width + x;
-                    if (img->id[k] == zb->id[k]) continue;
+                    if (img->id[k] == zb->id[k]) {
+                        const bool rs = !zb->shadow.empty() && zb->shadow[k] > 0, as = !img->shadow.empty() && img->shadow[k] > 0;
+                        if (shadows && img->id[k] >= 0 && rs != as) {
+                            ++res.shadow_differing;
+                            if (res.shadow_list.size() < kListed) res.shadow_list.push_back({x, y, img->id[k], rs});
+                        }
+                        continue;
+                    }
                     const Disagreement d{x, y, zb->id[k], img->id[k], rule.classify(x, y, zb->id[k], img->id[k])};
                     ++(d.truth.tie() ? res.ties : res.real);
                     if (res.list.size() < kListed) res.list.push_back(d);
@@ -192,8 +233,11 @@ int cmd_check(const CheckArgs& a) {
                 c.max_diff = std::max(c.max_diff, d);
                 if (!(d <= kCoverageTolerance)) {
                     ++c.differing;
-                    if (c.list.size() < kListed)
-                        c.list.push_back({int(p % zb->width), int(p / zb->width), key >= 0 ? key : -2 - key, key < 0, va, vb});
+                    if (c.list.size() < kListed) {
+                        const bool sh = key < kShadowKey / 2;
+                        c.list.push_back({int(p % zb->width), int(p / zb->width), sh ? key - kShadowKey : key >= 0 ? key : -2 - key,
+                                          !sh && key < 0, sh, va, vb});
+                    }
                 }
             }
         }
@@ -208,8 +252,14 @@ int cmd_check(const CheckArgs& a) {
             failed = true;
             continue;
         }
-        failed = failed || r.real > 0;
+        failed = failed || r.real > 0 || r.shadow_differing > 0;
         int printed = 0;
+        for (const ShadowDisagreement& d : r.shadow_list) {
+            if (printed >= a.max_print) break;
+            std::printf("%s: pixel (%d, %d): facet id %d: zbuffer %s, %s %s: SHADOW DISAGREE\n", r.name.c_str(), d.x, d.y,
+                        d.id, d.ref_shadowed ? "shadowed" : "lit", r.name.c_str(), d.ref_shadowed ? "lit" : "shadowed");
+            ++printed;
+        }
         for (const Disagreement& d : r.list) {
             if (printed >= a.max_print) break;
             if (d.truth.tie() && !a.print_ties) continue;
@@ -226,14 +276,18 @@ int cmd_check(const CheckArgs& a) {
         for (const CoverageDiff& d : c.list) {
             if (printed++ >= a.max_print) break;
             std::printf("exact coverage: pixel (%d, %d): %sfacet id %d: %s %.17g px^2, %s %.17g px^2\n", d.x, d.y,
-                        d.layer ? "transparent " : "", d.id, exact_maps[0].name.c_str(), d.a, c.name.c_str(), d.b);
+                        d.layer ? "transparent " : d.shadow ? "shadowed part of " : "", d.id, exact_maps[0].name.c_str(), d.a, c.name.c_str(), d.b);
         }
     }
     const size_t samples = size_t(zb->width) * zb->height;
-    std::printf("%-14s %10s %12s %10s %10s\n", "algorithm", "seconds", "differing", "ties", "real");
+    std::printf("%-14s %10s %12s %10s %10s %10s\n", "algorithm", "seconds", "differing", "ties", "real",
+                shadows ? "shadow" : "");
     std::printf("%-14s %10.3f %12s %10s %10s\n", "zbuffer", ref.seconds, "(reference)", "", "");
     for (const AlgoResult& r : results) {
         if (!r.error.empty()) std::printf("%-14s %10s %12s\n", r.name.c_str(), "-", "(failed)");
+        else if (shadows)
+            std::printf("%-14s %10.3f %12zu %10zu %10zu %10zu\n", r.name.c_str(), r.seconds, r.ties + r.real, r.ties, r.real,
+                        r.shadow_differing);
         else std::printf("%-14s %10.3f %12zu %10zu %10zu\n", r.name.c_str(), r.seconds, r.ties + r.real, r.ties, r.real);
     }
     if (!exact_maps.empty()) {
@@ -256,6 +310,8 @@ int cmd_check(const CheckArgs& a) {
         j["facets"] = scene.facets.size();
         j["reference"] = {{"name", "zbuffer"}, {"seconds", ref.seconds}};
         j["tie_rule"] = "core/depth_tie.hpp: exact ndc depth on the projected facets' planes, rational arithmetic";
+        j["shadows"] = shadows ? (shadow_opt.method == ShadowMethod::map ? "map" : "volume") : "none";
+        if (shadows) j["shadow_stats"] = shadow_stats;
         j["algorithms"] = Stats::array();
         for (const AlgoResult& r : results) {
             Stats e{{"name", r.name}};
@@ -266,6 +322,12 @@ int cmd_check(const CheckArgs& a) {
                 e["differing"] = r.ties + r.real;
                 e["ties"] = r.ties;
                 e["real"] = r.real;
+                if (shadows) {
+                    e["shadow_differing"] = r.shadow_differing;
+                    e["shadow_listed"] = Stats::array();
+                    for (const ShadowDisagreement& d : r.shadow_list)
+                        e["shadow_listed"].push_back({{"x", d.x}, {"y", d.y}, {"id", d.id}, {"zbuffer_shadowed", d.ref_shadowed}});
+                }
                 e["listed"] = Stats::array();
                 for (const Disagreement& d : r.list)
                     e["listed"].push_back({{"x", d.x}, {"y", d.y}, {"zbuffer_id", d.ref_id}, {"id", d.id},
@@ -281,7 +343,7 @@ int cmd_check(const CheckArgs& a) {
                         {"listed", Stats::array()}};
                 for (const CoverageDiff& d : c.list)
                     e["listed"].push_back({{"x", d.x}, {"y", d.y}, {"id", d.id}, {"transparent", d.layer},
-                                           {"reference_area", d.a}, {"area", d.b}});
+                                           {"shadowed", d.shadow}, {"reference_area", d.a}, {"area", d.b}});
                 ex["compared"].push_back(e);
             }
             j["exact_coverage"] = ex;

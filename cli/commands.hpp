@@ -37,6 +37,7 @@ struct CheckArgs : CameraArgs {
     bool print_ties = false;
     bool no_exact = false;  // skip the exact coverage comparison
     bool quiet = false;
+    std::string shadows;    // none | volume | map; empty: check_cmd.cpp's default
     AlgoOptions algo_options;
 };
 
@@ -45,6 +46,7 @@ struct BenchArgs {
     std::string data;  // mesh directory; empty: /tmp/cgaldata/data/meshes when present
     std::string out = "bench-out";
     std::string algos, aa, sizes;  // comma-separated; empty: all algorithms, the default modes/sizes
+    std::string shadows;           // comma-separated none|volume|map; empty: none,volume (when built)
     bool quick = false;
     bool quiet = false;
     int threads = 0;

@@ -54,6 +54,9 @@ int main(int argc, char** argv) {
     check->add_option("--max-print", c.max_print, "Disagreements printed per algorithm")->capture_default_str();
     check->add_flag("--print-ties", c.print_ties, "Also print the exact depth ties");
     check->add_flag("--no-exact", c.no_exact, "Skip the comparison of exact coverage between the exact producers");
+    check->add_option("--shadows", c.shadows,
+                      "Also compare shadow masks (per sample, and shadowed area per pixel between the exact "
+                      "producers): none | volume | map (default: volume when built)");
     check->add_flag("-q,--quiet", c.quiet, "No camera line");
     check->add_option("--bsp-heuristic", c.algo_options.bsp_heuristic, "BSP partition choice");
     check->add_option("--seed", c.algo_options.seed, "Seed of the randomised heuristics")->capture_default_str();
@@ -64,6 +67,7 @@ int main(int argc, char** argv) {
     bench->add_option("--out", bn.out, "Output directory")->capture_default_str();
     bench->add_flag("--quick", bn.quick, "A small matrix that runs in about a minute");
     bench->add_option("--algos", bn.algos, "Comma-separated algorithms (default: all; zbuffer always runs)");
+    bench->add_option("--shadows", bn.shadows, "Comma-separated shadow methods none|volume|map (default: none,volume)");
     bench->add_option("--aa", bn.aa, "Comma-separated aa modes, exact included (default: none,ssaa:2,ssaa:4,bartlett:3,bartlett:5)");
     bench->add_option("--sizes", bn.sizes, "Comma-separated image sizes WxH (default: 320x240,640x480,1280x960)");
     bench->add_option("--max-facets", bn.max_facets, "Skip meshes with more facets")->capture_default_str();

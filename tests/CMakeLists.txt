@@ -5,9 +5,12 @@ add_library(avis_catch_main OBJECT catch_main.cpp)
 target_link_libraries(avis_catch_main PUBLIC Catch2::Catch2)
 
 set(AVIS_LIBS avis_core)
+set(AVIS_HAVE)
 foreach(algo bsp scanline shadowvol)
   if(TARGET avis_${algo})
     list(APPEND AVIS_LIBS avis_${algo})
+    string(TOUPPER ${algo} ALGO)
+    list(APPEND AVIS_HAVE AVIS_HAVE_${ALGO}=1)
   endif()
 endforeach()
 
@@ -17,7 +20,7 @@ foreach(src ${AVIS_TESTS})
   add_executable(${name} ${src} $<TARGET_OBJECTS:avis_catch_main>)
   target_link_libraries(${name} PRIVATE ${AVIS_LIBS} Catch2::Catch2)
   target_compile_definitions(${name} PRIVATE AVIS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-                                             AVIS_BINARY="$<TARGET_FILE:avis>")
+                                             AVIS_BINARY="$<TARGET_FILE:avis>" ${AVIS_HAVE})
   catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES TIMEOUT 300)
 endforeach()
 
