@@ -50,6 +50,8 @@ ShadowMap::ShadowMap(const Shader& shader, const ShadowOptions& opt, Stats& stat
         B += corner[i] / 8.0;
     }
     const Bounds sb = scene.bounds();
+    normal_.reserve(scene.facets.size());
+    for (const Facet& f : scene.facets) normal_.push_back(facet_normal(f));
     int cubes = 0;
     for (const Light& l : shader.lights()) {
         std::vector<View> vs;
@@ -180,7 +182,7 @@ double ShadowMap::linear(const View& v, double z) const {
     return 2 * n * f / (f + n - z * (f - n));
 }
 
-bool ShadowMap::shadowed(int light, const Vec3& p) const {
+bool ShadowMap::shadowed(int light, const Vec3& p, const Vec3* normal) const {
     const std::vector<View>& vs = views_[light];
     const View* v = &vs[0];
     if (vs.size() == 6) {  // cube map: the face of the dominant axis of p - L
@@ -197,7 +199,28 @@ bool ShadowMap::shadowed(int light, const Vec3& p) const {
     if (i < 0 || j < 0 || i >= size || j >= size) return false;
     const double zb = v->depth[size_t(j) * size + i];
     if (!std::isfinite(zb)) return false;
-    return linear(*v, r.z) > linear(*v, zb) + bias_ * (v->cam.far - v->cam.near);
+    const double dq = linear(*v, r.z);
+    double tolerance = bias_ * (v->cam.far - v->cam.near);
+    if (normal) {
+        // Slope: the stored depth is the surface's at the texel centre; the point may be up to half a
+        // texel away from it, where a plane with normal n (light view space) has moved in depth by
+        // d (|n.x| du + |n.y| dv) / |n . (u, v, -1)| (perspective, u = x / -z) or
+        // (|n.x| dx + |n.y| dy) / |n.z| (parallel). A whole texel is allowed, capped at kMaxSlope texels.
+        const Vec3 n = glm::dmat3(v->cam.view) * *normal;
+        const Vec3 q = Vec3(v->cam.view * Vec4(p, 1));
+        const double du = 2 / (v->cam.proj[0][0] * size), dv = 2 / (v->cam.proj[1][1] * size);
+        double slope;
+        if (v->parallel) {
+            slope = (std::abs(n.x) * du + std::abs(n.y) * dv) / std::max(std::abs(n.z), 1e-300);
+            slope = std::min(slope, kMaxSlope * std::max(du, dv));
+        } else {
+            const Vec3 w(q.x / -q.z, q.y / -q.z, -1);
+            slope = dq * (std::abs(n.x) * du + std::abs(n.y) * dv) / std::max(std::abs(glm::dot(n, w)), 1e-300);
+            slope = std::min(slope, kMaxSlope * dq * glm::length(w) * std::max(du, dv));
+        }
+        tolerance += slope;
+    }
+    return dq > linear(*v, zb) + tolerance;
 }
 
 void ShadowMap::classify(const Shader&, const ProjectedScene&, const std::vector<int>& winner,
@@ -215,9 +238,10 @@ void ShadowMap::classify(const Shader&, const ProjectedScene&, const std::vector
                 const Vec4 ndc(2.0 * (i + 0.5) / W - 1.0, 1.0 - 2.0 * (j + 0.5) / cam_.height, depth[k], 1.0);
                 const Vec4 w = inv * ndc;
                 const Vec3 p = Vec3(w) / w.w;
+                const Vec3& n = normal_[winner[k]];
                 uint32_t m = 0;
                 for (size_t l = 0; l < views_.size(); ++l)
-                    if (shadowed(int(l), p)) m |= 1u << l;
+                    if (shadowed(int(l), p, &n)) m |= 1u << l;
                 mask[k] = m;
             }
     });
@@ -240,7 +264,7 @@ VisibleMap ShadowMap::split(const VisibleMap& map, const Shader& shader, Stats& 
                 const Vec3 w = shader.attr_at(reg.facet, map.centroid(p, reg)).world;
                 uint32_t m = 0;
                 for (size_t l = 0; l < views_.size(); ++l)
-                    if (shadowed(int(l), w)) m |= 1u << l;
+                    if (shadowed(int(l), w, &normal_[reg.facet])) m |= 1u << l;
                 reg.shadow = m;
             }
     });

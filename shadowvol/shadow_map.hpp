@@ -9,8 +9,11 @@
 // view). A point light inside or beside the pyramid (a corner not strictly in front of it, or a
 // half-angle beyond 60 degrees) uses a cube map instead: six 90-degree views. A directional light
 // gets a parallel view along its direction, framed around the corners and deep enough to hold
-// every facet on the light's side. Depths are compared as distances along the view axis; the bias
-// is `ShadowOptions::bias` times the view's depth range (far - near).
+// every facet on the light's side. Depths are compared as distances along the view axis; the
+// tolerance is `ShadowOptions::bias` times the view's depth range (far - near), plus a slope term
+// when the surface's normal is known: how far in depth the surface's plane moves within one texel
+// of the light's view (at most kMaxSlope texels' width), so that a lit plane does not shadow itself
+// between texel centres ("shadow acne").
 #pragma once
 
 #include "core/shading.hpp"
@@ -36,8 +39,10 @@ public:
     const std::vector<ShadowPolygon>& polygons() const override { return none_; }
     int start_count(int, double, double) const override { return 0; }
 
-    // True when world point p is in the shadow of light `light` by the map's test.
-    bool shadowed(int light, const Vec3& p) const;
+    // True when world point p is in the shadow of light `light` by the map's test; `normal` (unit,
+    // or null: no slope term) is the geometric normal of the surface p lies on.
+    bool shadowed(int light, const Vec3& p, const Vec3* normal = nullptr) const;
+    static constexpr double kMaxSlope = 10;
 
     struct View {
         Camera cam;                 // the light's view: viewproj, width = height = map size
@@ -53,6 +58,7 @@ private:
     double bias_;
     std::vector<std::vector<View>> views_;  // per light: one view, or six (cube map)
     std::vector<Vec3> light_pos_;
+    std::vector<Vec3> normal_;  // per facet, unit (facet_normal)
     std::vector<ShadowPolygon> none_;
 };
 
