@@ -1,0 +1,228 @@
+// Shadow benchmark (issue 6): the cost of cast shadows against no shadows per visibility algorithm
+// (z-buffer, scanline, BSP painter) and per mesh, for the shadow volumes (the counter) and the
+// shadow map; and the shadow map's error against the volumes (samples whose light-0 shadow state
+// differs) as the map's resolution grows. Each mesh stands on a floor quad, lit by one point light
+// above and beside the fitted camera. One sample per pixel; times are the best of --repeat runs;
+// ratios (time / time without shadows, same algorithm) are within this one run. Prints JSON with
+// the machine and build; --csv FILE adds a table.
+//
+//   shadow_bench [--meshes DIR] [--size 512] [--map-sizes 256,512,1024,2048,4096] [--repeat N]
+//                [--threads N] [--csv FILE] [--quick] [--only MESH_SUBSTRING] [--no-bsp] [--no-floor]
+#include "machine.hpp"
+
+#include "core/io.hpp"
+#include "core/render.hpp"
+#include "core/zbuffer.hpp"
+#include "shadowvol/shadowvol.hpp"
+#ifdef AVIS_HAVE_SCANLINE
+#include "scanline/scanline.hpp"
+#endif
+#ifdef AVIS_HAVE_BSP
+#include "bsp/bsp.hpp"
+#endif
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace avis;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct Algo {
+    std::string name;
+    std::function<SampleImage(const Shader&, Stats&)> render;
+};
+
+std::vector<int> parse_list(const std::string& s) {
+    std::vector<int> v;
+    std::stringstream ss(s);
+    for (std::string t; std::getline(ss, t, ',');) v.push_back(std::atoi(t.c_str()));
+    return v;
+}
+
+// A floor quad under the scene (3 times its footprint), as its own object, and a light.
+void stage(Scene& s, bool floor) {
+    const Bounds b = s.bounds();
+    const double d = b.diagonal();
+    if (floor) {
+        Object o;
+        o.name = "floor";
+        o.first_facet = s.facets.size();
+        o.facet_count = 1;
+        const Vec3 c = b.center();
+        const double y = b.lo.y - 0.02 * d, r = 1.5 * d;
+        Facet f;
+        f.id = s.max_id() + 1;
+        f.rings = {{{c.x - r, y, c.z - r}, {c.x - r, y, c.z + r}, {c.x + r, y, c.z + r}, {c.x + r, y, c.z - r}}};
+        s.facets.push_back(std::move(f));
+        s.objects.push_back(o);
+    }
+    Light l;
+    l.position = b.center() + Vec3(0.5, 1.4, 0.9) * d;
+    s.lights = {l};
+}
+
+size_t differ(const SampleImage& a, const SampleImage& b) {
+    size_t n = 0;
+    for (size_t k = 0; k < a.shadow.size() && k < b.shadow.size(); ++k) n += (a.shadow[k] > 0.5f) != (b.shadow[k] > 0.5f);
+    return n;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::string dir = "/tmp/cgaldata/data/meshes", csv, only;
+    int size = 512, repeat = 3, threads = 0;
+    std::vector<int> map_sizes{256, 512, 1024, 2048, 4096};
+    bool quick = false, use_bsp = true, floor = true;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
+        if (a == "--meshes") dir = next();
+        else if (a == "--size") size = std::max(16, std::atoi(next().c_str()));
+        else if (a == "--map-sizes") map_sizes = parse_list(next());
+        else if (a == "--repeat") repeat = std::max(1, std::atoi(next().c_str()));
+        else if (a == "--threads") threads = std::max(0, std::atoi(next().c_str()));
+        else if (a == "--csv") csv = next();
+        else if (a == "--only") only = next();
+        else if (a == "--quick") quick = true;
+        else if (a == "--no-bsp") use_bsp = false;
+        else if (a == "--no-floor") floor = false;
+        else {
+            std::fprintf(stderr, "usage: shadow_bench [--meshes DIR] [--size N] [--map-sizes 256,1024] [--repeat N] "
+                                 "[--threads N] [--csv FILE] [--quick] [--only MESH] [--no-bsp] [--no-floor]\n");
+            return 2;
+        }
+    }
+    if (quick) size = 256, repeat = 1, map_sizes = {256, 1024, 4096};
+    std::vector<std::string> meshes{"fandisk.off", "bunny00.off", "elephant.off", "armadillo.off", "ChineseDragon-10kv.off"};
+    if (quick) meshes = {"fandisk.off", "bunny00.off"};
+
+    nlohmann::ordered_json out;
+    out["benchmark"] = "shadows";
+    out["machine"] = bench::machine();
+    out["threads"] = threads;
+    out["repeat"] = repeat;
+    out["size"] = size;
+    out["shading"] = "phong";
+    out["command"] = [&] {
+        std::string c;
+        for (int i = 0; i < argc; ++i) c += (i ? " " : "") + std::string(argv[i]);
+        return c;
+    }();
+    std::ostringstream table;
+    table << "mesh,facets,algorithm,shadows,map_size,total_seconds,ratio_to_no_shadows,shadow_polygons,"
+             "samples_differing_from_volume,fraction_differing\n";
+    for (const std::string& m : meshes) {
+        if (!only.empty() && m.find(only) == std::string::npos) continue;
+        auto loaded = load_input(dir + "/" + m);
+        if (!loaded) {
+            std::fprintf(stderr, "shadow_bench: skipping %s: %s\n", m.c_str(), loaded.error().what().c_str());
+            continue;
+        }
+        Scene scene = std::move(*loaded);
+        stage(scene, floor);
+        compute_vertex_normals(scene);
+        std::vector<Algo> algos{{"zbuffer", [&](const Shader& s, Stats& st) { return render_zbuffer(s, st, threads); }}};
+#ifdef AVIS_HAVE_SCANLINE
+        algos.push_back({"scanline", [&](const Shader& s, Stats& st) {
+                             return render_scanline(s, st, ScanlineMode::span, threads);
+                         }});
+#endif
+        nlohmann::ordered_json mj;
+        mj["mesh"] = m;
+        mj["facets"] = scene.facets.size();
+        mj["floor"] = floor;
+#ifdef AVIS_HAVE_BSP
+        std::shared_ptr<BspTree> tree;
+        if (use_bsp) {
+            const auto t = Clock::now();
+            auto b = build_bsp(scene);
+            mj["bsp_build_seconds"] = since(t);
+            if (b) {
+                tree = std::make_shared<BspTree>(std::move(*b));
+                algos.push_back({"bsp", [&, tree](const Shader& s, Stats& st) { return render_bsp(*tree, s, st, threads); }});
+            }
+        }
+#endif
+        const Camera cam = *make_camera(fit_camera(scene.bounds(), size, size, 40, false), scene.bounds());
+        struct Run {
+            std::string algo, method;
+            int map_size;
+        };
+        std::vector<Run> runs;
+        for (const Algo& a : algos) {
+            runs.push_back({a.name, "none", 0});
+            runs.push_back({a.name, "volume", 0});
+            runs.push_back({a.name, "map", 2048});
+        }
+        for (int ms : map_sizes) runs.push_back({"zbuffer", "map", ms});
+        std::map<std::string, double> none_time;  // per algorithm
+        SampleImage reference;  // z-buffer with volumes
+        for (const Run& r : runs) {
+            const Algo& a = *std::find_if(algos.begin(), algos.end(), [&](const Algo& x) { return x.name == r.algo; });
+            double best = 1e300;
+            Stats keep;
+            SampleImage img;
+            for (int k = 0; k < repeat; ++k) {
+                Stats st;
+                const auto t = Clock::now();
+                Shader shader(scene, cam, ShadingMode::phong);
+                ShadowOptions opt;
+                opt.method = *ShadowOptions::parse(r.method);
+                if (r.map_size) opt.map_size = r.map_size;
+                auto sh = make_shadows(shader, opt, st);
+                if (!sh) {
+                    std::fprintf(stderr, "shadow_bench: %s\n", sh.error().what().c_str());
+                    return 1;
+                }
+                shader.set_shadows(*sh);
+                img = a.render(shader, st);
+                const double s = since(t);
+                if (s < best) best = s, keep = st;
+            }
+            if (r.method == "none") none_time[r.algo] = best;
+            const double ratio = best / none_time[r.algo];
+            if (r.algo == "zbuffer" && r.method == "volume") reference = img;
+            nlohmann::ordered_json rj;
+            rj["algorithm"] = r.algo;
+            rj["shadows"] = r.method;
+            if (r.map_size) rj["map_size"] = r.map_size;
+            rj["total_seconds"] = best;
+            rj["ratio_to_no_shadows"] = ratio;
+            if (keep.contains("shadows")) rj["shadow_stats"] = keep["shadows"];
+            long long polys = keep.contains("shadows") && keep["shadows"].contains("polygons")
+                                  ? keep["shadows"]["polygons"].get<long long>()
+                                  : 0;
+            size_t d = 0;
+            double frac = 0;
+            if (r.method != "none" && !reference.shadow.empty()) {
+                d = differ(img, reference);
+                frac = double(d) / img.shadow.size();
+                rj["samples_differing_from_volume"] = d;
+                rj["fraction_differing"] = frac;
+            }
+            mj["runs"].push_back(rj);
+            table << m << "," << scene.facets.size() << "," << r.algo << "," << r.method << "," << r.map_size << ","
+                  << best << "," << ratio << "," << polys << "," << d << "," << frac << "\n";
+            std::fprintf(stderr, "%-24s %-9s %-7s %5d  %8.3f s  x%.2f  differ %zu\n", m.c_str(), r.algo.c_str(),
+                         r.method.c_str(), r.map_size, best, ratio, d);
+        }
+        out["meshes"].push_back(mj);
+    }
+    std::cout << out.dump(2) << "\n";
+    if (!csv.empty()) std::ofstream(csv) << table.str();
+    return 0;
+}
