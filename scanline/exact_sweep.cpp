@@ -23,7 +23,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <map>
 
 namespace avis {
 
@@ -103,7 +102,7 @@ struct Builder {
     std::vector<Raw> raws;
     std::vector<Vec2> pts;
     std::vector<VisibleLayer> layers;
-    size_t trapezoids = 0, piercing = 0, events = 0;
+    size_t trapezoids = 0, piercing = 0, events = 0, pairs = 0, reused = 0, decisions = 0;
 
     // The convex part of trapezoid (left side L, right side R, heights ya < yb) in column i.
     void emit_column(const Seg& L, const Seg& R, double ya, double yb, int i, int j, int facet,
@@ -160,32 +159,31 @@ struct Builder {
         return s < 0 || (s == 0 && f < g);
     }
 
-    // True when two vertices common to facets f and g lie exactly on the line A x + B y + C = 0:
-    // the facets meet along an edge on the line where their depth planes cross (a mesh edge), so
-    // that edge separates their depth orders already. Small facets only.
-    bool shares_edge_on_line(int f, int g, const Q& A, const Q& B, const Q& C) const {
-        if (facets[f].rings.size() != 1 || facets[g].rings.size() != 1) return false;
-        const ScreenRing &rf = facets[f].rings[0], &rg = facets[g].rings[0];
-        if (rf.size() > 8 || rg.size() > 8) return false;
-        int on = 0;
-        Vec2 first(0);
-        for (const ScreenVertex& u : rf)
-            for (const ScreenVertex& v : rg)
-                if (u.p.x == v.p.x && u.p.y == v.p.y) {
-                    const Vec2 q(u.p.x, u.p.y);
-                    if (on == 1 && q == first) continue;
-                    if (CGAL::sign(A * Q(q.x) + B * Q(q.y) + C) != 0) continue;
-                    if (++on == 2) return true;
-                    first = q;
-                }
+    // False when the line where the depth planes of f and g meet cannot cross the interior of
+    // facet `f`: every vertex of f lies on one closed side of it (exact signs of z_f - z_g at the
+    // vertices), so the hull of f, and f with it, does. Then z_f - z_g has one sign inside f, and
+    // the depth order of f and g is the same wherever both cover a point. This is what skips
+    // neighbours meeting along a mesh edge (z_f - z_g = 0 at the shared vertices).
+    bool crosses_interior(int f, int g) const {
+        bool pos = false, neg = false;
+        for (const ScreenRing& r : facets[f].rings)
+            for (const ScreenVertex& v : r) {
+                const int sg = depth_sign(planes[f], planes[g], v.p.x, v.p.y);
+                pos |= sg > 0;
+                neg |= sg < 0;
+                if (pos && neg) return true;
+            }
         return false;
     }
 
     void strip(int j, const std::vector<int>& cand) {
         const double y0 = j, y1 = j + 1;
         std::vector<Seg> segs;
-        std::vector<double> xlo(facets.size()), xhi(facets.size());
+        std::vector<double> xlo, xhi;  // per active facet: its x extent in the strip
         std::vector<int> active;
+        // Heights inside the strip where the facets covering a gap, or their depth order, may
+        // change with no segment ending there: horizontal ring edges and horizontal piercing lines.
+        std::vector<double> level;
         for (int f : cand) {
             if (!planes[f].ok) continue;  // all vertices collinear in projection: covers nothing
             double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -194,6 +192,7 @@ struct Builder {
                 for (size_t k = 0; k < r.size(); ++k) {
                     Vec2 a(r[k].p.x, r[k].p.y), b(r[(k + 1) % r.size()].p.x, r[(k + 1) % r.size()].p.y);
                     if (b.y < a.y) std::swap(a, b);
+                    if (a.y == b.y && a.y > y0 && a.y < y1 && a.x != b.x) level.push_back(a.y);
                     if (!(a.y < b.y) || b.y <= y0 || a.y >= y1) continue;
                     segs.push_back({a, b, f});
                     any = true;
@@ -201,29 +200,37 @@ struct Builder {
                     hi = std::max({hi, x_at(segs.back(), std::max(a.y, y0)), x_at(segs.back(), std::min(b.y, y1))});
                 }
             if (any) {
-                xlo[f] = lo, xhi[f] = hi;
+                xlo.push_back(lo), xhi.push_back(hi);
                 active.push_back(f);
             }
         }
         if (segs.empty()) return;
         std::vector<double> ys{y0, y1};
-        // Piercing: where the depth order of two facets changes inside their common box.
-        for (size_t p = 0; p < active.size(); ++p)
-            for (size_t q = p + 1; q < active.size(); ++q) {
+        // Piercing: where the depth order of two facets changes inside their common box. Only
+        // pairs whose x extents in the strip overlap (a sweep over the facets sorted by their
+        // left end), whose depth order is not constant over the common box (its four corners),
+        // and whose depth-plane line crosses the interior of both facets (crosses_interior).
+        std::vector<size_t> by_lo(active.size());
+        for (size_t k = 0; k < by_lo.size(); ++k) by_lo[k] = k;
+        std::sort(by_lo.begin(), by_lo.end(), [&](size_t u, size_t v) { return xlo[u] < xlo[v] || (xlo[u] == xlo[v] && u < v); });
+        for (size_t pu = 0; pu < by_lo.size(); ++pu)
+            for (size_t qu = pu + 1; qu < by_lo.size() && xlo[by_lo[qu]] < xhi[by_lo[pu]]; ++qu) {
+                const size_t p = std::min(by_lo[pu], by_lo[qu]), q = std::max(by_lo[pu], by_lo[qu]);
                 const int f = active[p], g = active[q];
-                const double bx0 = std::max(xlo[f], xlo[g]), bx1 = std::min(xhi[f], xhi[g]);
+                const double bx0 = std::max(xlo[p], xlo[q]), bx1 = std::min(xhi[p], xhi[q]);
                 if (!(bx0 < bx1)) continue;
+                ++pairs;
                 const int s0 = depth_sign(planes[f], planes[g], bx0, y0), s1 = depth_sign(planes[f], planes[g], bx1, y0);
                 const int s2 = depth_sign(planes[f], planes[g], bx0, y1), s3 = depth_sign(planes[f], planes[g], bx1, y1);
                 if (s0 == s1 && s1 == s2 && s2 == s3 && s0 != 0) continue;
+                if (!crosses_interior(f, g) || !crosses_interior(g, f)) continue;
                 const Q A = planes[f].a - planes[g].a, B = planes[f].b - planes[g].b, C = planes[f].c - planes[g].c;
                 if (CGAL::sign(A) == 0) {
                     if (CGAL::sign(B) == 0) continue;  // parallel or coplanar: a constant order
                     const double y = CGAL::to_double(-C / B);
-                    if (y > y0 && y < y1) ys.push_back(y);  // a horizontal piercing line
+                    if (y > y0 && y < y1) ys.push_back(y), level.push_back(y);  // a horizontal piercing line
                     continue;
                 }
-                if (shares_edge_on_line(f, g, A, B, C)) continue;  // the shared edge already separates them
                 // The line A x + B y + C = 0 inside the box [bx0, bx1] x [y0, y1], top end first.
                 Q ya = Q(y0), yb = Q(y1);
                 if (CGAL::sign(B) != 0) {
@@ -266,6 +273,7 @@ struct Builder {
         }
         std::sort(ys.begin(), ys.end());
         ys.erase(std::unique(ys.begin(), ys.end()), ys.end());
+        std::sort(level.begin(), level.end());
         events += ys.size() - 2;
         // Trapezoids between consecutive events; one between the same two segments with the same
         // facets in view continues across an event instead of being cut there.
@@ -276,7 +284,7 @@ struct Builder {
             std::vector<int> lay;
         };
         std::vector<Open> open, next;
-        std::map<std::pair<size_t, size_t>, size_t> open_at;
+        std::vector<int> open_left(segs.size(), -1);  // the open trapezoid whose left side is segment k
         auto close = [&](const Open& o, double yb) {
             const Seg &s = segs[o.s], &t = segs[o.t];
             const double xmin = std::min(x_at(s, o.ya), x_at(s, yb)), xmax = std::max(x_at(t, o.ya), x_at(t, yb));
@@ -288,10 +296,20 @@ struct Builder {
         for (size_t k = 0; k < by_top.size(); ++k) by_top[k] = k;
         std::sort(by_top.begin(), by_top.end(), [&](size_t u, size_t v) { return segs[u].a.y < segs[v].a.y; });
         size_t top = 0;
-        std::vector<std::pair<double, size_t>> keyed;
-        std::vector<int> parity(facets.size(), 0);
+        std::vector<std::pair<double, size_t>> keyed, fresh, merged;
         std::vector<size_t> live;
-        std::vector<int> cover, lay, run_lay;
+        // Per segment, the gap on its right in the last sub-strip: the facets covering it and
+        // (decided) the one seen and the transparent ones in front.
+        struct Gap {
+            bool decided = false;
+            int best = -1;
+            std::vector<int> cover, lay;
+        };
+        std::vector<Gap> gaps(segs.size());
+        std::vector<size_t> prev;
+        std::vector<int> toggled;
+        const std::vector<int> no_cover;
+        std::vector<int> run_lay;
         bool run = false;
         size_t run_s = 0, run_t = 0;
         int run_best = -1;
@@ -301,10 +319,10 @@ struct Builder {
         auto flush = [&] {
             if (!run) return;
             run = false;
-            const auto it = open_at.find({run_s, run_t});
-            if (it != open_at.end() && open[it->second].best == run_best && open[it->second].lay == run_lay) {
-                next.push_back(std::move(open[it->second]));
-                open[it->second].s = SIZE_MAX;  // taken
+            const int o = open_left[run_s];
+            if (o >= 0 && open[o].t == run_t && open[o].best == run_best && open[o].lay == run_lay) {
+                next.push_back(std::move(open[o]));
+                open[o].s = SIZE_MAX;  // taken
             } else {
                 next.push_back({run_s, run_t, ya, run_best, run_lay});
             }
@@ -315,25 +333,70 @@ struct Builder {
             // The segments across [ya, yb] (every endpoint is an event: a segment that has begun
             // either ended at or before ya or lasts past yb), by x at mid-height; coincident
             // segments (an edge shared by two facets) by index, so that the order, and with it the
-            // trapezoids, stay the same from one event to the next.
-            while (top < by_top.size() && segs[by_top[top]].a.y <= ya) keyed.push_back({0.0, by_top[top++]});
+            // trapezoids, stay the same from one event to the next. The order is kept from one
+            // sub-strip to the next: only the segments crossing at the event swap (insertion sort
+            // of the survivors, the new ones sorted and merged in), as a full sort would give.
+            fresh.clear();
+            for (; top < by_top.size() && segs[by_top[top]].a.y <= ya; ++top)
+                if (segs[by_top[top]].b.y >= yb) fresh.push_back({x_at(segs[by_top[top]], ym), by_top[top]});
             size_t w = 0;
             for (const auto& kv : keyed)
                 if (segs[kv.second].b.y >= yb) keyed[w++] = {x_at(segs[kv.second], ym), kv.second};
             keyed.resize(w);
-            std::sort(keyed.begin(), keyed.end());
+            for (size_t u = 1; u < keyed.size(); ++u) {
+                const auto v = keyed[u];
+                size_t q = u;
+                for (; q > 0 && v < keyed[q - 1]; --q) keyed[q] = keyed[q - 1];
+                keyed[q] = v;
+            }
+            if (!fresh.empty()) {
+                std::sort(fresh.begin(), fresh.end());
+                merged.resize(keyed.size() + fresh.size());
+                std::merge(keyed.begin(), keyed.end(), fresh.begin(), fresh.end(), merged.begin());
+                keyed.swap(merged);
+            }
+            prev.swap(live);
             live.clear();
             for (const auto& kv : keyed) live.push_back(kv.second);
-            cover.clear();
+            // Gaps left to right. The event changes one stretch of the list (segments ending,
+            // starting, or swapping there): outside it the gaps lie between the same two
+            // segments with the same segments to their left as in the previous sub-strip (on the
+            // right, up to pairs of one facet's segments ending or starting together, which leave
+            // every parity as it was), so they keep their facets, and their depth order (no
+            // piercing segment passes between the two; across a height of `level` every gap is
+            // decided again). Only the gaps of the stretch are decided again, each one's facets
+            // from the gap on its left and the parity of the segment between.
+            size_t same_l = 0, same_r = 0;
+            if (e > 0 && !std::binary_search(level.begin(), level.end(), ya)) {
+                const size_t m = std::min(prev.size(), live.size());
+                while (same_l < m && prev[same_l] == live[same_l]) ++same_l;
+                while (same_r < m - same_l && prev[prev.size() - 1 - same_r] == live[live.size() - 1 - same_r]) ++same_r;
+                toggled.clear();
+                for (size_t q = same_l; q + same_r < prev.size(); ++q)
+                    if (segs[prev[q]].facet >= 0) toggled.push_back(segs[prev[q]].facet);
+                for (size_t q = same_l; q + same_r < live.size(); ++q)
+                    if (segs[live[q]].facet >= 0) toggled.push_back(segs[live[q]].facet);
+                std::sort(toggled.begin(), toggled.end());
+                for (size_t q = 0; q < toggled.size() && same_r > 0; q += 2)
+                    if (q + 1 == toggled.size() || toggled[q] != toggled[q + 1]) same_r = 0;  // a parity changes on the right
+            }
+            // Gap k lies between live[k] and live[k + 1]: kept when both are in the same prefix or suffix.
+            const size_t dirty_end = live.size() - same_r;  // gaps k >= dirty_end are kept
+            const std::vector<int>* left_cover = &no_cover;
             for (size_t k = 0; k + 1 < live.size(); ++k) {
                 const Seg& s = segs[live[k]];
-                if (s.facet >= 0) {
-                    int& p = parity[s.facet];
-                    p ^= 1;
-                    if (p) cover.push_back(s.facet);
-                    else cover.erase(std::find(cover.begin(), cover.end(), s.facet));
+                Gap& g = gaps[live[k]];
+                if (k + 1 >= same_l && k < dirty_end) {
+                    g.cover = *left_cover;
+                    if (s.facet >= 0) {
+                        const auto it = std::find(g.cover.begin(), g.cover.end(), s.facet);
+                        if (it == g.cover.end()) g.cover.push_back(s.facet);
+                        else g.cover.erase(it);
+                    }
+                    g.decided = false;
                 }
-                if (cover.empty()) {
+                left_cover = &g.cover;
+                if (g.cover.empty()) {
                     flush();
                     continue;
                 }
@@ -343,32 +406,42 @@ struct Builder {
                     if (run && run_t == live[k]) run_t = live[k + 1];  // a zero-width gap joins the run
                     continue;
                 }
-                const double xm = 0.5 * (xl + xr);
-                // The nearest opaque facet, and the transparent ones in front, front to back.
-                int best = -1;
-                for (int f : cover)
-                    if (!transparent[f] && (best < 0 || nearer(f, best, xm, ym))) best = f;
-                lay.clear();
-                for (int f : cover)
-                    if (transparent[f] && (best < 0 || nearer(f, best, xm, ym))) lay.push_back(f);
-                std::sort(lay.begin(), lay.end(), [&](int u, int v) { return nearer(u, v, xm, ym); });
+                if (!g.decided) {
+                    ++decisions;
+                    const double xm = 0.5 * (xl + xr);
+                    // The nearest opaque facet, and the transparent ones in front, front to back.
+                    int best = -1;
+                    for (int f : g.cover)
+                        if (!transparent[f] && (best < 0 || nearer(f, best, xm, ym))) best = f;
+                    g.lay.clear();
+                    for (int f : g.cover)
+                        if (transparent[f] && (best < 0 || nearer(f, best, xm, ym))) g.lay.push_back(f);
+                    std::sort(g.lay.begin(), g.lay.end(), [&](int u, int v) { return nearer(u, v, xm, ym); });
+                    g.best = best;
+                    // Kept for the sub-strips below only when the point of decision is strictly
+                    // between the two segments (exact tests): in a sliver it may lie outside.
+                    const Vec2 pm(xm, ym);
+                    g.decided = exact::orient2d(s.a, s.b, pm) * exact::orient2d(t.a, t.b, pm) < 0;
+                } else {
+                    ++reused;
+                }
                 // Neighbours with the same facets in view merge into one trapezoid.
-                if (run && run_t == live[k] && run_best == best && run_lay == lay) {
+                if (run && run_t == live[k] && run_best == g.best && run_lay == g.lay) {
                     run_t = live[k + 1];
                     continue;
                 }
                 flush();
-                run = true, run_s = live[k], run_t = live[k + 1], run_best = best, run_lay = lay;
+                run = true, run_s = live[k], run_t = live[k + 1], run_best = g.best, run_lay = g.lay;
             }
             flush();
-            for (size_t k : live)
-                if (segs[k].facet >= 0) parity[segs[k].facet] = 0;
             for (const Open& o : open)
                 if (o.s != SIZE_MAX) close(o, ya);
+            for (const Open& o : open)
+                if (o.s != SIZE_MAX) open_left[o.s] = -1;
+            for (const Open& o : next) open_left[o.s] = -1;
             open.swap(next);
             next.clear();
-            open_at.clear();
-            for (size_t k = 0; k < open.size(); ++k) open_at[{open[k].s, open[k].t}] = k;
+            for (size_t k = 0; k < open.size(); ++k) open_left[open[k].s] = int(k);
         }
         for (const Open& o : open) close(o, y1);
     }
@@ -378,7 +451,7 @@ struct Builder {
 
 VisibleMap scanline_visible_map(const std::vector<ScreenFacet>& facets, const std::vector<bool>& transparent, int width,
                                 int height, Stats* stats) {
-    Builder b{facets, transparent, width, height, {}, {}, {}, {}};
+    Builder b{facets, transparent, width, height, {}, {}, {}, {}, 0, 0, 0, 0, 0, 0};
     b.planes.reserve(facets.size());
     for (const ScreenFacet& f : facets) b.planes.push_back(depth_plane(f));
     // Facets by the rows they may touch.
@@ -416,6 +489,9 @@ VisibleMap scanline_visible_map(const std::vector<ScreenFacet>& facets, const st
         s["trapezoids"] = b.trapezoids;
         s["piercing_segments"] = b.piercing;
         s["events"] = b.events;
+        s["facet_pairs_tested"] = b.pairs;
+        s["gaps_decided"] = b.decisions;
+        s["gaps_reused"] = b.reused;
         s["regions"] = m.regions.size();
     }
     return m;
