@@ -6,6 +6,7 @@
 #include "core/fill.hpp"
 #include "core/render.hpp"
 #include "core/visible_map.hpp"
+#include "shadowvol/exact_split.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -118,25 +119,13 @@ int VolumeShadows::count_at(int light, const Vec3& p) const {
     return n;
 }
 
-// Until the exact split (exact_split.hpp) lands: each opaque region takes the exact count at the
-// world point seen at its centroid, so shadow edges are not yet antialiased exactly.
+// The exact path: regions cut at the projected shadow polygons in front of their facet
+// (exact_split.hpp), so shadow edges are antialiased exactly.
 VisibleMap VolumeShadows::split(const VisibleMap& map, const Shader& shader, Stats& stats) const {
     const auto t0 = std::chrono::steady_clock::now();
-    VisibleMap out = map;
-    parallel_rows(map.height, 0, [&](int y0, int y1) {
-        for (size_t p = size_t(y0) * map.width; p < size_t(y1) * map.width; ++p)
-            for (uint32_t r = map.begin(p); r < map.end(p); ++r) {
-                VisibleRegion& reg = out.regions[r];
-                if (reg.facet < 0) continue;
-                const Vec3 w = shader.attr_at(reg.facet, map.centroid(p, reg)).world;
-                uint32_t m = 0;
-                for (size_t j = 0; j < vol_.lights.size(); ++j)
-                    if (count_at(int(j), w) > 0) m |= 1u << j;
-                reg.shadow = m;
-            }
-    });
+    VisibleMap out = split_by_shadow_polygons(map, shader, *this, stats);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    stats["shadows"]["split"] = "region centroid";
+    stats["shadows"]["split"] = "exact";
     stats["shadows"]["split_seconds"] = s;
     return out;
 }
