@@ -252,6 +252,9 @@ TEST_CASE("counter against the ray-cast oracle on random scenes", "[shadow][orac
             CHECK(r.shadowed > 100);
             CHECK(r.differ == r.near);
             CHECK(r.differ <= r.samples / 200);
+            std::vector<uint32_t> one;  // the same masks with one thread
+            (*made)->classify(sh, ProjectedScene{}, v.winner, v.depth, one, st, 1);
+            CHECK(one == mask);
         }
     }
 }
@@ -307,4 +310,27 @@ TEST_CASE("orient on points at infinity", "[shadow][predicates]") {
     CHECK(orient(L, a, b, HPoint::finite({7, 0, 123})) == 0);
     // Near-degenerate: one ulp off the plane.
     CHECK(orient(a, b, c, HPoint::finite({1e17, 1e17, std::nextafter(0.0, 1.0)})) == 1);
+}
+
+TEST_CASE("regression: caps whose cone passes through the near rectangle are not counted per pixel", "[shadow][near]") {
+    // Found on fandisk at 400x300 with the light behind the eye: the near plane lies just before the
+    // mesh and the cones from the light through the caps cross the near rectangle on the light's
+    // side of the caps. Per-half-space tests alone left 5097 of 6276 caps per pixel (37 s of
+    // classify); on this icosphere they leave 36.
+    Scene sc;
+    add_object(sc, gen::icosphere(3));
+    sc.lights = {point_light({3.5, 0.5, 2.5})};
+    const Camera cam = look(sc, 64, 48, {0.6, 0.5, 1.9}, {0, 0, 0});
+    REQUIRE(cam.near > 0.5);  // close to the sphere
+    const Shader sh(sc, cam, ShadingMode::flat);
+    Stats st;
+    const VolumeShadows vs(sh, st);
+    CHECK(st["shadows"]["closed_meshes"] == 1);
+    CHECK(st["shadows"]["per_pixel_caps"] == 0);
+    const Visible v = visible(sh);
+    std::vector<uint32_t> mask;
+    vs.classify(sh, ProjectedScene{}, v.winner, v.depth, mask, st, 2);
+    const OracleCompare r = compare_with_oracle(sh, v, mask, 1e-6);
+    CHECK(r.shadowed > 20);
+    CHECK(r.differ == r.near);
 }
