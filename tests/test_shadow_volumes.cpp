@@ -334,3 +334,27 @@ TEST_CASE("regression: caps whose cone passes through the near rectangle are not
     CHECK(r.shadowed > 20);
     CHECK(r.differ == r.near);
 }
+
+TEST_CASE("a light in the plane of a closed mesh's face: silhouettes stay consistent", "[shadow][degenerate]") {
+    Scene sc;
+    Scene floor;
+    add(floor, quad(0, {-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}));
+    add_object(sc, floor);
+    add_object(sc, box({-0.5, 0.5, -0.5}, {0.5, 1.5, 0.5}));
+    sc.lights = {point_light({2.0, 1.5, 0.3}),   // in the plane of the top face (y = 1.5)
+                 point_light({0.5, 3.0, 2.0})};  // in the plane of the +x face
+    const Camera cam = look(sc, 64, 48, {2, 3.5, 5}, {0, 0.5, 0});
+    const Shader sh(sc, cam, ShadingMode::flat);
+    Stats st;
+    const VolumeShadows vs(sh, st);
+    CHECK(st["shadows"]["closed_meshes"] == 2);
+    CHECK(st["shadows"]["pieces_in_light_plane"] == 2);
+    const Visible v = visible(sh);
+    std::vector<uint32_t> mask;
+    vs.classify(sh, ProjectedScene{}, v.winner, v.depth, mask, st, 2);
+    const OracleCompare r = compare_with_oracle(sh, v, mask, 1e-6);
+    CHECK(r.shadowed > 100);
+    // Every point of the top face is an exact tie for the first light: its segment to the light lies
+    // in the face's plane and runs along the box's top edges. Only ties may differ.
+    CHECK(r.differ == r.near);
+}
