@@ -38,29 +38,41 @@ struct Piece {
     double area = 0;
 };
 
-// Exact depth plane z = a x + b y + c of a projected facet (through 3 non-collinear vertices).
+// Exact depth plane z = a x + b y + c of a projected facet.
 struct DepthPlane {
     FT a, b, c;
     bool ok = false;
 };
 
+// The plane through three of the facet's projected vertices: the
+// first, the one farthest from it, and the one farthest from the line of those two (the choice of
+// scanline/exact_sweep.cpp: a triple that is collinear in world space projects to a sliver whose
+// plane extrapolates the depth wildly, so "the first non-collinear triple" is not enough).
 inline DepthPlane depth_plane(const ScreenFacet& f) {
-    std::vector<EK::Point_3> pts;
+    std::vector<Vec3> pts;
     for (const ScreenRing& r : f.rings)
-        for (const ScreenVertex& v : r) pts.emplace_back(v.p.x, v.p.y, v.p.z);
+        for (const ScreenVertex& v : r) pts.push_back(v.p);
     DepthPlane d;
-    for (size_t i = 0; i < pts.size() && !d.ok; ++i)
-        for (size_t j = i + 1; j < pts.size() && !d.ok; ++j)
-            for (size_t k = j + 1; k < pts.size() && !d.ok; ++k) {
-                EP p(pts[i].x(), pts[i].y()), q(pts[j].x(), pts[j].y()), r(pts[k].x(), pts[k].y());
-                if (CGAL::collinear(p, q, r)) continue;
-                EK::Plane_3 pl(pts[i], pts[j], pts[k]);
-                // A x + B y + C z + D = 0, C != 0 since the projection is not degenerate.
-                d.a = -pl.a() / pl.c();
-                d.b = -pl.b() / pl.c();
-                d.c = -pl.d() / pl.c();
-                d.ok = true;
-            }
+    if (pts.size() < 3) return d;
+    size_t qi = 0, ri = 0;
+    double best = -1;
+    for (size_t k = 1; k < pts.size(); ++k) {
+        const double dd = (pts[k].x - pts[0].x) * (pts[k].x - pts[0].x) + (pts[k].y - pts[0].y) * (pts[k].y - pts[0].y);
+        if (dd > best) best = dd, qi = k;
+    }
+    best = -1;
+    for (size_t k = 1; k < pts.size(); ++k) {
+        const double c = std::fabs((pts[qi].x - pts[0].x) * (pts[k].y - pts[0].y) - (pts[qi].y - pts[0].y) * (pts[k].x - pts[0].x));
+        if (c > best) best = c, ri = k;
+    }
+    const Vec3 &p = pts[0], &q = pts[qi], &r = pts[ri];
+    if (CGAL::collinear(EP(p.x, p.y), EP(q.x, q.y), EP(r.x, r.y))) return d;
+    EK::Plane_3 pl(EK::Point_3(p.x, p.y, p.z), EK::Point_3(q.x, q.y, q.z), EK::Point_3(r.x, r.y, r.z));
+    // A x + B y + C z + D = 0, C != 0 since the projection is not degenerate.
+    d.a = -pl.a() / pl.c();
+    d.b = -pl.b() / pl.c();
+    d.c = -pl.d() / pl.c();
+    d.ok = true;
     return d;
 }
 
