@@ -49,7 +49,7 @@ struct AlgoResult {
 
 constexpr size_t kListed = 1000;
 // Shadows compared by default (when shadowvol/ is built).
-constexpr const char* kDefaultShadows = "none";
+constexpr const char* kDefaultShadows = "volume";
 constexpr double kCoverageTolerance = 1e-9;  // per pixel and facet, in pixels (px^2)
 
 // Per pixel: visible area per facet id (opaque regions), per transparent layer (key -2 - id) and

@@ -48,7 +48,20 @@ struct ShadowPolygon {
     int volume = -1;   // index of the volume (into ShadowVolumes::volumes)
     int caster = -1;   // index into Scene::facets of the facet whose cap or edge it is, -1: none
     int sign = 0;
+    bool cap = false;  // a piece of the caster itself (its ring is the caster's input points), else a
+                       // quad through the light and an edge
 };
+
+struct Scene;
+
+// The counting rule every per-sample counter shares (shadowvol's generic pass and the scanline's):
+// polygon `p`, at ndc depth `z` on the ray of a sample whose visible point is on opaque facet
+// `receiver` at ndc depth `depth`, adds its sign when it is strictly in front (z < depth), except on
+// its own caster and, for a cap, on a facet exactly coplanar with it (duplicate or coplanar
+// facets): that point is on the volume's boundary, not inside. Coplanarity is decided exactly
+// (orient3d on input points); it is only tested where the two depths agree to 1e-9 relative, as
+// coplanar facets' depths do up to rounding (a filter on when to ask, not on the answer).
+bool shadow_counts(const Scene& scene, const ShadowPolygon& p, int receiver, double z, double depth);
 
 // The shadow state of the scene for one camera: built once per camera by shadowvol/ and queried
 // by the algorithms. Implementations must be thread-safe for concurrent const calls.

@@ -20,6 +20,7 @@ ShadowSpans project_shadow_polygons(const Shader& shader) {
     const Shadows* s = shader.shadows();
     if (!s || s->method() != ShadowMethod::volume) return sh;
     sh.shadows = s;
+    sh.scene = &shader.scene();
     sh.lights = int(std::min<size_t>(shader.lights().size(), kMaxShadowLights));
     const Camera& cam = shader.camera();
     const std::vector<ShadowPolygon>& polys = s->polygons();
@@ -104,7 +105,7 @@ void count_shadow_spans(const Line& line, const ShadowSpans& sh, std::vector<int
         int* cnt = count.data() + size_t(p.light) * W;
         for (int i = i0; i < i1; ++i, z += dz) {
             const int w = line.winner[i];
-            if (w >= 0 && w != p.caster && z < line.depth[i]) cnt[i] += p.sign;
+            if (shadow_counts(*sh.scene, p, w, z, line.depth[i])) cnt[i] += p.sign;
         }
     }
 }

@@ -17,6 +17,7 @@ namespace avis::scan {
 // The shadow polygons of a volume method, clipped and projected with core's clip/project.
 struct ShadowSpans {
     const Shadows* shadows = nullptr;
+    const Scene* scene = nullptr;
     int lights = 0;
     std::vector<ScreenFacet> polys;  // in view; .facet = index into shadows->polygons()
     std::vector<int> ylo, yhi;       // rows that may hold samples of polys[k] (inclusive)

@@ -13,7 +13,7 @@
 
 namespace avis::shadow {
 
-VolumeShadows::VolumeShadows(const Shader& shader, Stats& stats) : cam_(shader.camera()) {
+VolumeShadows::VolumeShadows(const Shader& shader, Stats& stats) : cam_(shader.camera()), scene_(shader.scene()) {
     const auto t0 = std::chrono::steady_clock::now();
     vol_ = build_shadow_volumes(shader.scene(), shader.lights(), cam_);
     screen_.resize(vol_.polygons.size());
@@ -53,6 +53,7 @@ VolumeShadows::VolumeShadows(const Shader& shader, Stats& stats) : cam_(shader.c
     st["light_inside_closed"] = vol_.stats.light_inside;
     st["silhouette_edges"] = vol_.stats.silhouette_edges;
     st["pieces_in_light_plane"] = vol_.stats.in_plane;
+    st["lights_at_eye"] = vol_.stats.lights_at_eye;
     st["build_seconds"] = s;
 }
 
@@ -78,14 +79,12 @@ std::vector<int> VolumeShadows::counts(int light, const std::vector<int>& winner
             }
         for (int k : mine) {
             if (yhi_[k] < y0 || ylo_[k] >= y1) continue;
-            const int caster = vol_.polygons[k].caster, sign = vol_.polygons[k].sign;
+            const ShadowPolygon& poly = vol_.polygons[k];
             fill(
                 screen_[k], W, y0, y1,
                 [&](int i, int j, double z, const Attr&) {
                     const size_t s = size_t(j) * W + i;
-                    const int w = winner[s];
-                    if (w < 0 || w == caster) return;
-                    if (z < depth[s]) c[s] += sign;
+                    if (shadow_counts(scene_, poly, winner[s], z, depth[s])) c[s] += poly.sign;
                 },
                 false);
         }

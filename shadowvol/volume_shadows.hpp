@@ -41,6 +41,7 @@ public:
 
 private:
     const Camera& cam_;
+    const Scene& scene_;
     ShadowVolumes vol_;
     std::vector<ScreenFacet> screen_;  // per polygon, projected (empty rings: outside the view)
     std::vector<int> ylo_, yhi_;

@@ -173,6 +173,7 @@ struct Builder {
         p.light = light;
         p.volume = vol;
         p.caster = c.facet;
+        p.cap = true;
         p.sign = se == 0 ? 0 : (se == sl ? 1 : -1);
         out.polygons.push_back(std::move(p));
         out.quad.push_back(0);
@@ -413,6 +414,22 @@ ShadowVolumes build_shadow_volumes(const Scene& scene, const std::vector<Light>&
     if (b.perspective) all.add(cam.eye);
     b.extrude = all.diagonal() > 0 ? 2 * all.diagonal() : 1;
 
+    // A light exactly at the eye (the headlight of a scene without lights) shadows no visible point:
+    // the segment from a visible point to the eye crosses no opaque facet, by definition of visible.
+    // Only transparent facets could cast such shadows (and facets between the eye and the near plane,
+    // which are clipped away unseen), so the light is skipped when there are none of the former.
+    bool any_transparent = false;
+    for (const Facet& f : scene.facets) {
+        const int m = f.material >= 0 && size_t(f.material) < scene.materials.size() ? f.material : 0;
+        any_transparent = any_transparent || (!scene.materials.empty() && scene.materials[m].transparent());
+    }
+    std::vector<char> skip(lights.size(), 0);
+    for (size_t li = 0; li < lights.size(); ++li)
+        if (!any_transparent && out.lights[li].w == out.eye.w && out.lights[li].v == out.eye.v) {
+            skip[li] = 1;
+            ++out.stats.lights_at_eye;
+        }
+
     // Pieces per object; objects that are closed, consistently oriented 2-manifolds get silhouettes.
     std::vector<std::pair<size_t, size_t>> objects;
     for (const Object& o : scene.objects) objects.push_back({o.first_facet, o.facet_count});
@@ -436,6 +453,7 @@ ShadowVolumes build_shadow_volumes(const Scene& scene, const std::vector<Light>&
             closed = closed && vs != 0;
         }
         for (size_t li = 0; li < lights.size(); ++li) {
+            if (skip[li]) continue;
             const HPoint& l = out.lights[li];
             int w = 0;
             bool silhouette = closed;

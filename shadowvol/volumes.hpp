@@ -50,6 +50,7 @@ struct VolumeStats {
     size_t silhouette_edges = 0;
     size_t per_pixel = 0;         // volumes whose count varies over the near rectangle
     size_t per_pixel_caps = 0;    // caps evaluated per raster point for those
+    size_t lights_at_eye = 0;     // lights exactly at the eye, skipped: they shadow no visible point
 };
 
 // Every volume of every light for one camera.
