@@ -4,6 +4,7 @@
 // plane, huge and tiny coordinates. Their visible areas per pixel and facet must agree within
 // 1e-9 px^2, and on the small ones equal the exact rational oracle's (tests/oracle.hpp).
 #include "bsp/bsp.hpp"
+#include "degenerate_scenes.hpp"
 #include "exact_testing.hpp"
 #include "scanline/scanline.hpp"
 #include "scanline_testing.hpp"
@@ -72,10 +73,6 @@ void check_producers(const Scene& scene, const Camera& cam, bool oracle, const s
     check_map_against_oracle(scan, facets, std::vector<bool>(facets.size(), false), cam.width, cam.height);
 }
 
-Facet rect(int id, double x0, double y0, double x1, double y1, double z) {
-    return planar_facet(id, {{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}}, 0, 0, z);
-}
-
 }  // namespace
 
 TEST_CASE("exact producers: zero-area facets, repeated and collinear vertices", "[exact][degenerate]") {
@@ -114,13 +111,7 @@ TEST_CASE("exact producers: duplicated facets", "[exact][degenerate]") {
 }
 
 TEST_CASE("exact producers: coplanar overlapping facets and a T-junction", "[exact][degenerate]") {
-    Scene s;
-    s.facets.push_back(planar_facet(0, {{{-7, -7}, {1, -7}, {1, 1}, {-7, 1}}}, 0.25, 0.125, 0));
-    s.facets.push_back(planar_facet(1, {{{-3, -3}, {5, -3}, {2, 4}}}, 0.25, 0.125, 0));
-    s.facets.push_back(rect(2, 2, -7, 7, -2, 3));
-    s.facets.push_back(rect(3, 2, -2, 4.5, 3, 3));
-    s.facets.push_back(rect(4, 4.5, -2, 7, 3, 3));
-    s.facets.push_back(rect(5, -1, 3, 7, 7, 3));
+    Scene s = degenerate::coplanar_and_t_junction();
     // Facets 0 and 1 are coplanar: the BSP puts them in one node in scene order; the sweep decides
     // their order on the depth planes of their projected (rounded) vertices.
     check_producers(s, ortho_square(s, 8, 12), false, {0, 1});
@@ -133,14 +124,7 @@ TEST_CASE("exact producers: coplanar overlapping facets and a T-junction", "[exa
 // Known to fail: at 100x100 the BSP producer leaves 0.12 px^2 of pixel (53, 58) uncovered where
 // the sweep and the oracle see facet 3 (the 12 x 12 parallel view agrees). Hidden until fixed.
 TEST_CASE("exact producers: cyclic overlaps and piercing", "[.][known-failing][exact][degenerate]") {
-    Scene s;
-    for (int k = 0; k < 3; ++k) {
-        const double t = 2 * M_PI * k / 3, c = std::cos(t), sn = std::sin(t);
-        Ring2 r;
-        for (const Vec2& p : {Vec2(-6, -3), Vec2(6, -3), Vec2(6, -1), Vec2(-6, -1)})
-            r.push_back({std::round((c * p.x - sn * p.y) * 1024) / 1024, std::round((sn * p.x + c * p.y) * 1024) / 1024});
-        s.facets.push_back(planar_facet(k, {r}, std::round(0.25 * c * 64) / 64, std::round(0.25 * sn * 64) / 64, 0));
-    }
+    Scene s = degenerate::cyclic_slabs();
     // A facet piercing all three.
     s.facets.push_back(planar_facet(3, {{{-5, -5}, {5, -4}, {0, 6}}}, 0.03125, -0.0625, 0.125));
     check_producers(s, ortho_square(s, 8, 12), true);
@@ -148,24 +132,8 @@ TEST_CASE("exact producers: cyclic overlaps and piercing", "[.][known-failing][e
 }
 
 TEST_CASE("exact producers: facets crossing the eye plane", "[exact][degenerate]") {
-    Scene s;
-    s.facets.push_back(planar_facet(0, {{{-50, -50}, {50, -50}, {50, 50}, {-50, 50}}}, 0, 0, 0));
-    s.facets.push_back(planar_facet(1, {{{-3, -60}, {3, -60}, {3, 60}, {-3, 60}}}, 0, 0.5, -1));
-    for (const Facet& f : scantest::random_scene(5, 10, 2).facets) {
-        Facet g = f;
-        g.id = int(s.facets.size());
-        for (Ring3& ring : g.rings)
-            for (Vec3& p : ring) p.z += 2;
-        s.facets.push_back(g);
-    }
-    CameraSpec spec;
-    spec.eye = {0, -4, 1};
-    spec.target = {0, 10, 0.5};
-    spec.up = {0, 0, 1};
-    spec.width = 100;
-    spec.height = 75;
-    spec.fov_deg = 70;
-    check_producers(s, make_camera(spec, s.bounds()).value(), false);
+    const Scene s = degenerate::eye_plane_scene();
+    check_producers(s, degenerate::eye_plane_camera(s, 100, 75), false);
 }
 
 TEST_CASE("exact producers: huge and tiny coordinates", "[exact][degenerate]") {

@@ -3,6 +3,7 @@
 // crossing the eye plane, huge and tiny coordinates) and on horizontal edges and vertices on
 // scanlines and pixel centres: no crash, and the z-buffer's ids at every pixel centre (except at
 // depth ties, which are checked against the tie rule where they are exact).
+#include "degenerate_scenes.hpp"
 #include "scanline_testing.hpp"
 
 #include <catch2/catch.hpp>
@@ -41,10 +42,6 @@ Camera grid_camera(const Scene& s) {
     spec.width = spec.height = 64;
     spec.ortho = true;
     return make_camera(spec, s.bounds()).value();
-}
-
-Facet quad(int id, double x0, double y0, double x1, double y1, double z) {
-    return planar_facet(id, {{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}}, 0, 0, z);
 }
 
 }  // namespace
@@ -93,15 +90,7 @@ TEST_CASE("duplicated facets: the first one in the scene wins everywhere", "[sca
 }
 
 TEST_CASE("coplanar overlapping facets and a T-junction", "[scanline][degenerate]") {
-    Scene s;
-    // Coplanar, overlapping, on a tilted plane.
-    s.facets.push_back(planar_facet(0, {{{-7, -7}, {1, -7}, {1, 1}, {-7, 1}}}, 0.25, 0.125, 0));
-    s.facets.push_back(planar_facet(1, {{{-3, -3}, {5, -3}, {2, 4}}}, 0.25, 0.125, 0));
-    // A T-junction: one quad against two, all in front.
-    s.facets.push_back(quad(2, 2, -7, 7, -2, 3));
-    s.facets.push_back(quad(3, 2, -2, 4.5, 3, 3));
-    s.facets.push_back(quad(4, 4.5, -2, 7, 3, 3));
-    s.facets.push_back(quad(5, -1, 3, 7, 7, 3));
+    const Scene s = degenerate::coplanar_and_t_junction();
     const Camera cam = grid_camera(s);
     check_both(s, cam);
     // The T-junction is watertight: every centre of [2, 7] x [-7, 7] is covered by exactly one.
@@ -116,17 +105,7 @@ TEST_CASE("coplanar overlapping facets and a T-junction", "[scanline][degenerate
 }
 
 TEST_CASE("cyclic overlaps: three slabs each above the next", "[scanline][degenerate]") {
-    // Three slabs around a triangle, each rising along its length: each one lies over the next
-    // where they cross and under the previous one (no depth order of the facets exists).
-    Scene s;
-    for (int k = 0; k < 3; ++k) {
-        const double t = 2 * M_PI * k / 3, c = std::cos(t), sn = std::sin(t);
-        Ring2 r;
-        for (const Vec2& p : {Vec2(-6, -3), Vec2(6, -3), Vec2(6, -1), Vec2(-6, -1)})
-            r.push_back({std::round((c * p.x - sn * p.y) * 1024) / 1024, std::round((sn * p.x + c * p.y) * 1024) / 1024});
-        // z = 0.25 * (coordinate along the slab), rounded to a plane of dyadic coefficients.
-        s.facets.push_back(planar_facet(k, {r}, std::round(0.25 * c * 64) / 64, std::round(0.25 * sn * 64) / 64, 0));
-    }
+    const Scene s = degenerate::cyclic_slabs();
     const Camera cam = grid_camera(s);
     check_both(s, cam);
     check_both(s, camera_for(s, 200, 200));
@@ -153,25 +132,8 @@ TEST_CASE("cyclic overlaps: three slabs each above the next", "[scanline][degene
 }
 
 TEST_CASE("facets crossing the eye plane", "[scanline][degenerate]") {
-    Scene s;
-    s.facets.push_back(planar_facet(0, {{{-50, -50}, {50, -50}, {50, 50}, {-50, 50}}}, 0, 0, 0));  // ground z = 0
-    s.facets.push_back(planar_facet(1, {{{-3, -60}, {3, -60}, {3, 60}, {-3, 60}}}, 0, 0.5, -1));  // a ramp through the eye
-    const Scene r = random_scene(5, 10, 2);
-    for (const Facet& f : r.facets) {
-        Facet g = f;
-        g.id = int(s.facets.size());
-        for (Ring3& ring : g.rings)
-            for (Vec3& p : ring) p.z += 2;
-        s.facets.push_back(g);
-    }
-    CameraSpec spec;
-    spec.eye = {0, -4, 1};  // inside the scene's bounds, above the ground, beside the ramp
-    spec.target = {0, 10, 0.5};
-    spec.up = {0, 0, 1};
-    spec.width = 200;
-    spec.height = 150;
-    spec.fov_deg = 70;
-    check_both(s, make_camera(spec, s.bounds()).value());
+    const Scene s = degenerate::eye_plane_scene();
+    check_both(s, degenerate::eye_plane_camera(s, 200, 150));
 }
 
 TEST_CASE("huge and tiny coordinates", "[scanline][degenerate]") {
@@ -212,7 +174,7 @@ TEST_CASE("horizontal edges, vertices on scanlines and pixel centres, shared ver
 TEST_CASE("an empty scene and a scene entirely outside the view", "[scanline][degenerate]") {
     Scene empty;
     Scene outside;
-    outside.facets.push_back(quad(0, 100, 100, 120, 120, 0));
+    outside.facets.push_back(degenerate::rect(0, 100, 100, 120, 120, 0));
     const Camera cam = grid_camera(empty);
     for (const Scene* s : {&empty, &outside})
         for (ScanlineMode mode : {ScanlineMode::span, ScanlineMode::zbuf}) {
