@@ -58,6 +58,7 @@ struct Vtx {
 struct ScreenPoly {
     std::vector<Vec2> v;
     double x0, y0, x1, y1;
+    double z0 = 0;  // smallest ndc depth of the projected vertices (a filter only)
 };
 
 inline int orient(const Vec2& a, const Vec2& b, const Vec2& c) {
@@ -85,10 +86,12 @@ bool project_ring(const Camera& cam, const std::vector<Vec3>& w, ScreenPoly& out
     const ClipRing c = clip_ring(ring);
     thread_local std::vector<Vec2> pts;
     pts.clear();
+    out.z0 = std::numeric_limits<double>::infinity();
     for (const ClipVertex& cv : c) {
         const Vec3 r = cam.raster(cv.clip);
         if (!std::isfinite(r.x) || !std::isfinite(r.y)) return false;
         pts.push_back({r.x, r.y});
+        out.z0 = std::min(out.z0, r.z);
     }
     std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
     pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
@@ -119,6 +122,7 @@ bool project_ring(const Camera& cam, const std::vector<Vec3>& w, ScreenPoly& out
 
 // Three input points of a facet's plane and the side of it the eye is on.
 struct FacetPlane {
+    double z1 = std::numeric_limits<double>::infinity();  // largest ndc depth of the projected facet
     Vec3 a, b, c;
     int eye = 0;  // sign of orient3d(a, b, c, eye side); 0: the eye is in the plane (or no plane)
     Vec3 n;       // (b - a) x (c - a) in doubles: only to place the crossings, never to decide
@@ -375,7 +379,16 @@ VisibleMap split_by_shadow_polygons(const VisibleMap& map, const Shader& shader,
             if (r.facet >= 0 && !plane_done[r.facet]) plane_done[r.facet] = 1;
         parallel_rows(int(scene.facets.size()), threads, [&](int a, int b) {
             for (int f = a; f < b; ++f)
-                if (plane_done[f]) planes[f] = facet_plane(scene.facets[f], cam);
+                if (plane_done[f]) {
+                    planes[f] = facet_plane(scene.facets[f], cam);
+                    ScreenFacet sf;
+                    if (shader.project(f, sf)) {
+                        double z1 = -std::numeric_limits<double>::infinity();
+                        for (const ScreenRing& r : sf.rings)
+                            for (const ScreenVertex& v : r) z1 = std::max(z1, v.p.z);
+                        planes[f].z1 = z1;
+                    }
+                }
         });
     }
     parallel_rows(H, threads, [&](int y0, int y1) {
@@ -449,6 +462,11 @@ VisibleMap split_by_shadow_polygons(const VisibleMap& map, const Shader& shader,
                         if (twin[k] >= 0 && polys[twin[k]].caster != reg.facet) continue;  // cancelled
                         const ScreenPoly& s = screen[k];
                         if (s.x1 <= rx0 || s.x0 >= rx1 || s.y1 <= ry0 || s.y0 >= ry1) continue;
+                        // A filter, not a decision: a polygon whose nearest projected vertex is
+                        // clearly deeper than the facet's farthest (ndc depth grows along every
+                        // ray) has no part in front of it; polygons within rounding go on.
+                        const double zf = planes[reg.facet].z1;
+                        if (s.z0 > zf + 1e-9 * (1 + std::fabs(zf))) continue;
                         ++out.st.candidates;
                         const ScreenPoly* part = part_of(reg.facet, k);
                         if (!part || part->x1 <= rx0 || part->x0 >= rx1 || part->y1 <= ry0 || part->y0 >= ry1) continue;
