@@ -137,9 +137,16 @@ int cmd_check(const CheckArgs& a) {
         shadow_factory_r = ShadowFactory{};  // the default, when this build has no shadows
     }
 
+    std::vector<Light> lights;
+    for (const std::string& l : a.lights) {
+        auto v = parse_light("--light", l);
+        if (!v) return fail(v.error().what(), 2);
+        lights.push_back(*v);
+    }
     auto loaded = load_input_or_demo(a.input);
     if (!loaded) return fail(loaded.error().what());
     Scene scene = std::move(*loaded);
+    if (!lights.empty()) scene.lights = lights;
     const Bounds bounds = scene.bounds();
     bool fitted = false;
     const CameraSpec spec = choose_camera(*view, scene, bounds, fitted);

@@ -38,6 +38,7 @@ struct CheckArgs : CameraArgs {
     bool no_exact = false;  // skip the exact coverage comparison
     bool quiet = false;
     std::string shadows;    // none | volume | map; empty: check_cmd.cpp's default
+    std::vector<std::string> lights;  // --light X,Y,Z[,I]: replace the scene's lights
     AlgoOptions algo_options;
 };
 

@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
     check->add_option("--max-print", c.max_print, "Disagreements printed per algorithm")->capture_default_str();
     check->add_flag("--print-ties", c.print_ties, "Also print the exact depth ties");
     check->add_flag("--no-exact", c.no_exact, "Skip the comparison of exact coverage between the exact producers");
+    check->add_option("--light", c.lights, "Point light X,Y,Z[,I] (repeatable; replaces the scene's lights)");
     check->add_option("--shadows", c.shadows,
                       "Also compare shadow masks (per sample, and shadowed area per pixel between the exact "
                       "producers): none | volume | map (default: volume when built)");
