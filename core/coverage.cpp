@@ -68,35 +68,46 @@ Vec2 meet(const std::vector<Line>& lines, int32_t m, int32_t l, const Vec2& p, c
         const int32_t u = -1 - m;
         const double k = double(u >> 1);
         if ((u & 1) == 0) {  // x = k
-            if (L.a.x == k) return L.a;
-            if (L.b.x == k) return L.b;
-            if (L.a.x == L.b.x) ok = false;
+            if (L.a.x == k) x = L.a;
+            else if (L.b.x == k) x = L.b;
+            else if (L.a.x == L.b.x) ok = false;
             else x = {k, L.a.y + (k - L.a.x) * ((L.b.y - L.a.y) / (L.b.x - L.a.x))};
         } else {  // y = k
-            if (L.a.y == k) return L.a;
-            if (L.b.y == k) return L.b;
-            if (L.a.y == L.b.y) ok = false;
+            if (L.a.y == k) x = L.a;
+            else if (L.b.y == k) x = L.b;
+            else if (L.a.y == L.b.y) ok = false;
             else x = {L.a.x + (k - L.a.y) * ((L.b.x - L.a.x) / (L.b.y - L.a.y)), k};
         }
     } else {
         const Line& M = lines[m];
-        if (M.a == L.a || M.a == L.b) return M.a;
-        if (M.b == L.a || M.b == L.b) return M.b;
-        const Line& A = less_line(M, L) ? M : L;
-        const Line& B = less_line(M, L) ? L : M;
-        const Vec2 d1 = A.b - A.a, d2 = B.b - B.a;
-        const double den = cross(d1, d2);
-        if (den == 0) ok = false;
-        else x = A.a + d1 * (cross(B.a - A.a, d2) / den);
+        if (M.a == L.a || M.a == L.b) x = M.a;
+        else if (M.b == L.a || M.b == L.b) x = M.b;
+        else {
+            const Line& A = less_line(M, L) ? M : L;
+            const Line& B = less_line(M, L) ? L : M;
+            const Vec2 d1 = A.b - A.a, d2 = B.b - B.a;
+            const double den = cross(d1, d2);
+            if (den == 0) ok = false;
+            else x = A.a + d1 * (cross(B.a - A.a, d2) / den);
+        }
     }
-    if (!ok || !std::isfinite(x.x) || !std::isfinite(x.y)) {
-        const double dp = cross(lb - la, p - la), dq = cross(lb - la, q - la);
-        const double t = dp / (dp - dq);
-        x = p + (q - p) * t;
+    // The crossing lies on the segment being cut. When the two lines are parallel in doubles, or
+    // nearly so (two nearly collinear lines that share an endpoint meet there, though the rounded
+    // points p, q say they cross between p and q), the point of the lines is not on the segment:
+    // then the crossing is taken on the segment itself, at the parameter where the line meets it
+    // (clamped; the midpoint when p and q are both on the line in doubles). The segment is ordered
+    // first so that two pieces sharing it build the same point.
+    if (!ok || !(x.x >= std::min(p.x, q.x) && x.x <= std::max(p.x, q.x) && x.y >= std::min(p.y, q.y) &&
+                 x.y <= std::max(p.y, q.y))) {
+        const Vec2& s0 = less_pt(p, q) ? p : q;
+        const Vec2& s1 = less_pt(p, q) ? q : p;
+        const double d0 = cross(lb - la, s0 - la), d1 = cross(lb - la, s1 - la);
+        double t = d0 / (d0 - d1);
+        t = std::isfinite(t) ? std::clamp(t, 0.0, 1.0) : 0.5;
+        x = s0 + (s1 - s0) * t;
+        x.x = std::clamp(x.x, std::min(p.x, q.x), std::max(p.x, q.x));
+        x.y = std::clamp(x.y, std::min(p.y, q.y), std::max(p.y, q.y));
     }
-    // The crossing lies on the segment being cut; rounding must not move it outside its box.
-    x.x = std::clamp(x.x, std::min(p.x, q.x), std::max(p.x, q.x));
-    x.y = std::clamp(x.y, std::min(p.y, q.y), std::max(p.y, q.y));
     return x;
 }
 

@@ -14,8 +14,8 @@
 //      polygon vertex against three input points of F (all on the eye's side: the projection of
 //      step 1 is used as is; none: dropped); the clipped part is then projected like step 1
 //      (cached per facet and polygon);
-//   3. the region (first cut into convex pieces by core's convex_pieces should a producer's
-//      rounding have left it a reflex vertex) is split by the edge lines of each projected part in
+//   3. the region (as it is, should a producer's rounding have left it a reflex vertex: the cuts
+//      keep the area of any ring) is split by the edge lines of each projected part in
 //      turn (exact orient2d on the doubles; a vertex built on a line is known to be on it, so a
 //      line shared by two polygons cuts once); the part inside adds the polygon's sign to its
 //      light's count. Twin
@@ -28,7 +28,6 @@
 // shared by both sides), so lit + shadowed = region area up to the rounding of the areas.
 #include "shadowvol/exact_split.hpp"
 
-#include "core/convex_pieces.hpp"
 #include "core/exact.hpp"
 #include "core/project.hpp"
 #include "core/render.hpp"
@@ -473,27 +472,19 @@ VisibleMap split_by_shadow_polygons(const VisibleMap& map, const Shader& shader,
                         cand.push_back(k);
                     }
                     // Pieces of constant count, starting from the region (counter-clockwise with
-                    // orient2d > 0 inside). A region that is not convex (a producer's rounding can
-                    // leave a reflex vertex) is cut into convex pieces first.
+                    // orient2d > 0 inside). A producer's rounding can leave a region a reflex
+                    // vertex: it is cut as it is, since the half-plane cuts (Sutherland-Hodgman)
+                    // keep the area of any ring, where a decomposition of a nearly degenerate ring
+                    // would not (counted in nonconvex_regions_in).
                     pieces.clear();
                     {
                         bool convex = true;
                         for (size_t e = 0; e < ring.size() && convex; ++e)
                             convex = orient(ring[e], ring[(e + 1) % ring.size()], ring[(e + 2) % ring.size()]) >= 0;
+                        if (!convex) ++out.st.nonconvex;
                         int tag = -1;
-                        if (convex) {
-                            pieces.emplace_back();
-                            for (const Vec2& q : ring) pieces.back().v.push_back({q, tag--});
-                        } else {
-                            ++out.st.nonconvex;
-                            thread_local std::vector<Ring2> convex_parts;
-                            convex_parts.clear();
-                            convex_pieces({ring}, convex_parts);
-                            for (const Ring2& cp : convex_parts) {
-                                pieces.emplace_back();
-                                for (const Vec2& q : cp) pieces.back().v.push_back({q, tag--});
-                            }
-                        }
+                        pieces.emplace_back();
+                        for (const Vec2& q : ring) pieces.back().v.push_back({q, tag--});
                     }
                     lines.v.clear();
                     for (int k : cand) {

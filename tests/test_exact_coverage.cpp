@@ -121,6 +121,68 @@ TEST_CASE("regression: a ring repeating its first vertex at the end keeps it", "
     check_against_oracle(facets, std::vector<bool>(4, false), 5, 5);
 }
 
+// avis check anchor.off --size 100x75 (a BSP fragment edge and the edge of the next fragment: two
+// lines through one vertex P, nearly collinear). A free piece's vertex built on the first line came
+// out on the wrong side of the second by rounding, so the second line "crossed" the piece's edge
+// on the first line; the crossing of the two lines is P itself, 8 px away, and the piece took it
+// as a vertex: a folded region (the areas summed right, the shadow split of its ring did not).
+// The crossing is now taken on the segment being cut.
+TEST_CASE("regression: nearly collinear lines through one far vertex", "[exact][oracle]") {
+    const std::array<double, 3> P{47.549692170575334, 52.294324783845681, 0.5},
+        A{34.934938291010397, 40.876237274909499, 0.5}, B{34.947787921034845, 40.887867957638413, 0.5};
+    for (double side : {1.0, -1.0}) {
+        INFO("side " << side);
+        const std::vector<ScreenFacet> facets{literal_facet(0, {A, P, {41 - 9 * side, 46 + 9 * side, 0.25}}),
+                                              literal_facet(1, {B, P, {41 + 9 * side, 46 - 9 * side, 0.75}})};
+        CoverageAccumulator acc(56, 58);
+        for (const ScreenFacet& f : facets) acc.add(f, false);
+        const VisibleMap m = acc.finish();
+        // Every region lies in its pixel.
+        Ring2 ring;
+        size_t outside = 0;
+        for (size_t p = 0; p < m.pixel_count(); ++p) {
+            const double x0 = double(p % m.width), y0 = double(p / m.width);
+            for (uint32_t k = m.begin(p); k < m.end(p); ++k) {
+                m.ring(p, m.regions[k], ring);
+                for (const Vec2& q : ring) outside += !(q.x >= x0 && q.x <= x0 + 1 && q.y >= y0 && q.y <= y0 + 1);
+            }
+        }
+        CHECK(outside == 0);
+        check_map_against_oracle(m, facets, {false, false}, 56, 58);
+    }
+}
+
+// The cyclic slabs of test_exact_degenerate pierced by a fourth facet, at 100x100: the BSP
+// fragments of the piercing facet, front to back, in pixel (53, 58). Fragments 2 and 6 meet on a
+// BSP splitting line, each with its own rounded endpoints; the two edge lines were parallel in
+// doubles, the crossing's parameter 0 / 0, and the NaN vertex made the piece of fragment 6 cover
+// nothing (0.12 px^2 of background where the facet is).
+TEST_CASE("regression: two edge lines parallel in doubles", "[exact][oracle]") {
+    const std::vector<ScreenFacet> facets{
+        literal_facet(0, {{56.360838170858365, 68.702455838532046, 0.2640912714671183},
+                          {45.866805873378411, 25.519646572149689, 0.11718813995799153},
+                          {37.08947366197215, 45.75852945428047, 0.34308713334504293}}),
+        literal_facet(1, {{22.007564352860587, 80.534585412304011, 0.73124472488016456},
+                          {60.118254278722496, 84.164175273042815, 0.31669032748113762},
+                          {56.360838170858365, 68.702455838532046, 0.2640912714671183},
+                          {37.08947366197215, 45.75852945428047, 0.34308713334504293}}),
+        literal_facet(2, {{21.611705924580349, 65.254498861759629, 0.92569221099546906},
+                          {88.439355617358132, 84.42770272058155, -0.24347631077238899},
+                          {89.607977619160039, 70.724975095434672, -0.3794137988328416},
+                          {20.979349804980778, 54.787462363072201, 0.85213471992865986}}),
+        literal_facet(3, {{60.118254278722496, 84.164175273042815, 0.31669032748113762},
+                          {81.306918184653981, 86.18214345533444, 0.086207651510130906},
+                          {64.10353103781425, 46.130040096129591, 0.035615356430823447},
+                          {52.210300182880999, 51.623044873621836, 0.20598900814285873}})};
+    CoverageAccumulator acc(100, 100);
+    for (const ScreenFacet& f : facets) acc.add(f, false);
+    const VisibleMap m = acc.finish();
+    // Fragments 0, 1 and 3 (of one facet) cover pixel (53, 58) together; fragment 2 does not reach it.
+    const size_t pixel = 58 * 100 + 53;
+    CHECK(m.covered(pixel) == Approx(1).margin(1e-12));
+    for (const Vec2& q : m.points) CHECK((std::isfinite(q.x) && std::isfinite(q.y)));
+}
+
 namespace {
 
 // Every pixel wholly inside the convex polygon `hull` has covered fraction 1 within 1e-12.

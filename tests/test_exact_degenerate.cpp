@@ -121,9 +121,10 @@ TEST_CASE("exact producers: coplanar overlapping facets and a T-junction", "[exa
     check_producers(s, ortho_square(s, 8, 12), true);
 }
 
-// Known to fail: at 100x100 the BSP producer leaves 0.12 px^2 of pixel (53, 58) uncovered where
-// the sweep and the oracle see facet 3 (the 12 x 12 parallel view agrees). Hidden until fixed.
-TEST_CASE("exact producers: cyclic overlaps and piercing", "[.][known-failing][exact][degenerate]") {
+// At 100x100 the BSP producer once left 0.12 px^2 of pixel (53, 58) uncovered where the sweep and
+// the oracle see facet 3: a NaN crossing of two edge lines parallel in doubles (literal fragments
+// in test_exact_coverage's "two edge lines parallel in doubles").
+TEST_CASE("exact producers: cyclic overlaps and piercing", "[exact][degenerate]") {
     Scene s = degenerate::cyclic_slabs();
     // A facet piercing all three.
     s.facets.push_back(planar_facet(3, {{{-5, -5}, {5, -4}, {0, 6}}}, 0.03125, -0.0625, 0.125));
