@@ -73,19 +73,21 @@ bool VisibleMap::contains(size_t pixel, const VisibleRegion& r, const Vec2& q) c
         v = &points[r.first];
         n = r.count;
     }
+    // The winding number of q' = q + eps (1, delta) (0 < delta << 1, eps -> 0), which is on no edge:
+    // a ray from q' towards +x, edges crossing its line counted with their direction. Exact for any
+    // ring, so a region left a reflex turn by rounding is handled like a convex one.
+    int winding = 0;
     for (size_t k = 0; k < n; ++k) {
         const Vec2& a = v[k];
         const Vec2& b = v[(k + 1) % n];
-        if (a == b) continue;
+        const bool a_above = a.y > q.y, b_above = b.y > q.y;  // y == q.y is below q'
+        if (a_above == b_above) continue;
         int s = exact::orient2d(a, b, q);
-        if (s == 0) {
-            // q + eps (1, delta): the sign of -(b - a).y, then of (b - a).x.
-            const Vec2 d = b - a;
-            s = d.y != 0 ? (d.y < 0 ? 1 : -1) : (d.x > 0 ? 1 : -1);
-        }
-        if (s < 0) return false;
+        if (s == 0) s = b.y > a.y ? -1 : 1;  // q' is right of the edge: the sign of -(b - a).y
+        if (b_above && s > 0) ++winding;       // upward, q' on its left: the crossing is right of q'
+        else if (a_above && s < 0) --winding;  // downward, q' on its right
     }
-    return true;
+    return winding != 0;
 }
 
 const VisibleRegion* VisibleMap::at_center(size_t pixel) const {

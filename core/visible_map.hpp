@@ -1,7 +1,10 @@
 // The VisibleMap (DESIGN.md, "Data flow"): exact visibility as disjoint screen-space regions.
 // Each region is a convex polygon inside one pixel, in raster space (x right, y down, pixel (i, j)
-// = [i, i+1] x [j, j+1]), tagged with the opaque facet seen there (or none) and, front to back,
-// the transparent facets in front of it. The regions of a pixel are disjoint and together cover
+// = [i, i+1] x [j, j+1]); convex up to the rounding of constructed vertices: a producer may leave
+// a reflex turn of a few ulps where it rounds a crossing, so no consumer relies on convexity (area
+// and centroid by the shoelace formula, contains() by the winding number, the shadow split by
+// half-plane cuts, which keep the area of any ring). Each region is tagged with the opaque facet
+// seen there (or none) and, front to back, the transparent facets in front of it. The regions of a pixel are disjoint and together cover
 // exactly what the visible facets cover in that pixel; the rest of the pixel is background.
 // Storing regions per pixel is what a per-pixel producer (Catmull 1978) gives naturally and what
 // the box filter needs; a region-level producer splits its polygons at the pixel grid.
@@ -53,8 +56,8 @@ struct VisibleMap {
     // to the pixel corner so that rounding does not grow with the raster coordinates.
     double area(size_t pixel, const VisibleRegion& r) const;
     Vec2 centroid(size_t pixel, const VisibleRegion& r) const;
-    // True when raster point q lies in region r, by exact orientation tests on the stored doubles
-    // and a consistent boundary rule (symbolic perturbation of q towards +x, then +y): a point on
+    // True when raster point q lies in region r (any simple ring), by exact orientation tests on the
+    // stored doubles and a consistent boundary rule (symbolic perturbation of q towards +x, then +y): a point on
     // an edge shared by two regions belongs to exactly one of them.
     bool contains(size_t pixel, const VisibleRegion& r, const Vec2& q) const;
     // The region of `pixel` that contains its centre, or nullptr (background).

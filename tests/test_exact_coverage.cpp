@@ -309,6 +309,28 @@ TEST_CASE("degenerate facets cover nothing", "[exact]") {
     CHECK(m.regions.empty());
 }
 
+// Regions are convex up to rounding (a producer may leave a reflex turn of a few ulps), so the
+// centre test (ids with --aa exact) must not assume convexity: a concave L and the square that
+// completes it to the pixel, every query point (on edges and vertices too) in exactly one.
+TEST_CASE("VisibleMap::contains is exact on concave rings, one region per point", "[exact]") {
+    VisibleMap m(1, 1);
+    m.points = {{0, 0}, {1, 0}, {1, 0.5}, {0.5, 0.5}, {0.5, 1}, {0, 1},  // the L, counter-clockwise
+                {0.5, 0.5}, {1, 0.5}, {1, 1}, {0.5, 1}};
+    m.regions.resize(2);
+    m.regions[0].facet = 0, m.regions[0].first = 0, m.regions[0].count = 6;
+    m.regions[1].facet = 1, m.regions[1].first = 6, m.regions[1].count = 4;
+    m.pixel_first = {0, 2};
+    for (int a = 0; a < 8; ++a)
+        for (int b = 0; b < 8; ++b) {
+            const Vec2 q(a / 8.0, b / 8.0);  // q + eps (1, delta) is inside the pixel
+            const bool in_l = q.y < 0.5 || q.x < 0.5;
+            INFO("q " << q.x << "," << q.y);
+            CHECK(m.contains(0, m.regions[0], q) == in_l);
+            CHECK(m.contains(0, m.regions[1], q) == !in_l);
+        }
+    CHECK(m.at_center(0) == &m.regions[1]);  // (0.5, 0.5) + eps (1, delta) is in the square
+}
+
 TEST_CASE("VisibleMapBuilder splits convex regions at the pixel grid exactly", "[exact][builder]") {
     std::mt19937_64 rng(31);
     for (int t = 0; t < 20; ++t) {
