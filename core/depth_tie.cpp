@@ -12,23 +12,15 @@ namespace {
 
 using Q = CGAL::Exact_rational;
 
-// The exact ndc z at s of the plane through three non-collinear vertices of the outer ring.
+// The exact ndc z at s of the plane through three vertices of f (core/project's depth_triple).
 std::optional<Q> depth_at(const ScreenFacet& f, const Vec2& s) {
-    if (f.rings.empty()) return std::nullopt;
-    const ScreenRing& r = f.rings[0];
-    const size_t n = r.size();
-    for (size_t i = 0; i < n; ++i)
-        for (size_t j = i + 1; j < n; ++j)
-            for (size_t k = j + 1; k < n; ++k) {
-                const Vec3 &p0 = r[i].p, &p1 = r[j].p, &p2 = r[k].p;
-                if (exact::orient2d(Vec2(p0), Vec2(p1), Vec2(p2)) == 0) continue;
-                const Q ax = Q(p1.x) - Q(p0.x), ay = Q(p1.y) - Q(p0.y), az = Q(p1.z) - Q(p0.z);
-                const Q bx = Q(p2.x) - Q(p0.x), by = Q(p2.y) - Q(p0.y), bz = Q(p2.z) - Q(p0.z);
-                const Q nx = ay * bz - az * by, ny = az * bx - ax * bz, nz = ax * by - ay * bx;
-                // n . (q - p0) = 0 with q = (s, z): z = p0.z - (nx (s.x - p0.x) + ny (s.y - p0.y)) / nz.
-                return Q(p0.z) - (nx * (Q(s.x) - Q(p0.x)) + ny * (Q(s.y) - Q(p0.y))) / nz;
-            }
-    return std::nullopt;
+    Vec3 p0, p1, p2;
+    if (!depth_triple(f, p0, p1, p2)) return std::nullopt;
+    const Q ax = Q(p1.x) - Q(p0.x), ay = Q(p1.y) - Q(p0.y), az = Q(p1.z) - Q(p0.z);
+    const Q bx = Q(p2.x) - Q(p0.x), by = Q(p2.y) - Q(p0.y), bz = Q(p2.z) - Q(p0.z);
+    const Q nx = ay * bz - az * by, ny = az * bx - ax * bz, nz = ax * by - ay * bx;
+    // n . (q - p0) = 0 with q = (s, z): z = p0.z - (nx (s.x - p0.x) + ny (s.y - p0.y)) / nz.
+    return Q(p0.z) - (nx * (Q(s.x) - Q(p0.x)) + ny * (Q(s.y) - Q(p0.y))) / nz;
 }
 
 }  // namespace

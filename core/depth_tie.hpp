@@ -5,8 +5,9 @@
 // facets whose vertices are doubles. On that input, at sample point s (a pixel centre):
 //  - facet f covers s when s is inside f's rings by the even-odd rule, or on one of their edges
 //    (exact orientation tests on the doubles, so an edge sample counts for both facets sharing it);
-//  - f's depth at s is the ndc z at s of the plane through the first three vertices of f's outer
-//    ring that are not collinear in (x, y), evaluated exactly in rational arithmetic.
+//  - f's depth at s is the ndc z at s of the plane through three well-conditioned vertices of f
+//    (core/project's depth_triple: not a sliver of world-space collinear vertices), evaluated
+//    exactly in rational arithmetic.
 // Two ids tie at s when a facet of each covers s and the nearest such depths are exactly equal, or
 // when those two facets are coplanar in world space (every vertex of one on the plane of three
 // non-collinear vertices of the other, by exact orient3d): their depths are then equal everywhere

@@ -4,6 +4,10 @@
 // edge shared by two facets is cut at the same point for both.
 #include "core/project.hpp"
 
+#include "core/exact.hpp"
+
+#include <cmath>
+
 namespace avis {
 
 namespace {
@@ -83,6 +87,30 @@ bool project_facet(const Camera& cam, const std::vector<ClipRing>& rings, int fa
         out.rings.push_back(std::move(s));
     }
     return !out.rings.empty();
+}
+
+bool depth_triple(const ScreenFacet& f, Vec3& p, Vec3& q, Vec3& r) {
+    const ScreenVertex* first = nullptr;
+    for (const ScreenRing& ring : f.rings)
+        if (!ring.empty()) {
+            first = &ring[0];
+            break;
+        }
+    if (!first) return false;
+    p = first->p;
+    double best = -1;
+    for (const ScreenRing& ring : f.rings)
+        for (const ScreenVertex& v : ring) {
+            const double dd = (v.p.x - p.x) * (v.p.x - p.x) + (v.p.y - p.y) * (v.p.y - p.y);
+            if (dd > best) best = dd, q = v.p;
+        }
+    best = -1;
+    for (const ScreenRing& ring : f.rings)
+        for (const ScreenVertex& v : ring) {
+            const double c = std::fabs((q.x - p.x) * (v.p.y - p.y) - (q.y - p.y) * (v.p.x - p.x));
+            if (c > best) best = c, r = v.p;
+        }
+    return exact::orient2d({p.x, p.y}, {q.x, q.y}, {r.x, r.y}) != 0;
 }
 
 }  // namespace avis

@@ -60,4 +60,12 @@ ClipRing clip_ring(const ClipRing& ring);
 bool project_facet(const Camera& cam, const std::vector<ClipRing>& rings, int facet_index, int id,
                    ScreenFacet& out);
 
+// Three raster vertices of `f` (any ring) through which its depth plane is well conditioned: p the
+// first vertex, q the vertex farthest from p, r the vertex farthest from the line pq (doubles
+// choose; the caller builds the plane exactly through them). The first non-collinear triple is not
+// enough: vertices collinear in world space project to within rounding of a line, and a plane
+// through such a sliver extrapolates the depth wildly across the facet. False when all vertices
+// are collinear in (x, y), exactly: the facet covers no area.
+bool depth_triple(const ScreenFacet& f, Vec3& p, Vec3& q, Vec3& r);
+
 }  // namespace avis

@@ -37,32 +37,12 @@ struct DepthPlane {
     bool ok = false;
 };
 
-// The plane through three projected vertices chosen to be well conditioned: p = the first vertex,
-// q = the vertex farthest from p, r = the vertex farthest from the line pq (doubles choose, then
-// the plane is exact through them). The first non-collinear triple is not enough: vertices that
-// are collinear in world space project to within rounding of a line, and the plane through such
-// a sliver extrapolates the depth wildly across the facet.
+// The plane through three projected vertices chosen to be well conditioned (core's depth_triple),
+// exact through them.
 DepthPlane depth_plane(const ScreenFacet& f) {
-    std::vector<Vec3> pts;
-    for (const ScreenRing& r : f.rings)
-        for (const ScreenVertex& v : r) pts.push_back(v.p);
     DepthPlane d;
-    if (pts.size() < 3) return d;
-    const Vec3& p = pts[0];
-    size_t qi = 0, ri = 0;
-    double best = -1;
-    for (size_t k = 1; k < pts.size(); ++k) {
-        const double dd = (pts[k].x - p.x) * (pts[k].x - p.x) + (pts[k].y - p.y) * (pts[k].y - p.y);
-        if (dd > best) best = dd, qi = k;
-    }
-    const Vec3& q = pts[qi];
-    best = -1;
-    for (size_t k = 1; k < pts.size(); ++k) {
-        const double c = std::fabs((q.x - p.x) * (pts[k].y - p.y) - (q.y - p.y) * (pts[k].x - p.x));
-        if (c > best) best = c, ri = k;
-    }
-    const Vec3& r = pts[ri];
-    if (exact::orient2d({p.x, p.y}, {q.x, q.y}, {r.x, r.y}) == 0) return d;  // all collinear: covers nothing
+    Vec3 p, q, r;
+    if (!depth_triple(f, p, q, r)) return d;  // all collinear: covers nothing
     const Q ux = Q(q.x) - Q(p.x), uy = Q(q.y) - Q(p.y), uz = Q(q.z) - Q(p.z);
     const Q vx = Q(r.x) - Q(p.x), vy = Q(r.y) - Q(p.y), vz = Q(r.z) - Q(p.z);
     const Q A = uy * vz - uz * vy, B = uz * vx - ux * vz, C = ux * vy - uy * vx;

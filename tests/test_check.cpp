@@ -76,6 +76,21 @@ TEST_CASE("depth tie rule: coverage with edges included, exact depth order", "[c
     CHECK_FALSE(DepthTieRule::compare_depth(a, e, {0.5, 0.5}, o));
 }
 
+// The plane z = 0.5 + 0.01 x through a square whose first three vertices are a sliver: the middle
+// one rounded 1e-14 off the line of the others (and its depth by 1e-15), as world-space collinear
+// vertices come out of the projection. The plane through that triple tilts by ~0.1 per pixel in y
+// and put the square behind g at (2, 3); the rule takes a well-conditioned triple.
+TEST_CASE("depth tie rule: the depth plane is not taken through a sliver", "[check][tie][regression]") {
+    const ScreenFacet f = screen(0, {{0, 0, 0.5}, {2, 1e-14, 0.52 + 1e-15}, {4, 0, 0.54}, {4, 4, 0.54}, {0, 4, 0.5}});
+    const ScreenFacet g = screen(1, {{0, 0, 0.55}, {4, 0, 0.59}, {4, 4, 0.59}, {0, 4, 0.55}});
+    int o = 7;
+    for (const Vec2 s : {Vec2(2, 3), Vec2(0.5, 3.5), Vec2(3.5, 0.5)}) {
+        INFO("s " << s.x << "," << s.y);
+        REQUIRE(DepthTieRule::compare_depth(f, g, s, o));
+        CHECK(o == -1);
+    }
+}
+
 TEST_CASE("depth tie rule on a rendered scene: duplicates tie, a piercing pair does not", "[check][tie]") {
     Scene sc;
     sc.facets.push_back(test::triangle(0, {-1, -1, 0}, {1, -1, 0}, {0, 1, 0}));
