@@ -13,18 +13,56 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 namespace avis {
 
-struct FillEdge {
-    double x, dx;      // crossing at the current scanline centre, increment per line
-    double z, dz;      // ndc depth at the crossing
-    double iw, diw;    // 1/w
-    Attr a, da;        // attr/w
-    int lines;         // scanlines left
-    int first;         // first scanline
+// An edge as every rasterizer that must agree with fill sets it up: x and ndc depth at the centre
+// of its first scanline, their increments per line.
+struct DepthEdge {
+    double x, dx;  // crossing at the current scanline centre, increment per line
+    double z, dz;  // ndc depth at the crossing
+    int lines;     // scanlines left
+    int first;     // first scanline
 };
+
+struct FillEdge : DepthEdge {
+    double iw, diw;  // 1/w
+    Attr a, da;      // attr/w
+};
+
+// Fill's edge set-up: calls edge(d, a, b, t, dt) for every edge of `f` that covers scanline
+// centres of rows [y0, y1) (horizontal and NaN edges cover none), where a and b are its ends in
+// canonical order (a has the smaller (y, x)), d its DepthEdge clamped to [y0, y1), t the
+// parameter along a -> b of the centre of row d.first and dt that of one row. Callers that
+// interpolate more (fill's 1/w and attributes) use a + (b - a) * t and (b - a) * dt likewise.
+template <class EdgeFn>
+void for_each_edge(const ScreenFacet& f, int y0, int y1, EdgeFn&& edge) {
+    for (const ScreenRing& r : f.rings) {
+        const size_t n = r.size();
+        for (size_t i = 0; i < n; ++i) {
+            const ScreenVertex* a = &r[i];
+            const ScreenVertex* b = &r[(i + 1) % n];
+            // Canonical end first: smaller (y, x).
+            if (b->p.y < a->p.y || (b->p.y == a->p.y && b->p.x < a->p.x)) std::swap(a, b);
+            if (!(a->p.y < b->p.y)) continue;  // horizontal (or NaN): covers no scanline centre
+            const int first = std::max(y0, (int)std::ceil(a->p.y - 0.5));
+            const int end = std::min(y1, (int)std::ceil(b->p.y - 0.5));
+            if (first >= end) continue;
+            const double h = b->p.y - a->p.y;
+            const double t = (first + 0.5 - a->p.y) / h, dt = 1.0 / h;
+            DepthEdge d;
+            d.first = first;
+            d.lines = end - first;
+            d.dx = (b->p.x - a->p.x) * dt;
+            d.x = a->p.x + (b->p.x - a->p.x) * t;
+            d.dz = (b->p.z - a->p.z) * dt;
+            d.z = a->p.z + (b->p.z - a->p.z) * t;
+            edge(d, *a, *b, t, dt);
+        }
+    }
+}
 
 // Builds the edge table of a facet: edges bucketed by first scanline, clamped to [y0, y1).
 void build_edges(const ScreenFacet& f, int y0, int y1, std::vector<FillEdge>& edges);

@@ -3,6 +3,7 @@
 // 1970), built from core's projection and core fill's edge set-up.
 #include "scanline/edge_table.hpp"
 
+#include "core/fill.hpp"
 #include "core/render.hpp"
 #include "scanline/shadow_count.hpp"
 
@@ -20,37 +21,11 @@ std::vector<std::vector<int>> facets_by_block(const ProjectedScene& proj, int he
     return blocks;
 }
 
-namespace {
-
-// core build_edges restricted to what visibility needs (x, z): the same canonical end, the same
-// scanline range and the same expressions, so the same doubles.
 void depth_edges(const ScreenFacet& f, int facet, int y0, int y1, std::vector<ScanEdge>& out) {
-    for (const ScreenRing& r : f.rings) {
-        const size_t n = r.size();
-        for (size_t i = 0; i < n; ++i) {
-            const ScreenVertex* a = &r[i];
-            const ScreenVertex* b = &r[(i + 1) % n];
-            if (b->p.y < a->p.y || (b->p.y == a->p.y && b->p.x < a->p.x)) std::swap(a, b);
-            if (!(a->p.y < b->p.y)) continue;  // horizontal (or NaN): covers no scanline centre
-            const int first = std::max(y0, (int)std::ceil(a->p.y - 0.5));
-            const int end = std::min(y1, (int)std::ceil(b->p.y - 0.5));
-            if (first >= end) continue;
-            const double h = b->p.y - a->p.y;
-            const double t = (first + 0.5 - a->p.y) / h, dt = 1.0 / h;
-            ScanEdge e;
-            e.first = first;
-            e.lines = end - first;
-            e.dx = (b->p.x - a->p.x) * dt;
-            e.x = a->p.x + (b->p.x - a->p.x) * t;
-            e.dz = (b->p.z - a->p.z) * dt;
-            e.z = a->p.z + (b->p.z - a->p.z) * t;
-            e.facet = facet;
-            out.push_back(e);
-        }
-    }
+    for_each_edge(f, y0, y1, [&](const DepthEdge& d, const ScreenVertex&, const ScreenVertex&, double, double) {
+        out.push_back(ScanEdge{d.x, d.dx, d.z, d.dz, d.lines, d.first, facet});
+    });
 }
-
-}  // namespace
 
 void build_edge_table(const ProjectedScene& proj, const std::vector<int>& facets, int y0, int y1, EdgeTable& et,
                       const ShadowSpans* shadows) {

@@ -6,6 +6,7 @@
 #include "scanline/shadow_count.hpp"
 
 #include "core/render.hpp"
+#include "scanline/edge_table.hpp"
 
 #include <tbb/parallel_for.h>
 
@@ -56,32 +57,8 @@ ShadowSpans project_shadow_polygons(const Shader& shader) {
 }
 
 void shadow_edges(const ShadowSpans& sh, int block, int offset, int y0, int y1, std::vector<ScanEdge>& out) {
-    for (int q : sh.by_block[block]) {
-        for (const ScreenRing& r : sh.polys[q].rings) {
-            const size_t n = r.size();
-            for (size_t i = 0; i < n; ++i) {
-                // The facets' set-up (edge_table.cpp, core build_edges): canonical end, same formulas.
-                const ScreenVertex* a = &r[i];
-                const ScreenVertex* b = &r[(i + 1) % n];
-                if (b->p.y < a->p.y || (b->p.y == a->p.y && b->p.x < a->p.x)) std::swap(a, b);
-                if (!(a->p.y < b->p.y)) continue;
-                const int first = std::max(y0, (int)std::ceil(a->p.y - 0.5));
-                const int end = std::min(y1, (int)std::ceil(b->p.y - 0.5));
-                if (first >= end) continue;
-                const double h = b->p.y - a->p.y;
-                const double t = (first + 0.5 - a->p.y) / h, dt = 1.0 / h;
-                ScanEdge e;
-                e.first = first;
-                e.lines = end - first;
-                e.dx = (b->p.x - a->p.x) * dt;
-                e.x = a->p.x + (b->p.x - a->p.x) * t;
-                e.dz = (b->p.z - a->p.z) * dt;
-                e.z = a->p.z + (b->p.z - a->p.z) * t;
-                e.facet = offset + q;
-                out.push_back(e);
-            }
-        }
-    }
+    // The facets' set-up (core fill's), so that the polygons' depths are fill's doubles.
+    for (int q : sh.by_block[block]) depth_edges(sh.polys[q], offset + q, y0, y1, out);
 }
 
 void count_shadow_spans(const Line& line, const ShadowSpans& sh, std::vector<int>& count, Counters& c) {
