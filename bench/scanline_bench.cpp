@@ -8,42 +8,23 @@
 //   scanline_bench [--meshes DIR] [--sizes 256,512,1024] [--repeat N] [--threads N] [--csv FILE] [--quick]
 //                  [--only SCENE_SUBSTRING] [--no-bsp]
 // The BSP painter is skipped at larger sizes of a scene once one of its renders took over 20 s.
-#include "machine.hpp"
+#include "bench_common.hpp"
 
 #include "core/generators.hpp"
-#include "core/io.hpp"
-#include "core/render.hpp"
 #include "core/zbuffer.hpp"
 #include "scanline/scanline.hpp"
-#ifdef AVIS_HAVE_BSP
-#include "bsp/bsp.hpp"
-#endif
 
-#include <chrono>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <functional>
 #include <iostream>
-#include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
 using namespace avis;
+using namespace avis::bench;
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-// CPU seconds of the whole process (all threads): unlike wall time, barely disturbed by other
-// processes on a shared machine.
-double cpu_now() {
-    timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 // `layers` large square facets, each with g x g square holes (a concave facet with many rings),
 // on tilted planes that pierce each other.
@@ -68,11 +49,6 @@ Scene holes_scene(int layers, int g) {
     return s;
 }
 
-struct Algo {
-    std::string name;
-    std::function<SampleImage(const Shader&, Stats&)> render;
-};
-
 struct Row {
     std::string scene, algo;
     size_t facets;
@@ -83,32 +59,23 @@ struct Row {
 }  // namespace
 
 int main(int argc, char** argv) {
-    std::string dir = "/tmp/cgaldata/data/meshes", csv;
+    CommonArgs args;
     std::vector<int> sizes{256, 512, 1024};
-    int repeat = 3, threads = 0;
-    bool quick = false, use_bsp = true;
-    std::string only;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
-        if (a == "--meshes") dir = next();
-        else if (a == "--repeat") repeat = std::max(1, std::atoi(next().c_str()));
-        else if (a == "--threads") threads = std::max(0, std::atoi(next().c_str()));
-        else if (a == "--csv") csv = next();
-        else if (a == "--quick") quick = true;
-        else if (a == "--no-bsp") use_bsp = false;
-        else if (a == "--only") only = next();
-        else if (a == "--sizes") {
-            sizes.clear();
-            std::stringstream ss(next());
-            for (std::string t; std::getline(ss, t, ',');) sizes.push_back(std::atoi(t.c_str()));
+        if (args.take(a, next)) continue;
+        if (a == "--sizes") {
+            sizes = parse_list(next());
         } else {
             std::fprintf(stderr, "usage: scanline_bench [--meshes DIR] [--sizes 256,512] [--repeat N] [--threads N] "
                                  "[--csv FILE] [--quick]\n");
             return 2;
         }
     }
-    if (quick) sizes = {256}, repeat = 1;
+    if (args.quick) sizes = {256}, args.repeat = 1;
+    const bool quick = args.quick;
+    const int repeat = args.repeat, threads = args.threads;
 
     // The scenes: (name, scene).
     std::vector<std::pair<std::string, Scene>> scenes;
@@ -119,28 +86,14 @@ int main(int argc, char** argv) {
         scenes.emplace_back("torus_" + std::to_string(2 * n * n / 2), gen::torus(n, n / 2));
     for (const char* m : {"bunny00.off", "armadillo.off", "ChineseDragon-10kv.off", "elephant.off"}) {
         if (quick && std::string(m) != "bunny00.off") continue;
-        auto s = load_input(dir + "/" + m);
-        if (!s) {
-            std::fprintf(stderr, "scanline_bench: skipping %s: %s\n", m, s.error().what().c_str());
-            continue;
-        }
-        scenes.emplace_back(m, std::move(*s));
+        if (auto s = load_mesh("scanline_bench", args, m)) scenes.emplace_back(m, std::move(*s));
     }
 
-    nlohmann::ordered_json out;
-    out["benchmark"] = "scanline";
-    out["machine"] = bench::machine();
-    out["threads"] = threads;
-    out["repeat"] = repeat;
+    nlohmann::ordered_json out = header("scanline", args, argc, argv);
     out["shading"] = "phong";
-    out["command"] = [&] {
-        std::string c;
-        for (int i = 0; i < argc; ++i) c += (i ? " " : "") + std::string(argv[i]);
-        return c;
-    }();
     std::vector<Row> rows;
     for (auto& [name, scene] : scenes) {
-        if (!only.empty() && name.find(only) == std::string::npos) continue;
+        if (!args.only.empty() && name.find(args.only) == std::string::npos) continue;
         compute_vertex_normals(scene);
         std::vector<Algo> algos{
             {"zbuffer", [&](const Shader& s, Stats& st) { return render_zbuffer(s, st, threads); }},
@@ -151,24 +104,7 @@ int main(int argc, char** argv) {
         nlohmann::ordered_json sj;
         sj["scene"] = name;
         sj["facets"] = scene.facets.size();
-#ifdef AVIS_HAVE_BSP
-        // The BSP tree is view independent: built once, its build time reported apart.
-        std::shared_ptr<BspTree> tree;
-        if (use_bsp) {
-            const auto t = Clock::now();
-            auto b = build_bsp(scene);
-            sj["bsp_build_seconds"] = since(t);
-            if (b) {
-                tree = std::make_shared<BspTree>(std::move(*b));
-                sj["bsp_fragments"] = tree->fragments.size();
-                algos.push_back({"bsp", [&, tree](const Shader& s, Stats& st) { return render_bsp(*tree, s, st, threads); }});
-            } else {
-                sj["bsp_error"] = b.error().what();
-            }
-        }
-#else
-        sj["bsp"] = "avis_bsp not built: add its branch here";
-#endif
+        add_bsp(scene, args, sj, algos);  // the BSP tree is view independent: built once, timed apart
         bool slow_bsp = false;
         for (int size : sizes) {
             const Camera cam = *make_camera(fit_camera(scene.bounds(), size, size, 40, false), scene.bounds());
@@ -215,8 +151,8 @@ int main(int argc, char** argv) {
         out["scenes"].push_back(sj);
     }
     std::cout << out.dump(2) << "\n";
-    if (!csv.empty()) {
-        std::ofstream f(csv);
+    if (!args.csv.empty()) {
+        std::ofstream f(args.csv);
         f << "scene,facets,size,algorithm,total_seconds,visibility_seconds,cpu_seconds,ratio_total,ratio_visibility,"
              "ratio_cpu\n";
         for (const Row& r : rows)

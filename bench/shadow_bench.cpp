@@ -8,49 +8,27 @@
 //
 //   shadow_bench [--meshes DIR] [--size 512] [--map-sizes 256,512,1024,2048,4096] [--repeat N]
 //                [--threads N] [--csv FILE] [--quick] [--only MESH_SUBSTRING] [--no-bsp] [--no-floor]
-#include "machine.hpp"
+#include "bench_common.hpp"
 
-#include "core/io.hpp"
-#include "core/render.hpp"
 #include "core/zbuffer.hpp"
 #include "shadowvol/shadowvol.hpp"
 #ifdef AVIS_HAVE_SCANLINE
 #include "scanline/scanline.hpp"
 #endif
-#ifdef AVIS_HAVE_BSP
-#include "bsp/bsp.hpp"
-#endif
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <fstream>
-#include <functional>
 #include <iostream>
 #include <map>
-#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
 using namespace avis;
+using namespace avis::bench;
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-struct Algo {
-    std::string name;
-    std::function<SampleImage(const Shader&, Stats&)> render;
-};
-
-std::vector<int> parse_list(const std::string& s) {
-    std::vector<int> v;
-    std::stringstream ss(s);
-    for (std::string t; std::getline(ss, t, ',');) v.push_back(std::atoi(t.c_str()));
-    return v;
-}
 
 // A floor quad under the scene (3 times its footprint), as its own object, and a light.
 void stage(Scene& s, bool floor) {
@@ -83,22 +61,16 @@ size_t differ(const SampleImage& a, const SampleImage& b) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    std::string dir = "/tmp/cgaldata/data/meshes", csv, only;
-    int size = 512, repeat = 3, threads = 0;
+    CommonArgs args;
+    int size = 512;
     std::vector<int> map_sizes{256, 512, 1024, 2048, 4096};
-    bool quick = false, use_bsp = true, floor = true;
+    bool floor = true;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
-        if (a == "--meshes") dir = next();
-        else if (a == "--size") size = std::max(16, std::atoi(next().c_str()));
+        if (args.take(a, next)) continue;
+        if (a == "--size") size = std::max(16, std::atoi(next().c_str()));
         else if (a == "--map-sizes") map_sizes = parse_list(next());
-        else if (a == "--repeat") repeat = std::max(1, std::atoi(next().c_str()));
-        else if (a == "--threads") threads = std::max(0, std::atoi(next().c_str()));
-        else if (a == "--csv") csv = next();
-        else if (a == "--only") only = next();
-        else if (a == "--quick") quick = true;
-        else if (a == "--no-bsp") use_bsp = false;
         else if (a == "--no-floor") floor = false;
         else {
             std::fprintf(stderr, "usage: shadow_bench [--meshes DIR] [--size N] [--map-sizes 256,1024] [--repeat N] "
@@ -106,32 +78,21 @@ int main(int argc, char** argv) {
             return 2;
         }
     }
-    if (quick) size = 256, repeat = 1, map_sizes = {256, 1024, 4096};
+    if (args.quick) size = 256, args.repeat = 1, map_sizes = {256, 1024, 4096};
+    const int repeat = args.repeat, threads = args.threads;
     std::vector<std::string> meshes{"fandisk.off", "bunny00.off", "elephant.off", "armadillo.off", "ChineseDragon-10kv.off"};
-    if (quick) meshes = {"fandisk.off", "bunny00.off"};
+    if (args.quick) meshes = {"fandisk.off", "bunny00.off"};
 
-    nlohmann::ordered_json out;
-    out["benchmark"] = "shadows";
-    out["machine"] = bench::machine();
-    out["threads"] = threads;
-    out["repeat"] = repeat;
+    nlohmann::ordered_json out = header("shadows", args, argc, argv);
     out["size"] = size;
     out["shading"] = "phong";
-    out["command"] = [&] {
-        std::string c;
-        for (int i = 0; i < argc; ++i) c += (i ? " " : "") + std::string(argv[i]);
-        return c;
-    }();
     std::ostringstream table;
     table << "mesh,facets,algorithm,shadows,map_size,total_seconds,ratio_to_no_shadows,shadow_polygons,"
              "samples_differing_from_volume,fraction_differing\n";
     for (const std::string& m : meshes) {
-        if (!only.empty() && m.find(only) == std::string::npos) continue;
-        auto loaded = load_input(dir + "/" + m);
-        if (!loaded) {
-            std::fprintf(stderr, "shadow_bench: skipping %s: %s\n", m.c_str(), loaded.error().what().c_str());
-            continue;
-        }
+        if (!args.only.empty() && m.find(args.only) == std::string::npos) continue;
+        auto loaded = load_mesh("shadow_bench", args, m);
+        if (!loaded) continue;
         Scene scene = std::move(*loaded);
         stage(scene, floor);
         compute_vertex_normals(scene);
@@ -145,18 +106,7 @@ int main(int argc, char** argv) {
         mj["mesh"] = m;
         mj["facets"] = scene.facets.size();
         mj["floor"] = floor;
-#ifdef AVIS_HAVE_BSP
-        std::shared_ptr<BspTree> tree;
-        if (use_bsp) {
-            const auto t = Clock::now();
-            auto b = build_bsp(scene);
-            mj["bsp_build_seconds"] = since(t);
-            if (b) {
-                tree = std::make_shared<BspTree>(std::move(*b));
-                algos.push_back({"bsp", [&, tree](const Shader& s, Stats& st) { return render_bsp(*tree, s, st, threads); }});
-            }
-        }
-#endif
+        add_bsp(scene, args, mj, algos);
         const Camera cam = *make_camera(fit_camera(scene.bounds(), size, size, 40, false), scene.bounds());
         struct Run {
             std::string algo, method;
@@ -223,6 +173,6 @@ int main(int argc, char** argv) {
         out["meshes"].push_back(mj);
     }
     std::cout << out.dump(2) << "\n";
-    if (!csv.empty()) std::ofstream(csv) << table.str();
+    if (!args.csv.empty()) std::ofstream(args.csv) << table.str();
     return 0;
 }
