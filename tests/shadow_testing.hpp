@@ -40,6 +40,14 @@ inline void add_object(Scene& sc, const Scene& part) {
     sc.objects.push_back(o);
 }
 
+// Appends the floor of the shadow scenes as its own object: the square [-r, r]^2 of the plane
+// y = height, facing +y.
+inline void add_floor(Scene& sc, double height = 0, double r = 3) {
+    Scene floor;
+    add(floor, quad(0, {-r, height, -r}, {-r, height, r}, {r, height, r}, {r, height, -r}));
+    add_object(sc, floor);
+}
+
 // A closed axis-aligned box [lo, hi] of six outward quads; without its top face (+y) when `open`.
 inline Scene box(Vec3 lo, Vec3 hi, bool open = false) {
     Scene s;
@@ -130,28 +138,46 @@ struct OracleCompare {
     size_t near = 0;       // of those, within `delta` of a shadow boundary
 };
 
+// Calls fn(k, p, winner) for every covered sample k of `v`, p its visible point in world space.
+template <class Fn>
+void for_each_visible(const Camera& cam, const Visible& v, Fn&& fn) {
+    for (int j = 0; j < cam.height; ++j)
+        for (int i = 0; i < cam.width; ++i) {
+            const size_t k = size_t(j) * cam.width + i;
+            if (v.winner[k] >= 0) fn(k, world_at(cam, i + 0.5, j + 0.5, v.depth[k]), v.winner[k]);
+        }
+}
+
 // Compares mask bit j of every covered sample with the oracle at the visible point.
 inline OracleCompare compare_with_oracle(const Shader& sh, const Visible& v, const std::vector<uint32_t>& mask,
                                          double delta) {
     OracleCompare r;
-    const Camera& cam = sh.camera();
-    for (int j = 0; j < cam.height; ++j)
-        for (int i = 0; i < cam.width; ++i) {
-            const size_t k = size_t(j) * cam.width + i;
-            if (v.winner[k] < 0) continue;
-            const Vec3 p = world_at(cam, i + 0.5, j + 0.5, v.depth[k]);
-            for (size_t l = 0; l < sh.lights().size(); ++l) {
-                ++r.samples;
-                const auto o = shadow::occlusion(sh.scene(), sh.lights()[l], p, v.winner[k]);
-                const bool in = o == shadow::Occlusion::shadow;
-                r.shadowed += in;
-                const bool m = (mask[k] >> l) & 1u;
-                if (m == in) continue;  // (a tie counts as lit)
-                ++r.differ;
-                if (near_boundary(sh.scene(), sh.lights()[l], p, v.winner[k], delta)) ++r.near;
-            }
+    for_each_visible(sh.camera(), v, [&](size_t k, const Vec3& p, int winner) {
+        for (size_t l = 0; l < sh.lights().size(); ++l) {
+            ++r.samples;
+            const auto o = shadow::occlusion(sh.scene(), sh.lights()[l], p, winner);
+            const bool in = o == shadow::Occlusion::shadow;
+            r.shadowed += in;
+            const bool m = (mask[k] >> l) & 1u;
+            if (m == in) continue;  // (a tie counts as lit)
+            ++r.differ;
+            if (near_boundary(sh.scene(), sh.lights()[l], p, winner, delta)) ++r.near;
         }
+    });
     return r;
+}
+
+// The masks `s` gives the visible samples `v` of `sh`, classified with `threads` threads.
+inline std::vector<uint32_t> masks_of(const Shadows& s, const Shader& sh, const Visible& v, Stats& st, int threads) {
+    std::vector<uint32_t> mask;
+    s.classify(sh, ProjectedScene{}, v.winner, v.depth, mask, st, threads);
+    return mask;
+}
+
+// The masks of `s` at the visible samples of `sh` (visible(sh), two threads) against the oracle.
+inline OracleCompare shadows_vs_oracle(const Shadows& s, const Shader& sh, Stats& st, double delta = 1e-6) {
+    const Visible v = visible(sh);
+    return compare_with_oracle(sh, v, masks_of(s, sh, v, st, 2), delta);
 }
 
 }  // namespace avis::test

@@ -17,15 +17,31 @@ namespace {
 
 Scene stage() {
     Scene sc;
-    Scene floor;
-    add(floor, quad(0, {-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}));
-    add_object(sc, floor);
+    add_floor(sc);
     add_object(sc, box({-0.8, 0.4, -0.6}, {0.2, 1.2, 0.4}));
     Scene plate;
     add(plate, quad(0, {0.6, 1.6, -1.2}, {1.6, 1.6, -1.2}, {1.6, 1.6, 0.2}, {0.6, 1.6, 0.2}));
     add_object(sc, plate);
     return sc;
 }
+
+// The stage lit by `light`, seen at w x h from (2.5, 3, 4.5) with a flat shader, and its visible
+// samples.
+struct StageView {
+    Scene sc;
+    Camera cam;
+    Shader sh;
+    Stats st;
+    Visible v;
+    StageView(const Light& light, int w, int h)
+        : sc(lit_stage(light)), cam(look(sc, w, h, {2.5, 3, 4.5}, {0, 0.5, 0})), sh(sc, cam, ShadingMode::flat),
+          v(visible(sh)) {}
+    static Scene lit_stage(const Light& light) {
+        Scene sc = stage();
+        sc.lights = {light};
+        return sc;
+    }
+};
 
 struct MapCompare {
     size_t stable = 0, differ = 0;
@@ -36,21 +52,16 @@ struct MapCompare {
 // of them the map gets wrong.
 MapCompare map_vs_oracle(const Shader& sh, const Visible& v, const std::vector<uint32_t>& mask, double delta) {
     MapCompare r;
-    const Camera& cam = sh.camera();
-    for (int j = 0; j < cam.height; ++j)
-        for (int i = 0; i < cam.width; ++i) {
-            const size_t k = size_t(j) * cam.width + i;
-            if (v.winner[k] < 0) continue;
-            const Vec3 p = world_at(cam, i + 0.5, j + 0.5, v.depth[k]);
-            for (size_t l = 0; l < sh.lights().size(); ++l) {
-                if (near_boundary(sh.scene(), sh.lights()[l], p, v.winner[k], delta)) continue;
-                ++r.stable;
-                const bool in = shadow::occlusion(sh.scene(), sh.lights()[l], p, v.winner[k]) == shadow::Occlusion::shadow;
-                const bool m = (mask[k] >> l) & 1u;
-                r.differ += in != m;
-                r.acne += m && !in;
-            }
+    for_each_visible(sh.camera(), v, [&](size_t k, const Vec3& p, int winner) {
+        for (size_t l = 0; l < sh.lights().size(); ++l) {
+            if (near_boundary(sh.scene(), sh.lights()[l], p, winner, delta)) continue;
+            ++r.stable;
+            const bool in = shadow::occlusion(sh.scene(), sh.lights()[l], p, winner) == shadow::Occlusion::shadow;
+            const bool m = (mask[k] >> l) & 1u;
+            r.differ += in != m;
+            r.acne += m && !in;
         }
+    });
     return r;
 }
 
@@ -96,43 +107,29 @@ TEST_CASE("shadow map agrees with the oracle away from shadow edges", "[shadow][
                                      {"point light inside the view pyramid: cube map", point_light({0.5, 2.4, 1.5}), 1}};
     for (const Case& c : cases) {
         INFO(c.name);
-        Scene sc = stage();
-        sc.lights = {c.light};
-        const Camera cam = look(sc, 64, 48, {2.5, 3, 4.5}, {0, 0.5, 0});
-        const Shader sh(sc, cam, ShadingMode::flat);
-        Stats st;
+        StageView view(c.light, 64, 48);
+        auto& [sc, cam, sh, st, v] = view;
         const ShadowMap map(sh, ShadowOptions{ShadowMethod::map, 1e-3, 1024}, st, 2);  // the default bias
         CHECK(st["shadows"]["cube_maps"] == c.cubes);
-        const Visible v = visible(sh);
-        std::vector<uint32_t> mask;
-        map.classify(sh, ProjectedScene{}, v.winner, v.depth, mask, st, 2);
-        const MapCompare r = map_vs_oracle(sh, v, mask, 0.05);
+        const MapCompare r = map_vs_oracle(sh, v, masks_of(map, sh, v, st, 2), 0.05);
         INFO("stable " << r.stable << ", differ " << r.differ << ", acne " << r.acne);
         CHECK(r.stable > 1500);
         CHECK(r.differ == 0);
         // The volumes agree with the map there as well (both agree with the oracle).
         const shadow::VolumeShadows vs(sh, st);
-        std::vector<uint32_t> vm;
-        vs.classify(sh, ProjectedScene{}, v.winner, v.depth, vm, st, 2);
-        CHECK(map_vs_oracle(sh, v, vm, 0.05).differ == 0);
+        CHECK(map_vs_oracle(sh, v, masks_of(vs, sh, v, st, 2), 0.05).differ == 0);
     }
 }
 
 TEST_CASE("shadow map: error against the volumes falls as the resolution grows", "[shadow][map]") {
-    Scene sc = stage();
-    sc.lights = {point_light({1.5, 5, 2})};
-    const Camera cam = look(sc, 96, 72, {2.5, 3, 4.5}, {0, 0.5, 0});
-    const Shader sh(sc, cam, ShadingMode::flat);
-    Stats st;
-    const Visible v = visible(sh);
+    StageView view(point_light({1.5, 5, 2}), 96, 72);
+    auto& [sc, cam, sh, st, v] = view;
     const shadow::VolumeShadows vs(sh, st);
-    std::vector<uint32_t> ref;
-    vs.classify(sh, ProjectedScene{}, v.winner, v.depth, ref, st, 2);
+    const std::vector<uint32_t> ref = masks_of(vs, sh, v, st, 2);
     std::vector<size_t> differ;
     for (int size : {64, 256, 1024}) {
         const ShadowMap map(sh, ShadowOptions{ShadowMethod::map, 2e-3, size}, st, 2);
-        std::vector<uint32_t> mask;
-        map.classify(sh, ProjectedScene{}, v.winner, v.depth, mask, st, 2);
+        const std::vector<uint32_t> mask = masks_of(map, sh, v, st, 2);
         size_t d = 0;
         for (size_t k = 0; k < mask.size(); ++k) d += mask[k] != ref[k];
         differ.push_back(d);
@@ -144,19 +141,13 @@ TEST_CASE("shadow map: error against the volumes falls as the resolution grows",
 }
 
 TEST_CASE("shadow map: a bias as deep as the scene lights everything", "[shadow][map]") {
-    Scene sc = stage();
-    sc.lights = {point_light({1.5, 5, 2})};
-    const Camera cam = look(sc, 32, 24, {2.5, 3, 4.5}, {0, 0.5, 0});
-    const Shader sh(sc, cam, ShadingMode::flat);
-    Stats st;
-    const Visible v = visible(sh);
-    std::vector<uint32_t> mask;
+    StageView view(point_light({1.5, 5, 2}), 32, 24);
+    auto& [sc, cam, sh, st, v] = view;
     const ShadowMap low(sh, ShadowOptions{ShadowMethod::map, 1e-3, 256}, st, 1);
-    low.classify(sh, ProjectedScene{}, v.winner, v.depth, mask, st, 1);
+    const std::vector<uint32_t> mask = masks_of(low, sh, v, st, 1);
     size_t n = 0;
     for (uint32_t m : mask) n += m != 0;
     CHECK(n > 20);
     const ShadowMap high(sh, ShadowOptions{ShadowMethod::map, 1.0, 256}, st, 1);
-    high.classify(sh, ProjectedScene{}, v.winner, v.depth, mask, st, 1);
-    for (uint32_t m : mask) CHECK(m == 0u);
+    for (uint32_t m : masks_of(high, sh, v, st, 1)) CHECK(m == 0u);
 }

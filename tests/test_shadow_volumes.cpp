@@ -39,6 +39,16 @@ Scene course_scene(bool overlapping) {
     return sc;
 }
 
+// The flat shader of a scene seen by `cam` and its shadow volumes, built with the stats `st`.
+struct VolumeRun {
+    Shader sh;
+    Stats st;
+    VolumeShadows vs;
+    VolumeRun(const Scene& sc, const Camera& cam) : sh(sc, cam, ShadingMode::flat), vs(sh, st) {}
+    // The counter's masks at the visible samples (two threads) against the exact oracle.
+    OracleCompare vs_oracle() { return shadows_vs_oracle(vs, sh, st); }
+};
+
 struct RayCase {
     double z;   // the point (0, 0, z) on the ray
     int count;  // its hand-computed C
@@ -49,14 +59,13 @@ void check_ray(bool overlapping, double eye_z, int c0, const std::vector<RayCase
     INFO("overlapping " << overlapping << ", eye at z = " << eye_z);
     const Scene sc = course_scene(overlapping);
     const Camera cam = look(sc, 11, 11, {0, 0, eye_z}, {0, 0, eye_z - 1});
-    const Shader sh(sc, cam, ShadingMode::flat);
-    Stats st;
-    const VolumeShadows vs(sh, st);
+    VolumeRun run(sc, cam);
+    const VolumeShadows& vs = run.vs;
     CHECK(vs.volumes().eye_count[0] == c0);             // C0: volumes containing the eye
     CHECK(vs.start_count(0, 5.5, 5.5) == c0);           // ... and the ray's start on the near plane
     CHECK(vs.volumes().per_pixel[0].empty());
     INFO("near = " << cam.near);
-    CHECK(st["shadows"]["volumes_containing_eye"] == c0);
+    CHECK(run.st["shadows"]["volumes_containing_eye"] == c0);
     for (const RayCase& rc : cases) {
         INFO("P = (0, 0, " << rc.z << ")");
         const Vec3 p(0, 0, rc.z);
@@ -102,14 +111,13 @@ TEST_CASE("course example: eye inside two volumes", "[shadow][course]") {
 TEST_CASE("polygon signs and C0 are exact predicates on input points", "[shadow]") {
     const Scene sc = course_scene(true);
     const Camera cam = look(sc, 11, 11, {0, 0, 0}, {0, 0, -1});
-    const Shader sh(sc, cam, ShadingMode::flat);
-    Stats st;
-    const VolumeShadows vs(sh, st);
+    VolumeRun run(sc, cam);
+    const VolumeShadows& vs = run.vs;
     // Four per-facet volumes (the scene is open): four quads and a cap each for the quads, three
     // and a cap for the speck.
     REQUIRE(vs.volumes().volumes.size() == 4);
     CHECK(vs.polygons().size() == 19);
-    CHECK(st["shadows"]["open_fallback"] == 1);
+    CHECK(run.st["shadows"]["open_fallback"] == 1);
     const Vec3 L = sc.lights[0].position;
     for (size_t k = 0; k < vs.polygons().size(); ++k) {
         const ShadowPolygon& p = vs.polygons()[k];
@@ -135,11 +143,9 @@ TEST_CASE("near plane crossing a volume boundary: C0 per pixel", "[shadow][near]
     const Scene sc = course_scene(true);
     Camera cam = look(sc, 41, 31, {0, 0, -2}, {0, 0, -3});
     cam = look(sc, 41, 31, {0, 0, -2 + cam.near}, {0, 0, -3 + cam.near});
-    const Shader sh(sc, cam, ShadingMode::flat);
-    Stats st;
-    const VolumeShadows vs(sh, st);
-    REQUIRE(vs.volumes().per_pixel[0].size() == 1);
-    CHECK(st["shadows"]["per_pixel_volumes"] == 1);
+    VolumeRun run(sc, cam);
+    REQUIRE(run.vs.volumes().per_pixel[0].size() == 1);
+    CHECK(run.st["shadows"]["per_pixel_volumes"] == 1);
     // The start count at each pixel centre is exactly whether its near point is in Q2's shadow.
     int inside = 0, outside = 0;
     for (int j = 0; j < cam.height; ++j)
@@ -147,7 +153,7 @@ TEST_CASE("near plane crossing a volume boundary: C0 per pixel", "[shadow][near]
             const Vec3 n = shadow::near_point(cam, i + 0.5, j + 0.5);
             const auto o = shadow::occlusion(sc, sc.lights[0], n);
             REQUIRE(o != shadow::Occlusion::tie);
-            const int c0 = vs.start_count(0, i + 0.5, j + 0.5);
+            const int c0 = run.vs.start_count(0, i + 0.5, j + 0.5);
             CHECK(c0 == (o == shadow::Occlusion::shadow ? 1 : 0));
             (c0 ? inside : outside)++;
         }
@@ -155,10 +161,8 @@ TEST_CASE("near plane crossing a volume boundary: C0 per pixel", "[shadow][near]
     CHECK(outside > 0);
     // The wall behind is lit (the occluders' shadows fall towards +z): where the ray starts inside
     // Q2's volume (C0 = 1), the counter must leave it through Q2's polygons (C = 0).
-    const Visible v = visible(sh);
-    std::vector<uint32_t> mask;
-    vs.classify(sh, ProjectedScene{}, v.winner, v.depth, mask, st, 1);
-    const OracleCompare r = compare_with_oracle(sh, v, mask, 1e-6);
+    const Visible v = visible(run.sh);
+    const OracleCompare r = compare_with_oracle(run.sh, v, masks_of(run.vs, run.sh, v, run.st, 1), 1e-6);
     CHECK(r.samples == size_t(cam.width) * cam.height);
     CHECK(r.shadowed == 0);
     CHECK(r.differ == 0);
@@ -171,15 +175,10 @@ TEST_CASE("a light in a facet's plane: the facet casts nothing, consistently", "
     add(sc, quad(0, {-1, 1, -1}, {-0.5, 1, -1}, {-0.5, 1, 1}, {-1, 1, 1}));    // a plate beside it
     sc.lights = {point_light({0, 4, 0.3})};                                  // in the fin's plane
     const Camera cam = look(sc, 64, 48, {2.5, 3, 5}, {0, 0.5, 0});
-    const Shader sh(sc, cam, ShadingMode::flat);
-    Stats st;
-    const VolumeShadows vs(sh, st);
-    CHECK(st["shadows"]["pieces_in_light_plane"] == 1);
-    for (const ShadowPolygon& p : vs.polygons()) CHECK(p.caster != 1);
-    const Visible v = visible(sh);
-    std::vector<uint32_t> mask;
-    vs.classify(sh, ProjectedScene{}, v.winner, v.depth, mask, st, 2);
-    const OracleCompare r = compare_with_oracle(sh, v, mask, 1e-6);
+    VolumeRun run(sc, cam);
+    CHECK(run.st["shadows"]["pieces_in_light_plane"] == 1);
+    for (const ShadowPolygon& p : run.vs.polygons()) CHECK(p.caster != 1);
+    const OracleCompare r = run.vs_oracle();
     CHECK(r.shadowed > 50);
     CHECK(r.differ == r.near);
     CHECK(r.differ <= r.samples / 100);
@@ -189,21 +188,14 @@ TEST_CASE("closed meshes use silhouettes, open ones fall back per facet; both ma
     for (const bool open : {false, true}) {
         INFO((open ? "open box" : "closed box"));
         Scene sc;
-        Scene floor;
-        add(floor, quad(0, {-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}));
-        add_object(sc, floor);
+        add_floor(sc);
         add_object(sc, box({-0.5, 0.5, -0.5}, {0.5, 1.5, 0.5}, open));
         sc.lights = {point_light({1.2, 4, 0.7}), directional_light({-0.4, 1, 0.3})};
         const Camera cam = look(sc, 64, 48, {2, 3.5, 5}, {0, 0.5, 0});
-        const Shader sh(sc, cam, ShadingMode::flat);
-        Stats st;
-        const VolumeShadows vs(sh, st);
-        CHECK(st["shadows"]["closed_meshes"] == (open ? 0 : 2));
-        CHECK(st["shadows"]["silhouette_edges"] == (open ? 0u : 12u));  // 6 per light for a box
-        const Visible v = visible(sh);
-        std::vector<uint32_t> mask;
-        vs.classify(sh, ProjectedScene{}, v.winner, v.depth, mask, st, 2);
-        const OracleCompare r = compare_with_oracle(sh, v, mask, 1e-6);
+        VolumeRun run(sc, cam);
+        CHECK(run.st["shadows"]["closed_meshes"] == (open ? 0 : 2));
+        CHECK(run.st["shadows"]["silhouette_edges"] == (open ? 0u : 12u));  // 6 per light for a box
+        const OracleCompare r = run.vs_oracle();
         CHECK(r.shadowed > 100);
         CHECK(r.differ == r.near);
         CHECK(r.differ <= r.samples / 100);
@@ -218,14 +210,9 @@ TEST_CASE("a light inside a closed mesh: per-facet volumes", "[shadow][mesh]") {
     add_object(sc, inner);
     sc.lights = {point_light({0.1, 1, 0.2})};
     const Camera cam = look(sc, 48, 48, {0.3, 0.4, 1.5}, {0, -1, 0});  // inside the box too
-    const Shader sh(sc, cam, ShadingMode::flat);
-    Stats st;
-    const VolumeShadows vs(sh, st);
-    CHECK(st["shadows"]["light_inside_closed"] == 1);
-    const Visible v = visible(sh);
-    std::vector<uint32_t> mask;
-    vs.classify(sh, ProjectedScene{}, v.winner, v.depth, mask, st, 2);
-    const OracleCompare r = compare_with_oracle(sh, v, mask, 1e-6);
+    VolumeRun run(sc, cam);
+    CHECK(run.st["shadows"]["light_inside_closed"] == 1);
+    const OracleCompare r = run.vs_oracle();
     CHECK(r.shadowed > 50);
     CHECK(r.differ == r.near);
 }
@@ -246,15 +233,12 @@ TEST_CASE("counter against the ray-cast oracle on random scenes", "[shadow][orac
             auto made = make_shadows(sh, ShadowOptions{ShadowMethod::volume}, st);
             REQUIRE(made.ok());
             const Visible v = visible(sh);
-            std::vector<uint32_t> mask;
-            (*made)->classify(sh, ProjectedScene{}, v.winner, v.depth, mask, st, 2);
+            const std::vector<uint32_t> mask = masks_of(**made, sh, v, st, 2);
             const OracleCompare r = compare_with_oracle(sh, v, mask, 1e-6);
             CHECK(r.shadowed > 100);
             CHECK(r.differ == r.near);
             CHECK(r.differ <= r.samples / 200);
-            std::vector<uint32_t> one;  // the same masks with one thread
-            (*made)->classify(sh, ProjectedScene{}, v.winner, v.depth, one, st, 1);
-            CHECK(one == mask);
+            CHECK(masks_of(**made, sh, v, st, 1) == mask);  // the same masks with one thread
         }
     }
 }
@@ -262,20 +246,13 @@ TEST_CASE("counter against the ray-cast oracle on random scenes", "[shadow][orac
 TEST_CASE("closed icosphere and torus: silhouette counts match the oracle", "[shadow][mesh]") {
     for (int which = 0; which < 2; ++which) {
         Scene sc;
-        Scene floor;
-        add(floor, quad(0, {-3, -1.5, -3}, {-3, -1.5, 3}, {3, -1.5, 3}, {3, -1.5, -3}));
-        add_object(sc, floor);
+        add_floor(sc, -1.5);
         add_object(sc, which == 0 ? gen::icosphere(2) : gen::torus(16, 8));
         sc.lights = {point_light({1, 4, 2})};
         const Camera cam = look(sc, 64, 48, {1.5, 2.5, 4.5}, {0, -0.5, 0});
-        const Shader sh(sc, cam, ShadingMode::flat);
-        Stats st;
-        const VolumeShadows vs(sh, st);
-        CHECK(st["shadows"]["closed_meshes"] == 1);
-        const Visible v = visible(sh);
-        std::vector<uint32_t> mask;
-        vs.classify(sh, ProjectedScene{}, v.winner, v.depth, mask, st, 2);
-        const OracleCompare r = compare_with_oracle(sh, v, mask, 1e-6);
+        VolumeRun run(sc, cam);
+        CHECK(run.st["shadows"]["closed_meshes"] == 1);
+        const OracleCompare r = run.vs_oracle();
         CHECK(r.shadowed > 100);
         CHECK(r.differ == r.near);
         CHECK(r.differ <= r.samples / 100);
@@ -322,37 +299,25 @@ TEST_CASE("regression: caps whose cone passes through the near rectangle are not
     sc.lights = {point_light({3.5, 0.5, 2.5})};
     const Camera cam = look(sc, 64, 48, {0.6, 0.5, 1.9}, {0, 0, 0});
     REQUIRE(cam.near > 0.5);  // close to the sphere
-    const Shader sh(sc, cam, ShadingMode::flat);
-    Stats st;
-    const VolumeShadows vs(sh, st);
-    CHECK(st["shadows"]["closed_meshes"] == 1);
-    CHECK(st["shadows"]["per_pixel_caps"] == 0);
-    const Visible v = visible(sh);
-    std::vector<uint32_t> mask;
-    vs.classify(sh, ProjectedScene{}, v.winner, v.depth, mask, st, 2);
-    const OracleCompare r = compare_with_oracle(sh, v, mask, 1e-6);
+    VolumeRun run(sc, cam);
+    CHECK(run.st["shadows"]["closed_meshes"] == 1);
+    CHECK(run.st["shadows"]["per_pixel_caps"] == 0);
+    const OracleCompare r = run.vs_oracle();
     CHECK(r.shadowed > 20);
     CHECK(r.differ == r.near);
 }
 
 TEST_CASE("a light in the plane of a closed mesh's face: silhouettes stay consistent", "[shadow][degenerate]") {
     Scene sc;
-    Scene floor;
-    add(floor, quad(0, {-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}));
-    add_object(sc, floor);
+    add_floor(sc);
     add_object(sc, box({-0.5, 0.5, -0.5}, {0.5, 1.5, 0.5}));
     sc.lights = {point_light({2.0, 1.5, 0.3}),   // in the plane of the top face (y = 1.5)
                  point_light({0.5, 3.0, 2.0})};  // in the plane of the +x face
     const Camera cam = look(sc, 64, 48, {2, 3.5, 5}, {0, 0.5, 0});
-    const Shader sh(sc, cam, ShadingMode::flat);
-    Stats st;
-    const VolumeShadows vs(sh, st);
-    CHECK(st["shadows"]["closed_meshes"] == 2);
-    CHECK(st["shadows"]["pieces_in_light_plane"] == 2);
-    const Visible v = visible(sh);
-    std::vector<uint32_t> mask;
-    vs.classify(sh, ProjectedScene{}, v.winner, v.depth, mask, st, 2);
-    const OracleCompare r = compare_with_oracle(sh, v, mask, 1e-6);
+    VolumeRun run(sc, cam);
+    CHECK(run.st["shadows"]["closed_meshes"] == 2);
+    CHECK(run.st["shadows"]["pieces_in_light_plane"] == 2);
+    const OracleCompare r = run.vs_oracle();
     CHECK(r.shadowed > 100);
     // Every point of the top face is an exact tie for the first light: its segment to the light lies
     // in the face's plane and runs along the box's top edges. Only ties may differ.
