@@ -6,7 +6,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <functional>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 namespace avis {
 
@@ -38,7 +42,29 @@ inline int orient(const Vec2& a, const Vec2& b, const Vec2& c) {
         if (det > bound) return 1;
         if (-det > bound) return -1;
     }
+    if (c == a || c == b || a == b) return 0;  // a shared vertex: exactly on the line
     return exact::orient2d(a, b, c);
+}
+
+// Asks the kernel to back the whole 2 MiB pages inside [p, p + bytes) with transparent huge pages
+// when they are first written (Linux, THP in madvise mode). A hint only: the results are the same
+// without it. The accumulator's buffers (about 75 MB at 1024^2 on bunny00) are written once each,
+// and first-touch page faults were a third of the exact view's time on the shared development VM
+// (32 us per 4 KiB page).
+void advise_huge(const void* p, size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    const uintptr_t huge = uintptr_t(2) << 20;
+    const uintptr_t a = (uintptr_t(p) + huge - 1) & ~(huge - 1), b = (uintptr_t(p) + bytes) & ~(huge - 1);
+    if (b > a) madvise(reinterpret_cast<void*>(a), b - a, MADV_HUGEPAGE);
+#else
+    (void)p, (void)bytes;
+#endif
+}
+
+template <class T>
+void reserve_huge(std::vector<T>& v, size_t n) {
+    v.reserve(n);
+    advise_huge(v.data(), v.capacity() * sizeof(T));
 }
 
 inline bool less_pt(const Vec2& a, const Vec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
@@ -179,11 +205,24 @@ CoverageAccumulator::CoverageAccumulator(int width, int height)
     // of a few ulp times the pixel size is a leftover of rounding, not of geometry.
     const double big = std::max(1.0, double(std::max(width_, height_)));
     sliver_ = std::max(1e-15, 4.0 * (std::nextafter(big, 2 * big) - big));
+    reserve_huge(state_, size_t(width_) * height_);
+    reset();
+}
+
+void CoverageAccumulator::reset() {
+    seq_ = cur_seq_ = 0;
+    any_transparent_ = false;
     open_pixels_ = size_t(width_) * height_;
-    state_.assign(open_pixels_, 0);
+    state_.assign(open_pixels_, 0);  // in place: the pages written before are reused
+    free_.clear();
+    free_slots_.clear();
+    lines_.clear();
+    stats_ = {};
     // Address space only (pages are touched when written): avoids regrowing and copying.
-    raw_.reserve(open_pixels_ + 16);
-    raw_pts_.reserve(4 * open_pixels_ + 64);
+    raw_.clear();
+    reserve_huge(raw_, open_pixels_ + 16);
+    raw_pts_.clear();
+    reserve_huge(raw_pts_, 4 * open_pixels_ + 64);
     tile_open_.assign(size_t(tiles_x_) * tiles_y_, 0);
     for (int j = 0; j < height_; ++j)
         for (int i = 0; i < width_; ++i) ++tile_open_[size_t(j / kCoverageTile) * tiles_x_ + i / kCoverageTile];
@@ -225,6 +264,7 @@ void CoverageAccumulator::record(size_t pixel, const Vtx* v, size_t n, int facet
     Raw r{uint32_t(pixel), facet, id, cur_seq_, uint32_t(raw_pts_.size()), uint32_t(n), transparent};
     for (size_t k = 0; k < n; ++k) raw_pts_.push_back(v[k].p);
     raw_.push_back(r);
+    any_transparent_ |= transparent;
     ++stats_.regions;
 }
 
@@ -474,6 +514,7 @@ void split_plain(const Ring2& v, const Vec2& a, const Vec2& b, Ring2& in, Ring2&
 }  // namespace
 
 VisibleMap CoverageAccumulator::finish() {
+    if (!any_transparent_) return finish_opaque();
     VisibleMap map(width_, height_);
     const size_t np = size_t(width_) * height_;
     // Group the recorded pieces by pixel, keeping their front-to-back order.
@@ -584,8 +625,38 @@ VisibleMap CoverageAccumulator::finish() {
         }
     }
     map.pixel_first[np] = uint32_t(map.regions.size());
+    reset();
+    return map;
+}
 
-    *this = CoverageAccumulator(width_, height_);
+VisibleMap CoverageAccumulator::finish_opaque() {
+    // Nothing transparent was recorded: the map's regions are the recorded pieces, grouped by pixel
+    // in front-to-back order (a counting sort: pixel_first[p] counts up to the end of pixel p, then
+    // each piece, taken from the last, is put at --pixel_first[its pixel]). The background (the
+    // free pieces) is not a region.
+    const size_t np = size_t(width_) * height_;
+    VisibleMap map(0, 0);
+    map.width = width_;
+    map.height = height_;
+    reserve_huge(map.pixel_first, np + 1);
+    map.pixel_first.assign(np + 1, 0);
+    uint32_t* pf = map.pixel_first.data();
+    for (const Raw& r : raw_) ++pf[r.pixel];
+    for (size_t p = 1; p < np; ++p) pf[p] += pf[p - 1];
+    pf[np] = np ? pf[np - 1] : 0;
+    reserve_huge(map.regions, raw_.size());
+    map.regions.resize(raw_.size());
+    for (size_t k = raw_.size(); k-- > 0;) {
+        const Raw& r = raw_[k];
+        VisibleRegion& reg = map.regions[--pf[r.pixel]];
+        reg.facet = r.facet;
+        reg.id = r.id;
+        reg.first = r.first;
+        reg.count = r.count;
+    }
+    map.points = std::move(raw_pts_);
+    raw_pts_ = {};
+    reset();
     return map;
 }
 

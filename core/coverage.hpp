@@ -97,12 +97,15 @@ private:
     void visit_pixel(int i, int j, const Vec2* v, size_t n, uint32_t line0, int facet, int id, bool transparent);
     void record(size_t pixel, const Vtx* v, size_t n, int facet, int id, bool transparent);
     void close_pixel(size_t pixel);
+    void reset();
+    VisibleMap finish_opaque();
 
     int width_, height_;
     int tiles_x_, tiles_y_;
     double sliver_;
     size_t open_pixels_;
     uint32_t seq_ = 0, cur_seq_ = 0;
+    bool any_transparent_ = false;
     std::vector<uint32_t> state_;       // per pixel: 0 untouched, 1 closed, k >= 2: free_[k - 2]
     std::vector<FreeList> free_;
     std::vector<uint32_t> free_slots_;  // recycled free_ indices

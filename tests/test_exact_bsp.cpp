@@ -75,3 +75,68 @@ TEST_CASE("BSP front to back + coverage accumulator agree with the exact oracle"
     }
     CHECK(splits > 0);  // some scenes needed splitting (cyclic overlaps, piercing)
 }
+
+namespace {
+
+// Two maps with the same regions (facet, id, layers, vertices bit for bit) in every pixel.
+void check_same_map(const VisibleMap& a, const VisibleMap& b) {
+    REQUIRE(a.pixel_count() == b.pixel_count());
+    size_t bad = 0;
+    for (size_t p = 0; p < a.pixel_count(); ++p) {
+        bool same = a.end(p) - a.begin(p) == b.end(p) - b.begin(p);
+        for (uint32_t k = 0; same && k < a.end(p) - a.begin(p); ++k) {
+            const VisibleRegion& r = a.regions[a.begin(p) + k];
+            const VisibleRegion& s = b.regions[b.begin(p) + k];
+            same = r.facet == s.facet && r.id == s.id && r.count == s.count && r.layer_count == s.layer_count;
+            for (uint32_t q = 0; same && q < r.count; ++q) same = a.points[r.first + q] == b.points[s.first + q];
+            for (uint32_t q = 0; same && q < r.layer_count; ++q)
+                same = a.layers[r.layer_first + q].facet == b.layers[s.layer_first + q].facet;
+        }
+        if (!same && ++bad <= 3) {
+            INFO("pixel " << p % size_t(a.width) << "," << p / size_t(a.width));
+            CHECK(same);
+        }
+    }
+    CHECK(bad == 0);
+}
+
+// A 1 x 1 quad at z (two triangles, ids id, id + 1).
+void add_quad(Scene& sc, int id, double x0, double y0, double s, double z, int material = 0) {
+    sc.facets.push_back(test::triangle(id, {x0, y0, z}, {x0 + s, y0, z}, {x0 + s, y0 + s, z}, material));
+    sc.facets.push_back(test::triangle(id + 1, {x0, y0, z}, {x0 + s, y0 + s, z}, {x0, y0 + s, z}, material));
+}
+
+}  // namespace
+
+TEST_CASE("bsp_exact_map's subtree culling skips hidden fragments only", "[exact][bsp]") {
+    // A grid of small quads behind a large quad (opaque, or transparent: then nothing may be culled
+    // behind it), plus random triangles; eyes outside and inside the scene (boxes crossing the eye
+    // plane are never culled), perspective and parallel.
+    for (int glass : {0, 1}) {
+        Scene sc = test::random_triangles(12, 3u + unsigned(glass), 0.5);
+        Material m;
+        m.kt = 0.5;
+        sc.materials.push_back(m);
+        int id = int(sc.facets.size());
+        add_quad(sc, id, -1.2, -1.2, 2.4, 1.2, glass);
+        id += 2;
+        for (int i = 0; i < 6; ++i)
+            for (int j = 0; j < 6; ++j, id += 2) add_quad(sc, id, -0.9 + 0.3 * i, -0.9 + 0.3 * j, 0.25, -1.5 - 0.1 * ((i + j) % 3));
+        auto tree = build_bsp(sc);
+        REQUIRE(tree.ok());
+        for (bool ortho : {false, true})
+            for (Vec3 eye : {Vec3{0.2, 0.3, 4}, Vec3{0.1, -0.2, 0.3}}) {
+                const Camera cam = test::camera(sc, 24, 20, eye, {0, 0, -1}, ortho);
+                Shader shader(sc, cam, ShadingMode::flat);
+                Stats st;
+                const VisibleMap culled = bsp_exact_map(*tree, shader, st);
+                INFO("glass " << glass << " ortho " << ortho << " eye z " << eye.z);
+                check_same_map(culled, bsp_exact(*tree, shader));
+                if (!glass && eye.z > 1) {
+                    // The opaque quad fills the view: the grid behind it is never projected.
+                    CHECK(st["subtrees_culled"].get<size_t>() > 0);
+                    CHECK(st["fragments_visited"].get<size_t>() < tree->fragments.size());
+                }
+            }
+    }
+}
