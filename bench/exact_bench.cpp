@@ -3,7 +3,9 @@
 // camera and prints JSON: projection, front-to-back order, accumulation, VisibleMap assembly, the
 // box-filter resolve, with the accumulator's counts. `--order depth` sorts the projected facets by
 // their nearest vertex (a correct front-to-back order only for scenes without overlapping depth
-// ranges: a timing proxy); `--order bsp` uses the BSP's front-to-back traversal (when built).
+// ranges: a timing proxy); `--order bsp` is `avis render --algo bsp --aa exact`'s producer,
+// bsp_exact_map (the BSP's front-to-back walk with subtree culling, projection and accumulation in
+// "visibility", then "finish"; the tree is built once, outside best_time).
 #include "machine.hpp"
 
 #include "core/coverage.hpp"
@@ -99,36 +101,34 @@ int main(int argc, char** argv) {
             for (auto& [z, f] : key) frags.push_back(std::move(proj.facets[f]));
             t["order"] = since(tp);
         }
+        VisibleMap map;
+        Stats s;
+        if (order == "depth") {
+            tp = std::chrono::steady_clock::now();
+            CoverageAccumulator acc(W, H);
+            for (const ScreenFacet& f : frags) acc.add(f, shader.material(f.facet).transparent());
+            t["accumulate"] = since(tp);
+            acc.stats().write(s);
+            tp = std::chrono::steady_clock::now();
+            map = acc.finish();
+            t["finish"] = since(tp);
+        }
 #ifdef AVIS_HAVE_BSP
         else {
-            const std::vector<uint32_t> ord = bsp_order(*tree, BspView::of(cam), BspOrder::front_to_back);
-            t["order"] = since(tp);
-            tp = std::chrono::steady_clock::now();
-            for (uint32_t k : ord) {
-                const BspFragment& fr = tree->fragments[k];
-                ScreenFacet sf;
-                const std::vector<Ring3> piece{fragment_ring(*tree, fr)};
-                if (project_facet(cam, shader.clip_rings(fr.facet, piece), fr.facet, scene->facets[fr.facet].id, sf))
-                    frags.push_back(std::move(sf));
-            }
-            t["project"] = since(tp);
+            Stats st;
+            map = bsp_exact_map(*tree, shader, st);
+            t["visibility"] = st["time"]["visibility"];
+            t["finish"] = st["time"]["finish"];
+            t["fragments_visited"] = st["fragments_visited"];
+            t["subtrees_culled"] = st["subtrees_culled"];
+            s = st["coverage"];
         }
 #endif
-        tp = std::chrono::steady_clock::now();
-        CoverageAccumulator acc(W, H);
-        for (const ScreenFacet& f : frags) acc.add(f, shader.material(f.facet).transparent());
-        t["accumulate"] = since(tp);
-        const CoverageStats cs = acc.stats();
-        tp = std::chrono::steady_clock::now();
-        VisibleMap map = acc.finish();
-        t["finish"] = since(tp);
         tp = std::chrono::steady_clock::now();
         Frame fr = render_exact(map, shader, threads);
         t["resolve"] = since(tp);
         const double total = since(t0);
         t["total"] = total;
-        Stats s;
-        cs.write(s);
         t["coverage"] = s;
         t["regions"] = map.regions.size();
         t["points"] = map.points.size();
