@@ -90,98 +90,135 @@ inline bool inside(const ScreenFacet& f, const EP& p) {
     return in;
 }
 
-// `transparent[k]` says whether facets[k] is transparent. Pieces are keyed by facets[k].facet.
-inline std::vector<Piece> visible_pieces(const std::vector<ScreenFacet>& facets, const std::vector<bool>& transparent,
-                                         int width, int height) {
+// The segments of an arrangement of visibility, in the order they are added.
+struct Segments {
     std::vector<Traits::X_monotone_curve_2> segs;
-    auto add = [&](const EP& a, const EP& b) {
+    void add(const EP& a, const EP& b) {
         if (a != b) segs.emplace_back(a, b);
-    };
-    for (const ScreenFacet& f : facets)
+    }
+    // Every ring edge of f.
+    void edges(const ScreenFacet& f) {
         for (const ScreenRing& r : f.rings)
             for (size_t k = 0; k < r.size(); ++k)
                 add(EP(r[k].p.x, r[k].p.y), EP(r[(k + 1) % r.size()].p.x, r[(k + 1) % r.size()].p.y));
-    for (int i = 0; i <= width; ++i) add(EP(i, 0), EP(i, height));
-    for (int j = 0; j <= height; ++j) add(EP(0, j), EP(width, j));
+    }
+    // The pixel grid lines of a width x height image.
+    void grid(int width, int height) {
+        for (int i = 0; i <= width; ++i) add(EP(i, 0), EP(i, height));
+        for (int j = 0; j <= height; ++j) add(EP(0, j), EP(width, j));
+    }
+    // The line where two depth planes meet, clipped to the image (none if either is missing or
+    // they are parallel).
+    void meet(const DepthPlane& p, const DepthPlane& q, int width, int height) {
+        if (!p.ok || !q.ok) return;
+        const FT a = p.a - q.a, b = p.b - q.b, c = p.c - q.c;
+        if (a == 0 && b == 0) return;
+        const EK::Line_2 line(a, b, c);
+        const EK::Iso_rectangle_2 box(EP(0, 0), EP(width, height));
+        if (auto x = CGAL::intersection(line, box))
+            if (const EK::Segment_2* s = boost::get<EK::Segment_2>(&*x)) add(s->source(), s->target());
+    }
+    Arr arrangement() const {
+        Arr arr;
+        CGAL::insert(arr, segs.begin(), segs.end());
+        return arr;
+    }
+};
+
+// A bounded face of an arrangement that lies in one pixel of a width x height image: an interior
+// point, the pixel holding it and the exact area.
+struct FaceSample {
+    EP pt;
+    size_t pixel = 0;
+    FT area = 0;
+};
+
+// The sample of a bounded face: false for a degenerate face or one outside the image. The interior
+// point is on a vertical line between the two smallest vertex abscissae, midway between two
+// boundary crossings.
+inline bool face_sample(Arr::Face_const_handle face, int width, int height, FaceSample& s) {
+    // Boundary: the outer ccb and the holes.
+    std::vector<Arr::Ccb_halfedge_const_circulator> ccbs{face->outer_ccb()};
+    for (auto h = face->holes_begin(); h != face->holes_end(); ++h) ccbs.push_back(*h);
+    FT xmin = face->outer_ccb()->source()->point().x();
+    std::vector<FT> xs;
+    FT area = 0;
+    for (size_t c = 0; c < ccbs.size(); ++c) {
+        auto e = ccbs[c];
+        FT a = 0;
+        do {
+            const EP& p = e->source()->point();
+            const EP& q = e->target()->point();
+            a += p.x() * q.y() - q.x() * p.y();
+            xs.push_back(p.x());
+            if (c == 0 && p.x() < xmin) xmin = p.x();
+        } while (++e != ccbs[c]);
+        area += c == 0 ? CGAL::abs(a) / 2 : -CGAL::abs(a) / 2;
+    }
+    FT xnext = xmin;
+    bool have = false;
+    for (const FT& x : xs)
+        if (x > xmin && (!have || x < xnext)) xnext = x, have = true;
+    if (!have) return false;  // degenerate face
+    const FT x0 = (xmin + xnext) / 2;
+    std::vector<FT> ys;
+    for (size_t c = 0; c < ccbs.size(); ++c) {
+        auto e = ccbs[c];
+        do {
+            const EP& p = e->source()->point();
+            const EP& q = e->target()->point();
+            if ((p.x() < x0) != (q.x() < x0)) ys.push_back(p.y() + (q.y() - p.y()) * (x0 - p.x()) / (q.x() - p.x()));
+        } while (++e != ccbs[c]);
+    }
+    std::sort(ys.begin(), ys.end());
+    // Each edge is seen once per side of the face: an edge with the face on both sides (an
+    // antenna) gives a repeated crossing. The first interval between distinct crossings that is
+    // inside by the even-odd count holds an interior point.
+    bool found = false;
+    EP pt;
+    for (size_t k = 0; k + 1 < ys.size(); k += 2)
+        if (ys[k] < ys[k + 1]) {
+            pt = EP(x0, (ys[k] + ys[k + 1]) / 2);
+            found = true;
+            break;
+        }
+    if (!found) return false;
+    if (pt.x() < 0 || pt.y() < 0 || pt.x() > width || pt.y() > height) return false;
+    int i = int(std::floor(CGAL::to_double(pt.x()))), j = int(std::floor(CGAL::to_double(pt.y())));
+    while (FT(i) > pt.x()) --i;
+    while (FT(i + 1) < pt.x()) ++i;
+    while (FT(j) > pt.y()) --j;
+    while (FT(j + 1) < pt.y()) ++j;
+    if (i < 0 || j < 0 || i >= width || j >= height) return false;
+    s.pt = pt;
+    s.pixel = size_t(j) * width + i;
+    s.area = area;
+    return true;
+}
+
+// `transparent[k]` says whether facets[k] is transparent. Pieces are keyed by facets[k].facet.
+inline std::vector<Piece> visible_pieces(const std::vector<ScreenFacet>& facets, const std::vector<bool>& transparent,
+                                         int width, int height) {
+    Segments segs;
+    for (const ScreenFacet& f : facets) segs.edges(f);
+    segs.grid(width, height);
     std::vector<DepthPlane> planes;
     for (const ScreenFacet& f : facets) planes.push_back(depth_plane(f));
-    const EK::Iso_rectangle_2 box(EP(0, 0), EP(width, height));
     for (size_t f = 0; f < facets.size(); ++f)
-        for (size_t g = f + 1; g < facets.size(); ++g) {
-            if (!planes[f].ok || !planes[g].ok) continue;
-            const FT a = planes[f].a - planes[g].a, b = planes[f].b - planes[g].b, c = planes[f].c - planes[g].c;
-            if (a == 0 && b == 0) continue;
-            const EK::Line_2 line(a, b, c);
-            if (auto x = CGAL::intersection(line, box))
-                if (const EK::Segment_2* s = boost::get<EK::Segment_2>(&*x)) add(s->source(), s->target());
-        }
-    Arr arr;
-    CGAL::insert(arr, segs.begin(), segs.end());
+        for (size_t g = f + 1; g < facets.size(); ++g) segs.meet(planes[f], planes[g], width, height);
+    const Arr arr = segs.arrangement();
 
     std::vector<Piece> out;
     for (auto fit = arr.faces_begin(); fit != arr.faces_end(); ++fit) {
-        if (fit->is_unbounded()) continue;
-        // Boundary: the outer ccb and the holes.
-        std::vector<Arr::Ccb_halfedge_const_circulator> ccbs{fit->outer_ccb()};
-        for (auto h = fit->holes_begin(); h != fit->holes_end(); ++h) ccbs.push_back(*h);
-        FT xmin = fit->outer_ccb()->source()->point().x();
-        std::vector<FT> xs;
-        FT area = 0;
-        for (size_t c = 0; c < ccbs.size(); ++c) {
-            auto e = ccbs[c];
-            FT a = 0;
-            do {
-                const EP& p = e->source()->point();
-                const EP& q = e->target()->point();
-                a += p.x() * q.y() - q.x() * p.y();
-                xs.push_back(p.x());
-                if (c == 0 && p.x() < xmin) xmin = p.x();
-            } while (++e != ccbs[c]);
-            area += c == 0 ? CGAL::abs(a) / 2 : -CGAL::abs(a) / 2;
-        }
-        FT xnext = xmin;
-        bool have = false;
-        for (const FT& x : xs)
-            if (x > xmin && (!have || x < xnext)) xnext = x, have = true;
-        if (!have) continue;  // degenerate face
-        const FT x0 = (xmin + xnext) / 2;
-        std::vector<FT> ys;
-        for (size_t c = 0; c < ccbs.size(); ++c) {
-            auto e = ccbs[c];
-            do {
-                const EP& p = e->source()->point();
-                const EP& q = e->target()->point();
-                if ((p.x() < x0) != (q.x() < x0)) ys.push_back(p.y() + (q.y() - p.y()) * (x0 - p.x()) / (q.x() - p.x()));
-            } while (++e != ccbs[c]);
-        }
-        std::sort(ys.begin(), ys.end());
-        // Each edge is seen once per side of the face: an edge with the face on both sides (an
-        // antenna) gives a repeated crossing. The first interval between distinct crossings that is
-        // inside by the even-odd count holds an interior point.
-        bool found = false;
-        EP pt;
-        for (size_t k = 0; k + 1 < ys.size(); k += 2)
-            if (ys[k] < ys[k + 1]) {
-                pt = EP(x0, (ys[k] + ys[k + 1]) / 2);
-                found = true;
-                break;
-            }
-        if (!found) continue;
-        if (pt.x() < 0 || pt.y() < 0 || pt.x() > width || pt.y() > height) continue;
-        int i = int(std::floor(CGAL::to_double(pt.x()))), j = int(std::floor(CGAL::to_double(pt.y())));
-        while (FT(i) > pt.x()) --i;
-        while (FT(i + 1) < pt.x()) ++i;
-        while (FT(j) > pt.y()) --j;
-        while (FT(j + 1) < pt.y()) ++j;
-        if (i < 0 || j < 0 || i >= width || j >= height) continue;
-
+        FaceSample s;
+        if (fit->is_unbounded() || !face_sample(fit, width, height, s)) continue;
         std::vector<std::pair<FT, size_t>> cover;
         for (size_t f = 0; f < facets.size(); ++f)
-            if (planes[f].ok && inside(facets[f], pt))
-                cover.emplace_back(planes[f].a * pt.x() + planes[f].b * pt.y() + planes[f].c, f);
+            if (planes[f].ok && inside(facets[f], s.pt))
+                cover.emplace_back(planes[f].a * s.pt.x() + planes[f].b * s.pt.y() + planes[f].c, f);
         std::sort(cover.begin(), cover.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
         Piece piece;
-        piece.pixel = size_t(j) * width + i;
+        piece.pixel = s.pixel;
         for (const auto& [z, f] : cover) {
             if (transparent[f]) {
                 piece.layers.push_back(facets[f].facet);
@@ -191,7 +228,7 @@ inline std::vector<Piece> visible_pieces(const std::vector<ScreenFacet>& facets,
             }
         }
         if (piece.facet < 0 && piece.layers.empty()) continue;
-        piece.area = CGAL::to_double(area);
+        piece.area = CGAL::to_double(s.area);
         out.push_back(std::move(piece));
     }
     return out;

@@ -185,90 +185,23 @@ inline std::vector<double> shadowed_area(const Shader& shader, const std::vector
         shadow.push_back(sf);
         src.push_back(&p);
     }
-    std::vector<Traits::X_monotone_curve_2> segs;
-    auto add = [&](const EP& a, const EP& b) {
-        if (a != b) segs.emplace_back(a, b);
-    };
-    auto edges = [&](const ScreenFacet& f) {
-        for (const ScreenRing& r : f.rings)
-            for (size_t k = 0; k < r.size(); ++k)
-                add(EP(r[k].p.x, r[k].p.y), EP(r[(k + 1) % r.size()].p.x, r[(k + 1) % r.size()].p.y));
-    };
-    for (const ScreenFacet& f : facets) edges(f);
-    for (const ScreenFacet& f : shadow) edges(f);
-    for (int i = 0; i <= W; ++i) add(EP(i, 0), EP(i, H));
-    for (int j = 0; j <= H; ++j) add(EP(0, j), EP(W, j));
+    Segments segs;
+    for (const ScreenFacet& f : facets) segs.edges(f);
+    for (const ScreenFacet& f : shadow) segs.edges(f);
+    segs.grid(W, H);
     std::vector<DepthPlane> fp, sp;
     for (const ScreenFacet& f : facets) fp.push_back(depth_plane(f));
     for (const ScreenFacet& f : shadow) sp.push_back(depth_plane(f));
-    const EK::Iso_rectangle_2 box(EP(0, 0), EP(W, H));
-    auto meet = [&](const DepthPlane& a, const DepthPlane& b) {
-        if (!a.ok || !b.ok) return;
-        const FT u = a.a - b.a, v = a.b - b.b, c = a.c - b.c;
-        if (u == 0 && v == 0) return;
-        const EK::Line_2 line(u, v, c);
-        if (auto x = CGAL::intersection(line, box))
-            if (const EK::Segment_2* s = boost::get<EK::Segment_2>(&*x)) add(s->source(), s->target());
-    };
     for (size_t f = 0; f < facets.size(); ++f) {
-        for (size_t g = f + 1; g < facets.size(); ++g) meet(fp[f], fp[g]);
-        for (size_t s = 0; s < shadow.size(); ++s) meet(fp[f], sp[s]);
+        for (size_t g = f + 1; g < facets.size(); ++g) segs.meet(fp[f], fp[g], W, H);
+        for (size_t s = 0; s < shadow.size(); ++s) segs.meet(fp[f], sp[s], W, H);
     }
-    Arr arr;
-    CGAL::insert(arr, segs.begin(), segs.end());
+    const Arr arr = segs.arrangement();
     std::vector<double> out(size_t(W) * H, 0.0);
     for (auto fit = arr.faces_begin(); fit != arr.faces_end(); ++fit) {
-        if (fit->is_unbounded()) continue;
-        // An interior point (as in oracle.hpp): a vertical line between the two smallest vertex
-        // abscissae, midway between the first two boundary crossings.
-        std::vector<Arr::Ccb_halfedge_const_circulator> ccbs{fit->outer_ccb()};
-        for (auto h = fit->holes_begin(); h != fit->holes_end(); ++h) ccbs.push_back(*h);
-        FT xmin = fit->outer_ccb()->source()->point().x();
-        std::vector<FT> xs;
-        FT area = 0;
-        for (size_t c = 0; c < ccbs.size(); ++c) {
-            auto e = ccbs[c];
-            FT a = 0;
-            do {
-                const EP& p = e->source()->point();
-                const EP& q = e->target()->point();
-                a += p.x() * q.y() - q.x() * p.y();
-                xs.push_back(p.x());
-                if (c == 0 && p.x() < xmin) xmin = p.x();
-            } while (++e != ccbs[c]);
-            area += c == 0 ? CGAL::abs(a) / 2 : -CGAL::abs(a) / 2;
-        }
-        FT xnext = xmin;
-        bool have = false;
-        for (const FT& x : xs)
-            if (x > xmin && (!have || x < xnext)) xnext = x, have = true;
-        if (!have) continue;
-        const FT x0 = (xmin + xnext) / 2;
-        std::vector<FT> ys;
-        for (size_t c = 0; c < ccbs.size(); ++c) {
-            auto e = ccbs[c];
-            do {
-                const EP& p = e->source()->point();
-                const EP& q = e->target()->point();
-                if ((p.x() < x0) != (q.x() < x0)) ys.push_back(p.y() + (q.y() - p.y()) * (x0 - p.x()) / (q.x() - p.x()));
-            } while (++e != ccbs[c]);
-        }
-        std::sort(ys.begin(), ys.end());
-        bool found = false;
-        EP pt;
-        for (size_t k = 0; k + 1 < ys.size(); k += 2)
-            if (ys[k] < ys[k + 1]) {
-                pt = EP(x0, (ys[k] + ys[k + 1]) / 2);
-                found = true;
-                break;
-            }
-        if (!found) continue;
-        int i = int(std::floor(CGAL::to_double(pt.x()))), j = int(std::floor(CGAL::to_double(pt.y())));
-        while (FT(i) > pt.x()) --i;
-        while (FT(i + 1) < pt.x()) ++i;
-        while (FT(j) > pt.y()) --j;
-        while (FT(j + 1) < pt.y()) ++j;
-        if (i < 0 || j < 0 || i >= W || j >= H) continue;
+        FaceSample face;  // an interior point, its pixel and the face's area (as in oracle.hpp)
+        if (fit->is_unbounded() || !face_sample(fit, W, H, face)) continue;
+        const EP& pt = face.pt;
         // The visible facet: the nearest opaque one containing pt.
         int seen = -1;
         FT zseen = 0;
@@ -284,7 +217,7 @@ inline std::vector<double> shadowed_area(const Shader& shader, const std::vector
             const FT z = sp[s].a * pt.x() + sp[s].b * pt.y() + sp[s].c;
             if (z < zseen) C += src[s]->sign;
         }
-        if (C > 0) out[size_t(j) * W + i] += CGAL::to_double(area);
+        if (C > 0) out[face.pixel] += CGAL::to_double(face.area);
     }
     return out;
 }
