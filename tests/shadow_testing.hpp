@@ -1,6 +1,6 @@
-// Helpers of the shadow tests: small scenes, the opaque winner and depth of every sample (a plain
-// z-buffer over core's projection and fill), and the comparison of a Shadows' masks with the exact
-// occlusion oracle at the visible points.
+// Helpers of the shadow tests (with support.hpp's cameras and triangles): small scenes, the opaque
+// winner and depth of every sample (a plain z-buffer over core's projection and fill), and the
+// comparison of a Shadows' masks with the exact occlusion oracle at the visible points.
 #pragma once
 
 #include "core/camera.hpp"
@@ -10,6 +10,7 @@
 #include "core/shading.hpp"
 #include "core/shadow.hpp"
 #include "shadowvol/occlusion_oracle.hpp"
+#include "support.hpp"
 
 #include <glm/glm.hpp>
 
@@ -71,17 +72,6 @@ inline Light directional_light(Vec3 d) {
     l.kind = Light::Kind::directional;
     l.position = d;
     return l;
-}
-
-inline Camera look(const Scene& sc, int w, int h, Vec3 eye, Vec3 target, bool ortho = false, Vec3 up = {0, 1, 0}) {
-    CameraSpec s;
-    s.eye = eye;
-    s.target = target;
-    s.up = up;
-    s.width = w;
-    s.height = h;
-    s.ortho = ortho;
-    return *make_camera(s, sc.bounds());
 }
 
 struct Visible {

@@ -34,7 +34,7 @@ struct StageView {
     Stats st;
     Visible v;
     StageView(const Light& light, int w, int h)
-        : sc(lit_stage(light)), cam(look(sc, w, h, {2.5, 3, 4.5}, {0, 0.5, 0})), sh(sc, cam, ShadingMode::flat),
+        : sc(lit_stage(light)), cam(camera(sc, w, h, {2.5, 3, 4.5}, {0, 0.5, 0})), sh(sc, cam, ShadingMode::flat),
           v(visible(sh)) {}
     static Scene lit_stage(const Light& light) {
         Scene sc = stage();
@@ -70,7 +70,7 @@ MapCompare map_vs_oracle(const Shader& sh, const Visible& v, const std::vector<u
 TEST_CASE("shadow map: the light's frame is aimed at the barycentre of the view pyramid", "[shadow][map]") {
     Scene sc = stage();
     sc.lights = {point_light({3, 6, 4})};
-    const Camera cam = look(sc, 64, 48, {3, 3, 6}, {0, 0.5, 0});
+    const Camera cam = camera(sc, 64, 48, {3, 3, 6}, {0, 0.5, 0});
     const Shader sh(sc, cam, ShadingMode::flat);
     Stats st;
     const ShadowMap map(sh, ShadowOptions{ShadowMethod::map, 1e-3, 256}, st, 1);

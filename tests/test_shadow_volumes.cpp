@@ -58,7 +58,7 @@ struct RayCase {
 void check_ray(bool overlapping, double eye_z, int c0, const std::vector<RayCase>& cases) {
     INFO("overlapping " << overlapping << ", eye at z = " << eye_z);
     const Scene sc = course_scene(overlapping);
-    const Camera cam = look(sc, 11, 11, {0, 0, eye_z}, {0, 0, eye_z - 1});
+    const Camera cam = camera(sc, 11, 11, {0, 0, eye_z}, {0, 0, eye_z - 1});
     VolumeRun run(sc, cam);
     const VolumeShadows& vs = run.vs;
     CHECK(vs.volumes().eye_count[0] == c0);             // C0: volumes containing the eye
@@ -110,7 +110,7 @@ TEST_CASE("course example: eye inside two volumes", "[shadow][course]") {
 
 TEST_CASE("polygon signs and C0 are exact predicates on input points", "[shadow]") {
     const Scene sc = course_scene(true);
-    const Camera cam = look(sc, 11, 11, {0, 0, 0}, {0, 0, -1});
+    const Camera cam = camera(sc, 11, 11, {0, 0, 0}, {0, 0, -1});
     VolumeRun run(sc, cam);
     const VolumeShadows& vs = run.vs;
     // Four per-facet volumes (the scene is open): four quads and a cap each for the quads, three
@@ -141,8 +141,8 @@ TEST_CASE("near plane crossing a volume boundary: C0 per pixel", "[shadow][near]
     // is the plane z = -2 - 0.8 y. Put the eye just in front of it so that the near rectangle
     // straddles it.
     const Scene sc = course_scene(true);
-    Camera cam = look(sc, 41, 31, {0, 0, -2}, {0, 0, -3});
-    cam = look(sc, 41, 31, {0, 0, -2 + cam.near}, {0, 0, -3 + cam.near});
+    Camera cam = camera(sc, 41, 31, {0, 0, -2}, {0, 0, -3});
+    cam = camera(sc, 41, 31, {0, 0, -2 + cam.near}, {0, 0, -3 + cam.near});
     VolumeRun run(sc, cam);
     REQUIRE(run.vs.volumes().per_pixel[0].size() == 1);
     CHECK(run.st["shadows"]["per_pixel_volumes"] == 1);
@@ -174,7 +174,7 @@ TEST_CASE("a light in a facet's plane: the facet casts nothing, consistently", "
     add(sc, quad(0, {0, 0.5, -1}, {0, 0.5, 1}, {0, 2, 1}, {0, 2, -1}));        // a fin in the plane x = 0
     add(sc, quad(0, {-1, 1, -1}, {-0.5, 1, -1}, {-0.5, 1, 1}, {-1, 1, 1}));    // a plate beside it
     sc.lights = {point_light({0, 4, 0.3})};                                  // in the fin's plane
-    const Camera cam = look(sc, 64, 48, {2.5, 3, 5}, {0, 0.5, 0});
+    const Camera cam = camera(sc, 64, 48, {2.5, 3, 5}, {0, 0.5, 0});
     VolumeRun run(sc, cam);
     CHECK(run.st["shadows"]["pieces_in_light_plane"] == 1);
     for (const ShadowPolygon& p : run.vs.polygons()) CHECK(p.caster != 1);
@@ -191,7 +191,7 @@ TEST_CASE("closed meshes use silhouettes, open ones fall back per facet; both ma
         add_floor(sc);
         add_object(sc, box({-0.5, 0.5, -0.5}, {0.5, 1.5, 0.5}, open));
         sc.lights = {point_light({1.2, 4, 0.7}), directional_light({-0.4, 1, 0.3})};
-        const Camera cam = look(sc, 64, 48, {2, 3.5, 5}, {0, 0.5, 0});
+        const Camera cam = camera(sc, 64, 48, {2, 3.5, 5}, {0, 0.5, 0});
         VolumeRun run(sc, cam);
         CHECK(run.st["shadows"]["closed_meshes"] == (open ? 0 : 2));
         CHECK(run.st["shadows"]["silhouette_edges"] == (open ? 0u : 12u));  // 6 per light for a box
@@ -209,7 +209,7 @@ TEST_CASE("a light inside a closed mesh: per-facet volumes", "[shadow][mesh]") {
     add(inner, quad(0, {-0.5, 0, -0.5}, {0.5, 0, -0.5}, {0.5, 0, 0.5}, {-0.5, 0, 0.5}));
     add_object(sc, inner);
     sc.lights = {point_light({0.1, 1, 0.2})};
-    const Camera cam = look(sc, 48, 48, {0.3, 0.4, 1.5}, {0, -1, 0});  // inside the box too
+    const Camera cam = camera(sc, 48, 48, {0.3, 0.4, 1.5}, {0, -1, 0});  // inside the box too
     VolumeRun run(sc, cam);
     CHECK(run.st["shadows"]["light_inside_closed"] == 1);
     const OracleCompare r = run.vs_oracle();
@@ -227,7 +227,7 @@ TEST_CASE("counter against the ray-cast oracle on random scenes", "[shadow][orac
             std::uniform_real_distribution<double> u(-1, 1);
             sc.lights = {point_light({u(rng), 3, u(rng)}), point_light({2.5, u(rng), 1.5}),
                          directional_light({u(rng), 1, u(rng)})};
-            const Camera cam = look(sc, 48, 40, {0.7, 1.5, 4}, {0, -0.3, 0}, ortho);
+            const Camera cam = camera(sc, 48, 40, {0.7, 1.5, 4}, {0, -0.3, 0}, ortho);
             const Shader sh(sc, cam, ShadingMode::flat);
             Stats st;
             auto made = make_shadows(sh, ShadowOptions{ShadowMethod::volume}, st);
@@ -249,7 +249,7 @@ TEST_CASE("closed icosphere and torus: silhouette counts match the oracle", "[sh
         add_floor(sc, -1.5);
         add_object(sc, which == 0 ? gen::icosphere(2) : gen::torus(16, 8));
         sc.lights = {point_light({1, 4, 2})};
-        const Camera cam = look(sc, 64, 48, {1.5, 2.5, 4.5}, {0, -0.5, 0});
+        const Camera cam = camera(sc, 64, 48, {1.5, 2.5, 4.5}, {0, -0.5, 0});
         VolumeRun run(sc, cam);
         CHECK(run.st["shadows"]["closed_meshes"] == 1);
         const OracleCompare r = run.vs_oracle();
@@ -262,7 +262,7 @@ TEST_CASE("closed icosphere and torus: silhouette counts match the oracle", "[sh
 TEST_CASE("make_shadows: too many lights is an error", "[shadow]") {
     Scene sc = course_scene(false);
     for (int i = 0; i < kMaxShadowLights; ++i) sc.lights.push_back(point_light({0, 10 + i, -10}));
-    const Camera cam = look(sc, 8, 8, {0, 0, 0}, {0, 0, -1});
+    const Camera cam = camera(sc, 8, 8, {0, 0, 0}, {0, 0, -1});
     const Shader sh(sc, cam, ShadingMode::flat);
     Stats st;
     const auto r = make_shadows(sh, ShadowOptions{ShadowMethod::volume}, st);
@@ -297,7 +297,7 @@ TEST_CASE("regression: caps whose cone passes through the near rectangle are not
     Scene sc;
     add_object(sc, gen::icosphere(3));
     sc.lights = {point_light({3.5, 0.5, 2.5})};
-    const Camera cam = look(sc, 64, 48, {0.6, 0.5, 1.9}, {0, 0, 0});
+    const Camera cam = camera(sc, 64, 48, {0.6, 0.5, 1.9}, {0, 0, 0});
     REQUIRE(cam.near > 0.5);  // close to the sphere
     VolumeRun run(sc, cam);
     CHECK(run.st["shadows"]["closed_meshes"] == 1);
@@ -313,7 +313,7 @@ TEST_CASE("a light in the plane of a closed mesh's face: silhouettes stay consis
     add_object(sc, box({-0.5, 0.5, -0.5}, {0.5, 1.5, 0.5}));
     sc.lights = {point_light({2.0, 1.5, 0.3}),   // in the plane of the top face (y = 1.5)
                  point_light({0.5, 3.0, 2.0})};  // in the plane of the +x face
-    const Camera cam = look(sc, 64, 48, {2, 3.5, 5}, {0, 0.5, 0});
+    const Camera cam = camera(sc, 64, 48, {2, 3.5, 5}, {0, 0.5, 0});
     VolumeRun run(sc, cam);
     CHECK(run.st["shadows"]["closed_meshes"] == 2);
     CHECK(run.st["shadows"]["pieces_in_light_plane"] == 2);
