@@ -69,9 +69,9 @@ void count_shadow_spans(const Line& line, const ShadowSpans& sh, std::vector<int
         const ShadowPolygon& p = polys[sh.polys[s.facet - line.scene_facets].facet];
         const ScanEdge& L = *s.L;
         const ScanEdge& R = *s.R;
-        // core fill's span: centres [i0, i1), depth from the first centre, incrementally.
-        const int i0 = std::max(0, (int)std::ceil(L.x - 0.5));
-        const int i1 = std::min(W, (int)std::ceil(R.x - 0.5));
+        // core fill's span: centres [i0, i1) (pair_crossings' bounds), depth from the first centre,
+        // incrementally.
+        const int i0 = s.i0, i1 = s.i1;
         if (i0 >= i1) continue;
         ++c.shadow_spans;
         c.shadow_tests += uint64_t(i1 - i0);
