@@ -217,6 +217,7 @@ void CoverageAccumulator::reset() {
     free_.clear();
     free_slots_.clear();
     lines_.clear();
+    reserve_huge(lines_, 3 * open_pixels_ + 64);  // grows past it when many pieces are not culled
     stats_ = {};
     // Address space only (pages are touched when written): avoids regrowing and copying.
     raw_.clear();
