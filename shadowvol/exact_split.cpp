@@ -281,7 +281,9 @@ Vec2 interior_point(const std::vector<Vtx>& v) {
 
 struct SplitStats {
     size_t candidates = 0, clipped = 0, regions_split = 0, pieces = 0, shadowed_regions = 0, nonconvex = 0;
+    size_t culled_outside = 0, covering = 0;
     void add(const SplitStats& o) {
+        culled_outside += o.culled_outside, covering += o.covering;
         nonconvex += o.nonconvex;
         candidates += o.candidates, clipped += o.clipped, regions_split += o.regions_split;
         pieces += o.pieces, shadowed_regions += o.shadowed_regions;
@@ -423,10 +425,28 @@ VisibleMap split_by_shadow_polygons(const VisibleMap& map, const Shader& shader,
             }
             return it->second == -2 ? &screen[k] : it->second >= 0 ? &parts[it->second] : nullptr;
         };
+        std::vector<int> tile;
+        std::vector<int> base(L);
         for (int j = y0; j < y1; ++j)
             for (int i = 0; i < W; ++i) {
                 const size_t p = size_t(j) * W + i;
-                const std::vector<int>& tile = tiles[size_t(j / kTile) * tx + i / kTile];
+                // The polygons of the pixel's tile whose box meets the box of the pixel's opaque
+                // regions (those a region's own box test below would skip are dropped once).
+                double ux0 = std::numeric_limits<double>::infinity(), uy0 = ux0, ux1 = -ux0, uy1 = -ux0;
+                for (uint32_t r = map.begin(p); r < map.end(p); ++r) {
+                    if (map.regions[r].facet < 0) continue;
+                    map.ring(p, map.regions[r], ring);
+                    for (const Vec2& q : ring) {
+                        ux0 = std::min(ux0, q.x), ux1 = std::max(ux1, q.x);
+                        uy0 = std::min(uy0, q.y), uy1 = std::max(uy1, q.y);
+                    }
+                }
+                tile.clear();
+                if (ux0 <= ux1)
+                    for (int k : tiles[size_t(j / kTile) * tx + i / kTile]) {
+                        const ScreenPoly& s = screen[k];
+                        if (!(s.x1 <= ux0 || s.x0 >= ux1 || s.y1 <= uy0 || s.y0 >= uy1)) tile.push_back(k);
+                    }
                 for (uint32_t r = map.begin(p); r < map.end(p); ++r) {
                     const VisibleRegion& reg = map.regions[r];
                     const auto emit = [&](const std::vector<Vtx>* v, uint32_t mask) {
@@ -455,6 +475,7 @@ VisibleMap split_by_shadow_polygons(const VisibleMap& map, const Shader& shader,
                         ry0 = std::min(ry0, q.y), ry1 = std::max(ry1, q.y);
                     }
                     cand.clear();
+                    std::fill(base.begin(), base.end(), 0);
                     for (int k : tile) {
                         const ShadowPolygon& sp = polys[k];
                         if (sp.caster == reg.facet) continue;
@@ -469,6 +490,32 @@ VisibleMap split_by_shadow_polygons(const VisibleMap& map, const Shader& shader,
                         ++out.st.candidates;
                         const ScreenPoly* part = part_of(reg.facet, k);
                         if (!part || part->x1 <= rx0 || part->x0 >= rx1 || part->y1 <= ry0 || part->y0 >= ry1) continue;
+                        // The region against each edge line of the part (exact orient on the
+                        // region's vertices; the region lies in their hull): strictly outside one
+                        // line, the part misses it and counts nowhere on it; strictly inside every
+                        // line, the part covers it and adds its sign everywhere, without a cut.
+                        bool inside_all = true, outside_one = false;
+                        for (size_t e = 0; e < part->v.size() && !outside_one; ++e) {
+                            const Vec2& a = part->v[e];
+                            const Vec2& b = part->v[e + 1 == part->v.size() ? 0 : e + 1];
+                            bool all_out = true;
+                            for (const Vec2& q : ring) {
+                                const int o = orient(a, b, q);
+                                all_out &= o < 0;
+                                inside_all &= o > 0;
+                                if (!all_out && !inside_all) break;
+                            }
+                            outside_one = all_out;
+                        }
+                        if (outside_one) {
+                            ++out.st.culled_outside;
+                            continue;
+                        }
+                        if (inside_all) {
+                            ++out.st.covering;
+                            base[sp.light] += sp.sign;
+                            continue;
+                        }
                         cand.push_back(k);
                     }
                     // Pieces of constant count, starting from the region (counter-clockwise with
@@ -524,7 +571,7 @@ VisibleMap split_by_shadow_polygons(const VisibleMap& map, const Shader& shader,
                         const Vec2 c = interior_point(pieces[q].v);
                         uint32_t m = 0;
                         for (int l = 0; l < L; ++l)
-                            if (shadows.start_count(l, c.x, c.y) + pieces[q].count[l] > 0) m |= 1u << l;
+                            if (shadows.start_count(l, c.x, c.y) + base[l] + pieces[q].count[l] > 0) m |= 1u << l;
                         masks.push_back(m);
                         if (q == 0) first_mask = m;
                         else same &= m == first_mask;
@@ -573,6 +620,8 @@ VisibleMap split_by_shadow_polygons(const VisibleMap& map, const Shader& shader,
     s["twins_cancelled"] = twins;
     s["candidates"] = st.candidates;
     s["clipped_by_facet_plane"] = st.clipped;
+    s["candidates_outside_region"] = st.culled_outside;   // one edge line has the region strictly outside
+    s["candidates_covering_region"] = st.covering;        // counted without cutting
     s["regions_in"] = map.regions.size();
     s["regions_split"] = st.regions_split;
     s["nonconvex_regions_in"] = st.nonconvex;

@@ -45,6 +45,23 @@ private:
     ShadowVolumes vol_;
     std::vector<ScreenFacet> screen_;  // per polygon, projected (empty rings: outside the view)
     std::vector<int> ylo_, yhi_;
+
+    // start_count()'s filter: per light, the near caps of its per-pixel volumes with a raster box
+    // holding every raster point whose near point the cap's cone (the points whose segment to the
+    // light crosses the cap) may contain; caps whose box could not be bounded are in `always`.
+    struct NearCap {
+        int volume, cap;
+        double x0, y0, x1, y1;
+    };
+    struct NearGrid {
+        std::vector<NearCap> caps;
+        std::vector<int> always;                // indexes caps, tested at every point
+        std::vector<std::vector<int>> tiles;    // per kNearTile x kNearTile raster tile, indexes caps
+        int tx = 0, ty = 0;
+    };
+    static constexpr int kNearTile = 8;
+    std::vector<NearGrid> near_;
+    void build_near_grid();
 };
 
 }  // namespace avis::shadow

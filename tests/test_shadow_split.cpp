@@ -8,6 +8,7 @@
 #include "shadowvol/exact_split.hpp"
 #if __has_include("shadowvol/volume_shadows.hpp")
 #include "shadowvol/shadowvol.hpp"
+#include "shadowvol/volume_shadows.hpp"
 #endif
 
 #include <catch2/catch.hpp>
@@ -223,5 +224,122 @@ TEST_CASE("exact shadow split: with make_shadows' volumes, regions agree with th
     INFO(wrong << " of " << checked << " pieces");
     CHECK(checked > 500);
     CHECK(wrong == 0);
+}
+#endif
+
+namespace {
+
+// The world point whose raster position is (x, y) at ndc depth z.
+Vec3 unproject(const Camera& cam, double x, double y, double z) {
+    const Vec4 w = glm::inverse(cam.viewproj) * Vec4(2.0 * x / cam.width - 1.0, 1.0 - 2.0 * y / cam.height, z, 1.0);
+    return Vec3(w) / w.w;
+}
+
+ShadowPolygon raster_polygon(const Camera& cam, std::vector<Vec2> r, double z, int sign) {
+    ShadowPolygon p;
+    p.light = 0;
+    p.volume = 0;
+    p.caster = -1;
+    p.sign = sign;
+    for (const Vec2& q : r) p.ring.push_back(unproject(cam, q.x, q.y, z));
+    return p;
+}
+
+}  // namespace
+
+TEST_CASE("exact shadow split: polygons covering regions wholly, touching them at a vertex or missing them",
+          "[shadow][split]") {
+    // The split counts a polygon that covers a region without cutting it, and skips one with a
+    // region strictly outside one of its edge lines: a wrong decision there shows against the
+    // rational oracle. Polygons are given in raster coordinates (at pixel corners, so that they
+    // touch pixels at a vertex or along an edge up to an ulp of unprojection), parallel to the
+    // near plane in front of a ground quad.
+    Scene sc;
+    Facet g;
+    g.id = 0;
+    g.rings = {{{-3, -3, 0}, {3, -3, 0}, {3, 3, 0}, {-3, 3, 0}}};
+    sc.facets.push_back(g);
+    const int W = 12, H = 10;
+    for (bool ortho : {true, false}) {
+        SECTION(ortho ? "parallel camera from above" : "perspective camera from the side") {
+            const Camera cam = ortho ? make_cam(sc, W, H, {0, 0.001, 4}, {0, 0, 0}, true)
+                                     : make_cam(sc, W, H, {0.5, -4, 3.5}, {0, 0, 0});
+            const Shader shader(sc, cam, ShadingMode::flat);
+            Stats stats;
+            const VisibleMap map = scanline_exact_map(shader, stats);
+            for (int c0 : {0, 1}) {
+                const std::vector<ShadowPolygon> polys = {
+                    raster_polygon(cam, {{1.5, 1.5}, {9.5, 1.5}, {9.5, 8.5}, {1.5, 8.5}}, -0.5, 1),  // covers pixels
+                    raster_polygon(cam, {{3, 2}, {7, 2}, {5, 6}}, -0.25, -1),  // inside the first, vertices at corners
+                    raster_polygon(cam, {{10, 5}, {11.5, 4}, {11.5, 6}}, -0.5, 1),   // touches (9, 4), (9, 5) at a vertex
+                    raster_polygon(cam, {{0.25, 9.75}, {4, 6}, {0.25, 6}}, -0.5, 1), // box over pixels it misses
+                    raster_polygon(cam, {{2, 0}, {12, 0}, {12, 1}, {2, 1}}, -0.5, -1),  // along row 0's pixel edges
+                };
+                const TestShadows sh(cam, polys, {c0});
+                Stats st;
+                const VisibleMap split = split_by_shadow_polygons(map, shader, sh, st, 2);
+                const std::vector<double> got = shadowed_area(split), want = shadowed_area(shader, polys, c0);
+                double worst = 0;
+                size_t at = 0;
+                for (size_t p = 0; p < got.size(); ++p)
+                    if (std::fabs(got[p] - want[p]) > worst) worst = std::fabs(got[p] - want[p]), at = p;
+                INFO("c0 " << c0 << ": worst pixel " << at % W << "," << at / W << " got " << got[at] << " want "
+                           << want[at]);
+                CHECK(worst <= 1e-9);
+                CHECK(st["shadow_split"]["candidates_covering_region"].get<size_t>() > 10);
+                CHECK(st["shadow_split"]["candidates_outside_region"].get<size_t>() > 0);
+                const auto before = facet_area(map), after = facet_area(split);
+                for (const auto& [k, a] : before) CHECK(std::fabs(after.at(k) - a) <= 1e-12);
+            }
+        }
+    }
+}
+
+#if __has_include("shadowvol/volume_shadows.hpp")
+TEST_CASE("start counts: the raster-box filter of near caps gives the exact sum at every point",
+          "[shadow][split][near]") {
+    // VolumeShadows::start_count tests exactly only the near caps whose cone's raster box holds the
+    // point; ShadowVolumes::start_count tests them all. An eye next to the boundary of a sphere's
+    // shadow (so that the near rectangle meets it: many caps per pixel), a point light and a
+    // directional one, compared on a grid of raster points finer than the pixels and at corners.
+    Scene sc = gen::uv_sphere(12, 0.5, {0, 0, 0.75});
+    Facet g;
+    g.id = int(sc.facets.size());
+    g.rings = {{{-2, -2, 0}, {2, -2, 0}, {2, 2, 0}, {-2, 2, 0}}};
+    sc.facets.push_back(g);
+    for (bool directional : {false, true}) {
+        SECTION(directional ? "directional light" : "point light") {
+            Light l;
+            l.kind = directional ? Light::Kind::directional : Light::Kind::point;
+            l.position = directional ? Vec3(0.25, 0.125, 1) : Vec3(0.5, 0.25, 3);
+            sc.lights = {l};
+            // Along a line through the sphere's shadow, the first eye whose near rectangle meets a
+            // boundary.
+            const Vec3 c(0, 0, 0.75), to_light = directional ? glm::normalize(l.position)
+                                                              : glm::normalize(l.position - c);
+            const Vec3 side = glm::normalize(glm::cross(to_light, Vec3(1, 0, 0)));
+            size_t tested = 0, boxed = 0;
+            for (int k = 0; k < 200 && tested == 0; ++k) {
+                const Vec3 eye = c - to_light * 1.25 + side * (0.40 + 0.001 * k);
+                const Camera cam = make_cam(sc, 24, 18, eye, c);
+                const Shader shader(sc, cam, ShadingMode::flat);
+                Stats st;
+                const shadow::VolumeShadows vs(shader, st);
+                if (vs.volumes().per_pixel[0].empty()) continue;
+                boxed = st["shadows"]["per_pixel_caps_boxed"].get<size_t>();
+                for (int j = 0; j <= 4 * 18; ++j)
+                    for (int i = 0; i <= 4 * 24; ++i) {
+                        const double x = i * 0.25 + (j % 3) * 0.01, y = j * 0.25 + (i % 5) * 0.007;
+                        const int want = vs.volumes().start_count(0, shadow::near_point(cam, x, y));
+                        if (vs.start_count(0, x, y) != want) FAIL_CHECK("eye step " << k << " at " << x << "," << y);
+                        ++tested;
+                    }
+                INFO("eye step " << k << ": " << st["shadows"]["per_pixel_caps"] << " caps per pixel, " << boxed
+                                 << " boxed");
+                CHECK(boxed > 0);
+            }
+            CHECK(tested > 0);
+        }
+    }
 }
 #endif
