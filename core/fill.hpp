@@ -38,7 +38,7 @@ struct FillEdge : DepthEdge {
 // parameter along a -> b of the centre of row d.first and dt that of one row. Callers that
 // interpolate more (fill's 1/w and attributes) use a + (b - a) * t and (b - a) * dt likewise.
 template <class EdgeFn>
-void for_each_edge(const ScreenFacet& f, int y0, int y1, EdgeFn&& edge) {
+[[gnu::always_inline]] inline void for_each_edge(const ScreenFacet& f, int y0, int y1, EdgeFn&& edge) {
     for (const ScreenRing& r : f.rings) {
         const size_t n = r.size();
         for (size_t i = 0; i < n; ++i) {
