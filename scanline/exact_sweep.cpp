@@ -56,6 +56,24 @@ DepthPlane depth_plane(const ScreenFacet& f) {
     return d;
 }
 
+// True when raster point q is strictly inside facet f by the even-odd rule (exact orient2d on
+// the doubles; a point on an edge is not strictly inside).
+bool strictly_inside(const ScreenFacet& f, const Vec2& q) {
+    bool inside = false;
+    for (const ScreenRing& r : f.rings) {
+        const size_t n = r.size();
+        for (size_t i = 0; i < n; ++i) {
+            const Vec2 a(r[i].p.x, r[i].p.y), b(r[(i + 1) % n].p.x, r[(i + 1) % n].p.y);
+            const int o = exact::orient2d(a, b, q);
+            if (o == 0 && std::min(a.x, b.x) <= q.x && q.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= q.y &&
+                q.y <= std::max(a.y, b.y))
+                return false;
+            if ((a.y > q.y) != (b.y > q.y) && (o > 0) == (b.y > a.y)) inside = !inside;
+        }
+    }
+    return inside;
+}
+
 // Sign of z_f(x, y) - z_g(x, y), exactly (a double filter first).
 int depth_sign(const DepthPlane& f, const DepthPlane& g, double x, double y) {
     const double zf = f.da * x + f.db * y + f.dc, zg = g.da * x + g.db * y + g.dc;
@@ -413,9 +431,15 @@ struct Builder {
                     std::sort(g.lay.begin(), g.lay.end(), [&](int u, int v) { return nearer(u, v, xm, ym); });
                     g.best = best;
                     // Kept for the sub-strips below only when the point of decision is strictly
-                    // between the two segments (exact tests): in a sliver it may lie outside.
+                    // between the two segments and strictly inside every facet covering the gap
+                    // (exact tests): in a sliver it may lie outside. (bones.off at 64x48: the
+                    // decision at the one-ulp apex of a gap, where a mesh edge shared by facets 65
+                    // and 72 meets it, fell on the far side of that edge, and facet 65 was kept in
+                    // front for the sub-strips below: 3e-4 px^2 where facet 72 is.)
                     const Vec2 pm(xm, ym);
-                    g.decided = exact::orient2d(s.a, s.b, pm) * exact::orient2d(t.a, t.b, pm) < 0;
+                    g.decided = exact::orient2d(s.a, s.b, pm) * exact::orient2d(t.a, t.b, pm) < 0 &&
+                                std::all_of(g.cover.begin(), g.cover.end(),
+                                            [&](int f) { return strictly_inside(facets[f], pm); });
                 } else {
                     ++reused;
                 }
