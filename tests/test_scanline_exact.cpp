@@ -121,8 +121,10 @@ TEST_CASE("exact sweep on a small projected closed mesh against the oracle", "[.
 // one-ulp apex, a hair beyond that edge, where facet 65's plane is the nearer, and the decision was
 // kept for the sub-strips below: 3e-4 px^2 of facet 65 where facet 72 is. A decision is now kept
 // only when its point is strictly inside every facet covering the gap.
-TEST_CASE("regression: a decision at a gap's apex on a mesh edge is not kept", "[scanline][exact][regression]") {
-    const std::vector<ScreenFacet> facets{
+namespace {
+
+std::vector<ScreenFacet> bones_fold_facets() {
+    return {
         literal_facet(54, {{44.576429796010999, 35.686404165943998, -0.35344901126641132}, {43.975737776826477, 36.313271070694817, -0.33703010472655492}, {44.588089650859686, 36.16621471785357, -0.34334224518001766}}),
         literal_facet(55, {{43.954733143627422, 35.554881631502411, -0.35299339537922092}, {43.975737776826477, 36.313271070694817, -0.33703010472655492}, {44.576429796010999, 35.686404165943998, -0.35344901126641132}}),
         literal_facet(57, {{43.954733143627422, 35.554881631502411, -0.35299339537922092}, {44.576429796010999, 35.686404165943998, -0.35344901126641132}, {44.353847967041467, 34.733300772793839, -0.31828561018936119}}),
@@ -158,5 +160,52 @@ TEST_CASE("regression: a decision at a gap's apex on a mesh edge is not kept", "
         literal_facet(465, {{43.02164638156372, 34.546303318081954, -0.078828264384784436}, {42.940764019054697, 34.527766897162543, -0.092472330806996961}, {41.468925715440825, 35.070294133290062, -0.047118610516831673}}),
         literal_facet(466, {{43.181615506690527, 34.452763414192503, -0.062159013586168106}, {43.02164638156372, 34.546303318081954, -0.078828264384784436}, {41.468925715440825, 35.070294133290062, -0.047118610516831673}}),
         literal_facet(467, {{41.723875413518378, 34.363302706368742, -0.007137802059100932}, {43.181615506690527, 34.452763414192503, -0.062159013586168106}, {41.468925715440825, 35.070294133290062, -0.047118610516831673}})};
-    check_against_oracle(facets, std::vector<bool>(facets.size(), false), 64, 48);
+}
+
+}  // namespace
+
+TEST_CASE("regression: a decision at a gap's apex on a mesh edge is not kept", "[scanline][exact][regression]") {
+    // The oracle (the hidden test below, 12 s in Release, too slow for the sanitizer run) sees no
+    // area of facet 65 in pixel (43, 35): facet 72 is in front over the whole fold.
+    const std::vector<ScreenFacet> facets = bones_fold_facets();
+    const VisibleMap m = scanline_visible_map(facets, std::vector<bool>(facets.size(), false), 64, 48);
+    const size_t pixel = 35 * 64 + 43;
+    double a65 = 0, a72 = 0;
+    for (uint32_t k = m.begin(pixel); k < m.end(pixel); ++k) {
+        const VisibleRegion& r = m.regions[k];
+        if (r.facet == 65) a65 += m.area(pixel, r);
+        if (r.facet == 72) a72 += m.area(pixel, r);
+    }
+    CHECK(a65 <= 1e-9);  // the 1e-9 px^2 of every comparison with the oracle (was 3e-4)
+    CHECK(a72 > 0.1);
+}
+
+TEST_CASE("regression: the bones fold against the oracle", "[.][slow][scanline][exact][regression]") {
+    const std::vector<ScreenFacet> facets = bones_fold_facets();
+    const VisibleMap m = scanline_visible_map(facets, std::vector<bool>(facets.size(), false), 64, 48);
+    // The oracle on the same facets translated by (-38, -32), exactly (Sterbenz), on an 8 x 8
+    // raster: exact rational arithmetic gives the same visibility, at a fraction of the cost of
+    // the whole 64 x 48 grid (the sweep itself must see the original coordinates).
+    std::vector<ScreenFacet> moved = facets;
+    for (ScreenFacet& f : moved)
+        for (ScreenRing& r : f.rings)
+            for (ScreenVertex& v : r) v.p.x -= 38, v.p.y -= 32;
+    const auto want = oracle::by_key(oracle::visible_pieces(moved, std::vector<bool>(moved.size(), false), 8, 8));
+    std::map<oracle::AreaKey, std::pair<double, double>> all;
+    for (const auto& [k, a] : want) all[k].first = a;
+    for (const auto& [k, a] : map_by_key(m)) {
+        const int i = int(k.first % 64) - 38, j = int(k.first / 64) - 32;
+        REQUIRE((i >= 0 && i < 8 && j >= 0 && j < 8));
+        all[{size_t(j) * 8 + size_t(i), k.second}].second += a;
+    }
+    size_t bad = 0;
+    for (const auto& [k, a] : all) {
+        if (std::fabs(a.first - a.second) <= 1e-9) continue;
+        ++bad;
+        INFO("pixel " << k.first % 8 + 38 << "," << k.first / 8 + 32 << " facet " << k.second[0] << " oracle " << a.first
+                      << " sweep " << a.second);
+        CHECK(std::fabs(a.first - a.second) <= 1e-9);
+    }
+    CHECK(bad == 0);
+    CHECK(all.size() > 20);
 }
