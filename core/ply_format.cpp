@@ -236,6 +236,9 @@ Result<MeshSoup> parse_ply(const std::string& path, std::string_view data) {
             if (!have_vertex) return fail(e.line, "face element before the vertex element");
             m.faces.reserve(size_t(e.count));
         }
+        // An element without properties has no bytes to read, whatever its count (fuzz: a binary
+        // file declaring 43,539,800 of them spent its time naming each one).
+        if (e.props.empty()) continue;
         const bool normals = is_vertex && inx >= 0 && iny >= 0 && inz >= 0;
         const bool uvs = is_vertex && iu >= 0 && iv >= 0;
         std::vector<double> vals(e.props.size());
