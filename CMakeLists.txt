@@ -43,13 +43,11 @@ find_package(nlohmann_json CONFIG REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
 
-# Algorithm folders: each is one library target; cli -> {bsp, scanline, shadowvol} -> core.
+# Each folder is one library target; cli -> {bsp, scanline, shadowvol} -> core.
 add_subdirectory(core)
-foreach(algo bsp scanline shadowvol)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${algo}/CMakeLists.txt)
-    add_subdirectory(${algo})
-  endif()
-endforeach()
+add_subdirectory(bsp)
+add_subdirectory(scanline)
+add_subdirectory(shadowvol)
 add_subdirectory(cli)
 add_subdirectory(bench)
 if(AVIS_FUZZ)

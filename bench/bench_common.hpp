@@ -1,14 +1,12 @@
 // What the benchmark programs share: timing, the flags they all take, the JSON header of a run,
-// the meshes they load and the BSP painter they add when avis_bsp is built (AVIS_HAVE_BSP).
+// the meshes they load and the BSP painter.
 #pragma once
 
 #include "machine.hpp"
 
-#include "core/io.hpp"
+#include "core/io/io.hpp"
 #include "core/render.hpp"
-#ifdef AVIS_HAVE_BSP
 #include "bsp/bsp.hpp"
-#endif
 
 #include <chrono>
 #include <cstdio>
@@ -92,7 +90,6 @@ inline std::optional<Scene> load_mesh(const char* program, const CommonArgs& arg
 // With avis_bsp and args.use_bsp: builds the view-independent BSP tree of `scene` once (its build
 // time and fragment count, or its error, go to j) and adds the BSP painter to `algos`.
 inline void add_bsp(const Scene& scene, const CommonArgs& args, nlohmann::ordered_json& j, std::vector<Algo>& algos) {
-#ifdef AVIS_HAVE_BSP
     if (!args.use_bsp) return;
     const auto t = Clock::now();
     auto b = build_bsp(scene);
@@ -105,10 +102,6 @@ inline void add_bsp(const Scene& scene, const CommonArgs& args, nlohmann::ordere
     j["bsp_fragments"] = tree->fragments.size();
     const int threads = args.threads;
     algos.push_back({"bsp", [tree, threads](const Shader& s, Stats& st) { return render_bsp(*tree, s, st, threads); }});
-#else
-    (void)scene, (void)args, (void)algos;
-    j["bsp"] = "avis_bsp not built";
-#endif
 }
 
 }  // namespace avis::bench

@@ -4,7 +4,7 @@
 //
 //   bsp_bench [--meshes DIR] [--max-soup N] [--heuristics h1,h2,...] [--sample N] [--sample-fraction F] [--only MESH] [--quick]
 #include "bsp/bsp.hpp"
-#include "core/io.hpp"
+#include "core/io/io.hpp"
 
 #include <nlohmann/json.hpp>
 #include <tbb/global_control.h>

@@ -1,5 +1,5 @@
 // exact_bench MESH [WxH] [--order depth|bsp] [--shading flat|gouraud|phong] [--repeat N] [--threads N]:
-// times exact area coverage (core/coverage.hpp, Catmull 1978 per pixel) on MESH at the fitted
+// times exact area coverage (core/exact/coverage.hpp, Catmull 1978 per pixel) on MESH at the fitted
 // camera and prints JSON: projection, front-to-back order, accumulation, VisibleMap assembly, the
 // box-filter resolve, with the accumulator's counts. `--order depth` sorts the projected facets by
 // their nearest vertex (a correct front-to-back order only for scenes without overlapping depth
@@ -8,13 +8,11 @@
 // "visibility", then "finish"; the tree is built once, outside best_time).
 #include "machine.hpp"
 
-#include "core/coverage.hpp"
-#include "core/exact_render.hpp"
-#include "core/io.hpp"
+#include "core/exact/coverage.hpp"
+#include "core/exact/exact_render.hpp"
+#include "core/io/io.hpp"
 #include "core/samples.hpp"
-#ifdef AVIS_HAVE_BSP
 #include "bsp/bsp.hpp"
-#endif
 
 #include <algorithm>
 #include <chrono>
@@ -60,7 +58,6 @@ int main(int argc, char** argv) {
     const Camera cam = *make_camera(fit_camera(scene->bounds(), W, H, 40, false), scene->bounds());
     const ShadingMode mode = shading == "phong" ? ShadingMode::phong
                              : shading == "gouraud" ? ShadingMode::gouraud : ShadingMode::flat;
-#ifdef AVIS_HAVE_BSP
     Result<BspTree> tree = Error{};
     double bsp_build = 0;
     if (order == "bsp") {
@@ -72,12 +69,6 @@ int main(int argc, char** argv) {
             return 1;
         }
     }
-#else
-    if (order == "bsp") {
-        std::fprintf(stderr, "exact_bench: built without bsp/\n");
-        return 2;
-    }
-#endif
     nlohmann::ordered_json best;
     double best_total = 1e300;
     for (int r = 0; r < repeat; ++r) {
@@ -113,7 +104,6 @@ int main(int argc, char** argv) {
             map = acc.finish();
             t["finish"] = since(tp);
         }
-#ifdef AVIS_HAVE_BSP
         else {
             Stats st;
             map = bsp_exact_map(*tree, shader, st);
@@ -123,7 +113,6 @@ int main(int argc, char** argv) {
             t["subtrees_culled"] = st["subtrees_culled"];
             s = st["coverage"];
         }
-#endif
         tp = std::chrono::steady_clock::now();
         Frame fr = render_exact(map, shader, threads);
         t["resolve"] = since(tp);
@@ -143,9 +132,7 @@ int main(int argc, char** argv) {
     out["order"] = order;
     out["shading"] = shading;
     out["repeat"] = repeat;
-#ifdef AVIS_HAVE_BSP
     if (order == "bsp") out["bsp_build_seconds"] = bsp_build;  // once per scene, not in best_time
-#endif
     out["best_time"] = best;
     std::cout << out.dump(2) << "\n";
     return 0;

@@ -12,9 +12,7 @@
 
 #include "core/zbuffer.hpp"
 #include "shadowvol/shadowvol.hpp"
-#ifdef AVIS_HAVE_SCANLINE
 #include "scanline/scanline.hpp"
-#endif
 
 #include <algorithm>
 #include <cstdio>
@@ -97,11 +95,9 @@ int main(int argc, char** argv) {
         stage(scene, floor);
         compute_vertex_normals(scene);
         std::vector<Algo> algos{{"zbuffer", [&](const Shader& s, Stats& st) { return render_zbuffer(s, st, threads); }}};
-#ifdef AVIS_HAVE_SCANLINE
         algos.push_back({"scanline", [&](const Shader& s, Stats& st) {
                              return render_scanline(s, st, ScanlineMode::span, threads);
                          }});
-#endif
         nlohmann::ordered_json mj;
         mj["mesh"] = m;
         mj["facets"] = scene.facets.size();

@@ -3,7 +3,7 @@
 // the time of each phase (best of N runs).
 #include "machine.hpp"
 
-#include "core/io.hpp"
+#include "core/io/io.hpp"
 #include "core/render.hpp"
 #include "core/zbuffer.hpp"
 

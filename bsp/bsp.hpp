@@ -10,7 +10,7 @@
 #include "core/render.hpp"
 #include "core/scene.hpp"
 #include "core/stats.hpp"
-#include "core/visible_map.hpp"
+#include "core/exact/visible_map.hpp"
 
 #include <cstdint>
 #include <functional>

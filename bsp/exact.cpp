@@ -1,14 +1,14 @@
 // The exact VisibleMap from the BSP tree: Catmull's per-pixel hidden-surface computation
 // (Catmull 1978, "A hidden-surface algorithm with anti-aliasing") fed by the tree's fragments in
 // front-to-back order, so that each fragment's visible part is the fragment minus what the
-// fragments before it already cover (core/coverage.hpp). The front-to-back walk is the course's
+// fragments before it already cover (core/exact/coverage.hpp). The front-to-back walk is the course's
 // visu reversed (bsp/traverse.cpp) with one addition: a subtree whose fragments' world box
 // projects into closed pixels only is skipped whole (a conservative filter: it only skips
 // fragments that are hidden; the accumulator decides everything else exactly).
 #include "bsp/bsp.hpp"
 
 #include "bsp/kernel.hpp"
-#include "core/coverage.hpp"
+#include "core/exact/coverage.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -4,7 +4,7 @@
 #include "bsp/prepare.hpp"
 
 #include "bsp/kernel.hpp"
-#include "core/exact.hpp"
+#include "core/predicates.hpp"
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>

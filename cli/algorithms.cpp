@@ -4,26 +4,16 @@
 
 #include "core/raycast.hpp"
 #include "core/zbuffer.hpp"
-#ifdef AVIS_HAVE_SCANLINE
 #include "scanline/scanline.hpp"
-#endif
-#ifdef AVIS_HAVE_BSP
 #include "bsp/bsp.hpp"
-#endif
-#ifdef AVIS_HAVE_SHADOWVOL
 #include "shadowvol/shadowvol.hpp"
-#endif
 
 namespace avis::cli {
 
 std::vector<std::string> algorithm_names() {
     std::vector<std::string> names{"zbuffer", "raycast"};
-#ifdef AVIS_HAVE_SCANLINE
     names.insert(names.end(), {"scanline", "scanline-zbuf"});
-#endif
-#ifdef AVIS_HAVE_BSP
     names.push_back("bsp");
-#endif
     return names;
 }
 
@@ -34,14 +24,10 @@ Status check_algorithm(const std::string& name, const AlgoOptions& opt, bool exa
         for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
         return Error{"", 0, "--algo '" + name + "': unknown algorithm (known: " + known + ")"};
     }
-#ifdef AVIS_HAVE_BSP
     if (!opt.bsp_heuristic.empty()) {
         auto o = BspOptions::parse(opt.bsp_heuristic);
         if (!o) return Error{"", 0, "--bsp-heuristic: " + o.error().what()};
     }
-#else
-    (void)opt;
-#endif
     if (exact && name != "bsp" && name != "scanline")
         return Error{"", 0, "--aa exact: --algo " + name + " has no exact producer (use --algo bsp or --algo scanline)"};
     return Ok{};
@@ -56,7 +42,6 @@ Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene
         return PreparedAlgorithm{name, [threads](const Shader& s, Stats& st) { return render_zbuffer(s, st, threads); }, nullptr, {}};
     if (name == "raycast")
         return PreparedAlgorithm{name, [threads](const Shader& s, Stats& st) { return render_raycast(s, st, threads); }, nullptr, {}};
-#ifdef AVIS_HAVE_SCANLINE
     if (name == "scanline" || name == "scanline-zbuf") {
         const ScanlineMode mode = name == "scanline" ? ScanlineMode::span : ScanlineMode::zbuf;
         PreparedAlgorithm p{
@@ -64,8 +49,6 @@ Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene
         if (mode == ScanlineMode::span) p.exact = [](const Shader& s, Stats& st) { return scanline_exact_map(s, st); };
         return p;
     }
-#endif
-#ifdef AVIS_HAVE_BSP
     if (name == "bsp") {
         auto o = opt.bsp_heuristic.empty() ? Result<BspOptions>(BspOptions{}) : BspOptions::parse(opt.bsp_heuristic);
         if (!o) return Error{"", 0, "--bsp-heuristic: " + o.error().what()};
@@ -77,7 +60,6 @@ Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene
         return PreparedAlgorithm{name, [t, threads](const Shader& s, Stats& st) { return render_bsp(*t, s, st, threads); }, t,
                                  [t](const Shader& s, Stats& st) { return bsp_exact_map(*t, s, st); }};
     }
-#endif
     std::string known;
     for (const std::string& n : algorithm_names()) known += (known.empty() ? "" : ", ") + n;
     return Error{"", 0, "--algo '" + name + "': unknown algorithm (known: " + known + ")"};
@@ -85,17 +67,12 @@ Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene
 
 Result<ShadowFactory> shadow_factory(const ShadowOptions& opt, std::shared_ptr<std::optional<Error>> error) {
     if (opt.method == ShadowMethod::none) return ShadowFactory{};
-#ifdef AVIS_HAVE_SHADOWVOL
     return ShadowFactory{[opt, error](const Shader& shader, Stats& stats) -> ShadowsPtr {
         auto s = make_shadows(shader, opt, stats);
         if (s) return *s;
         if (!*error) *error = s.error();
         return nullptr;
     }};
-#else
-    (void)error;
-    return Error{"", 0, "--shadows: this build has no shadowvol/ library"};
-#endif
 }
 
 }  // namespace avis::cli

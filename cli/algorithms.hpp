@@ -1,12 +1,12 @@
 // The visibility algorithms the CLI can run, by name. Each algorithm folder adds its branch
-// in algorithms.cpp (guarded by AVIS_HAVE_<FOLDER>); the rest of the CLI only sees names.
+// in algorithms.cpp; the rest of the CLI only sees names.
 #pragma once
 
 #include "core/error.hpp"
 #include "core/render.hpp"
 #include "core/scene.hpp"
 #include "core/shadow.hpp"
-#include "core/visible_map.hpp"
+#include "core/exact/visible_map.hpp"
 
 #include <memory>
 #include <optional>

@@ -13,11 +13,11 @@
 #include "cli/parse.hpp"
 #include "cli/svg_plot.hpp"
 
-#include "core/exact_render.hpp"
+#include "core/exact/exact_render.hpp"
 #include "core/generators.hpp"
-#include "core/image.hpp"
-#include "core/io.hpp"
-#include "core/machine.hpp"
+#include "core/io/image.hpp"
+#include "core/io/io.hpp"
+#include "bench/machine.hpp"
 #include "core/render.hpp"
 
 #include <glm/gtc/matrix_transform.hpp>

@@ -1,18 +1,15 @@
 // `avis bsp INPUT`: the BSP tree's statistics (issue 3, item 9).
 #include "cli/commands.hpp"
 
-#include "core/image.hpp"
-#include "core/io.hpp"
-#ifdef AVIS_HAVE_BSP
+#include "core/io/image.hpp"
+#include "core/io/io.hpp"
 #include "bsp/bsp.hpp"
-#endif
 
 #include <cstdio>
 
 namespace avis::cli {
 
 int cmd_bsp(const std::string& input, const std::string& heuristic, unsigned seed, const std::string& stats) {
-#ifdef AVIS_HAVE_BSP
     auto o = heuristic.empty() ? Result<BspOptions>(BspOptions{}) : BspOptions::parse(heuristic);
     if (!o) return fail("--bsp-heuristic: " + o.error().what(), 2);
     o->seed = seed;
@@ -26,10 +23,6 @@ int cmd_bsp(const std::string& input, const std::string& heuristic, unsigned see
         if (!s) return fail(s.error().what());
     }
     return 0;
-#else
-    (void)input, (void)heuristic, (void)seed, (void)stats;
-    return fail("this avis was built without the BSP module");
-#endif
 }
 
 }  // namespace avis::cli

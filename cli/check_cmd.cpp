@@ -12,9 +12,9 @@
 #include "cli/parse.hpp"
 
 #include "core/depth_tie.hpp"
-#include "core/visible_map.hpp"
-#include "core/image.hpp"
-#include "core/io.hpp"
+#include "core/exact/visible_map.hpp"
+#include "core/io/image.hpp"
+#include "core/io/io.hpp"
 #include "core/samples.hpp"
 #include "core/shading.hpp"
 

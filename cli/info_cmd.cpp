@@ -1,6 +1,6 @@
 #include "cli/commands.hpp"
 
-#include "core/io.hpp"
+#include "core/io/io.hpp"
 
 #include <cstdio>
 

@@ -1,6 +1,6 @@
 #include "cli/parse.hpp"
 
-#include "core/io.hpp"
+#include "core/io/io.hpp"
 
 #include <cctype>
 #include <charconv>

@@ -2,9 +2,9 @@
 #include "cli/parse.hpp"
 #include "cli/progress_bar.hpp"
 
-#include "core/exact_render.hpp"
-#include "core/io.hpp"
-#include "core/svg.hpp"
+#include "core/exact/exact_render.hpp"
+#include "core/io/io.hpp"
+#include "core/exact/svg.hpp"
 #include "core/render.hpp"
 #include "core/shading.hpp"
 

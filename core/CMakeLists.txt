@@ -1,5 +1,6 @@
-# avis_core: the shared pipeline. Every .cpp in this folder belongs to it.
-file(GLOB AVIS_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# avis_core: the shared pipeline (top of core/), mesh and scene I/O (io/) and exact coverage
+# (exact/). Every .cpp under this folder belongs to it.
+file(GLOB_RECURSE AVIS_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(avis_core STATIC ${AVIS_CORE_SOURCES})
 target_include_directories(avis_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(avis_core PUBLIC CGAL::CGAL glm::glm nlohmann_json::nlohmann_json TBB::tbb

@@ -1,6 +1,6 @@
 #include "core/depth_tie.hpp"
 
-#include "core/exact.hpp"
+#include "core/predicates.hpp"
 
 #include <CGAL/Exact_rational.h>
 

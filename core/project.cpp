@@ -4,7 +4,7 @@
 // edge shared by two facets is cut at the same point for both.
 #include "core/project.hpp"
 
-#include "core/exact.hpp"
+#include "core/predicates.hpp"
 
 #include <cmath>
 

@@ -5,7 +5,7 @@
 
 #include "core/camera.hpp"
 #include "core/error.hpp"
-#include "core/image.hpp"
+#include "core/io/image.hpp"
 #include "core/scene.hpp"
 #include "core/shading.hpp"
 #include "core/stats.hpp"

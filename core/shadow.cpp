@@ -1,6 +1,6 @@
 #include "core/shadow.hpp"
 
-#include "core/exact.hpp"
+#include "core/predicates.hpp"
 #include "core/scene.hpp"
 
 #include <cmath>

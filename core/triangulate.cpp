@@ -3,7 +3,7 @@
 // boundary. Decisions are exact orient2d on the double input; no epsilon anywhere.
 #include "core/triangulate.hpp"
 
-#include "core/exact.hpp"
+#include "core/predicates.hpp"
 
 #include <algorithm>
 #include <numeric>

@@ -3,8 +3,8 @@
 // A broken invariant is a crash (__builtin_trap), which libFuzzer records with its input.
 #pragma once
 
-#include "core/io.hpp"
-#include "core/mesh_soup.hpp"
+#include "core/io/io.hpp"
+#include "core/io/mesh_soup.hpp"
 
 #include <cmath>
 #include <cstddef>
@@ -19,7 +19,7 @@ inline void require(bool ok) {
     if (!ok) __builtin_trap();
 }
 
-// The soup invariants of core/mesh_soup.hpp, then the soup as a scene (small soups only, to keep
+// The soup invariants of core/io/mesh_soup.hpp, then the soup as a scene (small soups only, to keep
 // the fuzzer fast: the triangulation of a face is quadratic in its size).
 inline void consume(const MeshSoup& m) {
     for (const Vec3& p : m.points) require(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));

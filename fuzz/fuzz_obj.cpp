@@ -1,4 +1,4 @@
-// libFuzzer target: the OBJ parser (core/mesh_soup.hpp parse_obj) on arbitrary bytes, then the soup
+// libFuzzer target: the OBJ parser (core/io/mesh_soup.hpp parse_obj) on arbitrary bytes, then the soup
 // into a scene. Run: build-fuzz/fuzz/fuzz_obj fuzz/corpus/obj (see README, "Fuzzing").
 #include "fuzz_common.hpp"
 

@@ -1,4 +1,4 @@
-// libFuzzer target: the OFF parser (core/mesh_soup.hpp parse_off) on arbitrary bytes, then the soup
+// libFuzzer target: the OFF parser (core/io/mesh_soup.hpp parse_off) on arbitrary bytes, then the soup
 // into a scene. Run: build-fuzz/fuzz/fuzz_off fuzz/corpus/off (see README, "Fuzzing").
 #include "fuzz_common.hpp"
 

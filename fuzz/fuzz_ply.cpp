@@ -1,4 +1,4 @@
-// libFuzzer target: the PLY parser (core/mesh_soup.hpp parse_ply) on arbitrary bytes, then the soup
+// libFuzzer target: the PLY parser (core/io/mesh_soup.hpp parse_ply) on arbitrary bytes, then the soup
 // into a scene. Run: build-fuzz/fuzz/fuzz_ply fuzz/corpus/ply (see README, "Fuzzing").
 #include "fuzz_common.hpp"
 

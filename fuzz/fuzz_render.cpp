@@ -9,12 +9,8 @@
 #include "core/raycast.hpp"
 #include "core/samples.hpp"
 #include "core/zbuffer.hpp"
-#ifdef AVIS_HAVE_BSP
 #include "bsp/bsp.hpp"
-#endif
-#ifdef AVIS_HAVE_SCANLINE
 #include "scanline/scanline.hpp"
-#endif
 
 #include <cstdlib>
 
@@ -47,21 +43,17 @@ void render_all(const Scene& sc, const CameraSpec& spec) {
     const DepthTieRule rule(sc, proj);
     // Set AVIS_FUZZ_IDS=0 to look for crashes only.
     static const bool compare = !std::getenv("AVIS_FUZZ_IDS") || std::string(std::getenv("AVIS_FUZZ_IDS")) != "0";
-#ifdef AVIS_HAVE_SCANLINE
     for (ScanlineMode m : {ScanlineMode::span, ScanlineMode::zbuf}) {
         const SampleImage s = render_scanline(sh, st, m, 1);
         check_ids(s, sc);
         if (compare) check_against(zb, s, rule);
     }
-#endif
-#ifdef AVIS_HAVE_BSP
     auto tree = build_bsp(sc);
     if (tree) {
         const SampleImage b = render_bsp(*tree, sh, st, 1);
         check_ids(b, sc);
         if (compare) check_against(zb, b, rule);
     }
-#endif
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// libFuzzer target: the JSON scene-file reader (core/io.hpp load_scene_file) on arbitrary bytes,
+// libFuzzer target: the JSON scene-file reader (core/io/io.hpp load_scene_file) on arbitrary bytes,
 // through a file in a private temporary directory (the reader takes a path; meshes it names are
 // looked up next to it, where there are none).
 #include "fuzz_common.hpp"

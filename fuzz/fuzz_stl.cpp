@@ -1,4 +1,4 @@
-// libFuzzer target: the STL parser (core/mesh_soup.hpp parse_stl) on arbitrary bytes, then the soup
+// libFuzzer target: the STL parser (core/io/mesh_soup.hpp parse_stl) on arbitrary bytes, then the soup
 // into a scene. Run: build-fuzz/fuzz/fuzz_stl fuzz/corpus/stl (see README, "Fuzzing").
 #include "fuzz_common.hpp"
 

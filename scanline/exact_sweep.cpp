@@ -14,7 +14,7 @@
 // share bit-identical vertices; what rounding moves is far below the 1e-9 px^2 area target.
 #include "scanline/scanline.hpp"
 
-#include "core/exact.hpp"
+#include "core/predicates.hpp"
 #include "core/samples.hpp"
 
 #include <CGAL/Exact_rational.h>

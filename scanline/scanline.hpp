@@ -5,7 +5,7 @@
 
 #include "core/render.hpp"
 #include "core/samples.hpp"
-#include "core/visible_map.hpp"
+#include "core/exact/visible_map.hpp"
 
 #include <cstdint>
 #include <vector>

@@ -28,7 +28,7 @@
 // shared by both sides), so lit + shadowed = region area up to the rounding of the areas.
 #include "shadowvol/exact_split.hpp"
 
-#include "core/exact.hpp"
+#include "core/predicates.hpp"
 #include "core/project.hpp"
 #include "core/render.hpp"
 
@@ -61,7 +61,7 @@ struct ScreenPoly {
 };
 
 inline int orient(const Vec2& a, const Vec2& b, const Vec2& c) {
-    // Shewchuk's static filter, exact fallback (core/exact.hpp) when uncertain.
+    // Shewchuk's static filter, exact fallback (core/predicates.hpp) when uncertain.
     const double l = (a.x - c.x) * (b.y - c.y), r = (a.y - c.y) * (b.x - c.x);
     const double det = l - r, sum = std::fabs(l) + std::fabs(r);
     const double bound = 3.3306690738754716e-16 * sum;

@@ -8,7 +8,7 @@
 #include "core/shading.hpp"
 #include "core/shadow.hpp"
 #include "core/stats.hpp"
-#include "core/visible_map.hpp"
+#include "core/exact/visible_map.hpp"
 
 namespace avis {
 

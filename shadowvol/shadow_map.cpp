@@ -6,7 +6,7 @@
 
 #include "core/fill.hpp"
 #include "core/render.hpp"
-#include "core/visible_map.hpp"
+#include "core/exact/visible_map.hpp"
 
 #include <glm/gtc/matrix_transform.hpp>
 

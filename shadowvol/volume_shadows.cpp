@@ -5,7 +5,7 @@
 
 #include "core/fill.hpp"
 #include "core/render.hpp"
-#include "core/visible_map.hpp"
+#include "core/exact/visible_map.hpp"
 #include "shadowvol/exact_split.hpp"
 
 #include <algorithm>

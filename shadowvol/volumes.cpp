@@ -3,8 +3,8 @@
 // for the count of a point: the number of light-facing caps between it and the light).
 #include "shadowvol/volumes.hpp"
 
-#include "core/convex_pieces.hpp"
-#include "core/exact.hpp"
+#include "core/exact/convex_pieces.hpp"
+#include "core/predicates.hpp"
 #include "core/triangulate.hpp"
 
 #include <CGAL/FPU.h>

@@ -1,26 +1,21 @@
-# One Catch2 executable per tests/test_*.cpp, sharing one compiled main; ctest discovers the
-# test cases. Every executable links all the libraries that exist.
+# One Catch2 executable per test_*.cpp (tests/<folder>/ mirrors the sources they test), sharing
+# one compiled main and the test support library (the exact occlusion oracle); ctest discovers
+# the test cases.
 include(Catch)
 add_library(avis_catch_main OBJECT catch_main.cpp)
 target_link_libraries(avis_catch_main PUBLIC Catch2::Catch2)
 
-set(AVIS_LIBS avis_core)
-set(AVIS_HAVE)
-foreach(algo bsp scanline shadowvol)
-  if(TARGET avis_${algo})
-    list(APPEND AVIS_LIBS avis_${algo})
-    string(TOUPPER ${algo} ALGO)
-    list(APPEND AVIS_HAVE AVIS_HAVE_${ALGO}=1)
-  endif()
-endforeach()
+add_library(avis_test_support STATIC occlusion_oracle.cpp)
+target_include_directories(avis_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(avis_test_support PUBLIC avis_bsp avis_scanline avis_shadowvol avis_core)
 
-file(GLOB AVIS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+file(GLOB_RECURSE AVIS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${AVIS_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} $<TARGET_OBJECTS:avis_catch_main>)
-  target_link_libraries(${name} PRIVATE ${AVIS_LIBS} Catch2::Catch2)
+  target_link_libraries(${name} PRIVATE avis_test_support Catch2::Catch2)
   target_compile_definitions(${name} PRIVATE AVIS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-                                             AVIS_BINARY="$<TARGET_FILE:avis>" ${AVIS_HAVE})
+                                             AVIS_BINARY="$<TARGET_FILE:avis>")
   catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES TIMEOUT 300)
 endforeach()
 

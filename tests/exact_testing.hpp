@@ -3,7 +3,7 @@
 // (tests/oracle.hpp) per (pixel, opaque facet, transparent layers) and per facet.
 #pragma once
 
-#include "core/visible_map.hpp"
+#include "core/exact/visible_map.hpp"
 #include "oracle.hpp"
 
 #include <catch2/catch.hpp>

@@ -5,7 +5,7 @@
 // occlusion oracle, and an exact rational oracle of the shadowed area of each pixel.
 #pragma once
 
-#include "core/exact.hpp"
+#include "core/predicates.hpp"
 #include "core/fill.hpp"
 #include "core/generators.hpp"
 #include "core/render.hpp"
@@ -13,7 +13,7 @@
 #include "core/scene.hpp"
 #include "core/shading.hpp"
 #include "core/shadow.hpp"
-#include "core/visible_map.hpp"
+#include "core/exact/visible_map.hpp"
 #include "oracle.hpp"
 #include <CGAL/Exact_rational.h>
 #include "shadowvol/exact_split.hpp"

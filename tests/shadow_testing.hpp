@@ -9,7 +9,7 @@
 #include "core/scene.hpp"
 #include "core/shading.hpp"
 #include "core/shadow.hpp"
-#include "shadowvol/occlusion_oracle.hpp"
+#include "occlusion_oracle.hpp"
 #include "support.hpp"
 
 #include <glm/glm.hpp>

@@ -1,0 +1,664 @@
+// Catmull 1978, per pixel, front to back (see coverage.hpp).
+#include "core/exact/coverage.hpp"
+
+#include "core/exact/convex_pieces.hpp"
+#include "core/predicates.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+namespace avis {
+
+void CoverageStats::write(Stats& s) const {
+    s["polygons"] = polygons;
+    s["culled"] = culled;
+    s["convex_pieces"] = convex_pieces;
+    s["pixel_visits"] = pixel_visits;
+    s["full_closes"] = full_closes;
+    s["regions"] = regions;
+    s["slivers_dropped"] = slivers;
+    s["sliver_area"] = sliver_area;
+    s["pixels_closed"] = pixels_closed;
+}
+
+namespace {
+
+using Vtx = CoverageAccumulator::Vtx;
+using Line = CoverageAccumulator::Line;
+
+// Shewchuk's orient2d filter (the same sign as exact::orient2d), exact fallback when uncertain.
+inline int orient(const Vec2& a, const Vec2& b, const Vec2& c) {
+    const double l = (a.x - c.x) * (b.y - c.y);
+    const double r = (a.y - c.y) * (b.x - c.x);
+    const double det = l - r;
+    const double sum = std::fabs(l) + std::fabs(r);
+    const double bound = 3.3306690738754716e-16 * sum;
+    if (sum > 1e-280) {
+        if (det > bound) return 1;
+        if (-det > bound) return -1;
+    }
+    if (c == a || c == b || a == b) return 0;  // a shared vertex: exactly on the line
+    return exact::orient2d(a, b, c);
+}
+
+// Asks the kernel to back the whole 2 MiB pages inside [p, p + bytes) with transparent huge pages
+// when they are first written (Linux, THP in madvise mode). A hint only: the results are the same
+// without it. The accumulator's buffers (about 75 MB at 1024^2 on bunny00) are written once each,
+// and first-touch page faults were a third of the exact view's time on the shared development VM
+// (32 us per 4 KiB page).
+void advise_huge(const void* p, size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    const uintptr_t huge = uintptr_t(2) << 20;
+    const uintptr_t a = (uintptr_t(p) + huge - 1) & ~(huge - 1), b = (uintptr_t(p) + bytes) & ~(huge - 1);
+    if (b > a) madvise(reinterpret_cast<void*>(a), b - a, MADV_HUGEPAGE);
+#else
+    (void)p, (void)bytes;
+#endif
+}
+
+template <class T>
+void reserve_huge(std::vector<T>& v, size_t n) {
+    v.reserve(n);
+    advise_huge(v.data(), v.capacity() * sizeof(T));
+}
+
+inline bool less_pt(const Vec2& a, const Vec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
+
+inline Line canonical(const Vec2& p, const Vec2& q) { return less_pt(p, q) ? Line{p, q} : Line{q, p}; }
+
+inline bool less_line(const Line& l, const Line& m) {
+    if (l.a != m.a) return less_pt(l.a, m.a);
+    return less_pt(l.b, m.b);
+}
+
+// Tags: >= 0 a line of lines_; pixel boundary x = k is -1 - 2k, y = k is -2 - 2k.
+inline int32_t tag_x(int k) { return -1 - 2 * k; }
+inline int32_t tag_y(int k) { return -2 - 2 * k; }
+
+inline double cross(const Vec2& a, const Vec2& b) { return a.x * b.y - a.y * b.x; }
+
+// The intersection of the line of tag `m` with line `l`: a function of the two lines only (so
+// bit-identical wherever it is built), exact when it is a shared endpoint or on a pixel line in
+// the coordinate of that line. `p`, `q` are the segment of `m` being cut: the fallback and the clamp.
+Vec2 meet(const std::vector<Line>& lines, int32_t m, int32_t l, const Vec2& p, const Vec2& q, const Vec2& la,
+          const Vec2& lb) {
+    const Line& L = lines[l];
+    Vec2 x;
+    bool ok = true;
+    if (m < 0) {
+        const int32_t u = -1 - m;
+        const double k = double(u >> 1);
+        if ((u & 1) == 0) {  // x = k
+            if (L.a.x == k) x = L.a;
+            else if (L.b.x == k) x = L.b;
+            else if (L.a.x == L.b.x) ok = false;
+            else x = {k, L.a.y + (k - L.a.x) * ((L.b.y - L.a.y) / (L.b.x - L.a.x))};
+        } else {  // y = k
+            if (L.a.y == k) x = L.a;
+            else if (L.b.y == k) x = L.b;
+            else if (L.a.y == L.b.y) ok = false;
+            else x = {L.a.x + (k - L.a.y) * ((L.b.x - L.a.x) / (L.b.y - L.a.y)), k};
+        }
+    } else {
+        const Line& M = lines[m];
+        if (M.a == L.a || M.a == L.b) x = M.a;
+        else if (M.b == L.a || M.b == L.b) x = M.b;
+        else {
+            const Line& A = less_line(M, L) ? M : L;
+            const Line& B = less_line(M, L) ? L : M;
+            const Vec2 d1 = A.b - A.a, d2 = B.b - B.a;
+            const double den = cross(d1, d2);
+            if (den == 0) ok = false;
+            else x = A.a + d1 * (cross(B.a - A.a, d2) / den);
+        }
+    }
+    // The crossing lies on the segment being cut. When the two lines are parallel in doubles, or
+    // nearly so (two nearly collinear lines that share an endpoint meet there, though the rounded
+    // points p, q say they cross between p and q), the point of the lines is not on the segment:
+    // then the crossing is taken on the segment itself, at the parameter where the line meets it
+    // (clamped; the midpoint when p and q are both on the line in doubles). The segment is ordered
+    // first so that two pieces sharing it build the same point.
+    if (!ok || !(x.x >= std::min(p.x, q.x) && x.x <= std::max(p.x, q.x) && x.y >= std::min(p.y, q.y) &&
+                 x.y <= std::max(p.y, q.y))) {
+        const Vec2& s0 = less_pt(p, q) ? p : q;
+        const Vec2& s1 = less_pt(p, q) ? q : p;
+        const double d0 = cross(lb - la, s0 - la), d1 = cross(lb - la, s1 - la);
+        double t = d0 / (d0 - d1);
+        t = std::isfinite(t) ? std::clamp(t, 0.0, 1.0) : 0.5;
+        x = s0 + (s1 - s0) * t;
+        x.x = std::clamp(x.x, std::min(p.x, q.x), std::max(p.x, q.x));
+        x.y = std::clamp(x.y, std::min(p.y, q.y), std::max(p.y, q.y));
+    }
+    return x;
+}
+
+
+// Splits the convex polygon v[0..n) by the directed line (a, b) of tag l. Returns kAllIn or
+// kAllOut when the line does not cut it (in and out untouched), else kCut with `in` holding the
+// part with orient > 0 (plus the line) and `out` the rest. `on_line(k)` says vertex k is on the
+// line by construction.
+constexpr int kAllIn = 1, kAllOut = 2, kCut = 3;
+template <class OnLine>
+int split(const std::vector<Line>& lines, const Vtx* v, size_t n, int32_t l, const Vec2& a, const Vec2& b,
+          OnLine&& on_line, std::vector<int>& s, std::vector<Vtx>& in, std::vector<Vtx>& out) {
+    s.resize(n);
+    bool pos = false, neg = false;
+    for (size_t k = 0; k < n; ++k) {
+        s[k] = on_line(k) ? 0 : orient(a, b, v[k].p);
+        pos |= s[k] > 0;
+        neg |= s[k] < 0;
+    }
+    if (!neg) return kAllIn;
+    if (!pos) return kAllOut;
+    in.clear();
+    out.clear();
+    for (size_t k = 0; k < n; ++k) {
+        const size_t kn = k + 1 == n ? 0 : k + 1;
+        const int sk = s[k], sn = s[kn];
+        const Vtx& p = v[k];
+        if ((sk > 0 && sn < 0) || (sk < 0 && sn > 0)) {
+            const Vec2 x = meet(lines, p.tag, l, p.p, v[kn].p, a, b);
+            if (sk > 0) {
+                in.push_back(p);
+                in.push_back({x, l});
+                out.push_back({x, p.tag});
+            } else {
+                out.push_back(p);
+                out.push_back({x, l});
+                in.push_back({x, p.tag});
+            }
+        } else if (sk > 0) {
+            in.push_back(p);
+        } else if (sk < 0) {
+            out.push_back(p);
+        } else {  // on the line
+            in.push_back({p.p, sn < 0 ? l : p.tag});
+            out.push_back({p.p, sn > 0 ? l : p.tag});
+        }
+    }
+    if (in.size() < 3) in.clear();
+    if (out.size() < 3) out.clear();
+    return kCut;
+}
+
+double area_local(const Vtx* v, size_t n, const Vec2& o) {
+    double a = 0;
+    for (size_t k = 0; k < n; ++k) {
+        const Vec2 p = v[k].p - o, q = v[k + 1 == n ? 0 : k + 1].p - o;
+        a += p.x * q.y - q.x * p.y;
+    }
+    return 0.5 * a;
+}
+
+}  // namespace
+
+CoverageAccumulator::CoverageAccumulator(int width, int height)
+    : width_(std::max(0, width)), height_(std::max(0, height)) {
+    tiles_x_ = (width_ + kCoverageTile - 1) / kCoverageTile;
+    tiles_y_ = (height_ + kCoverageTile - 1) / kCoverageTile;
+    // Rounding of constructed points is about one ulp of the largest raster coordinate; a free piece
+    // of a few ulp times the pixel size is a leftover of rounding, not of geometry.
+    const double big = std::max(1.0, double(std::max(width_, height_)));
+    sliver_ = std::max(1e-15, 4.0 * (std::nextafter(big, 2 * big) - big));
+    reserve_huge(state_, size_t(width_) * height_);
+    reset();
+}
+
+void CoverageAccumulator::reset() {
+    seq_ = cur_seq_ = 0;
+    any_transparent_ = false;
+    open_pixels_ = size_t(width_) * height_;
+    state_.assign(open_pixels_, 0);  // in place: the pages written before are reused
+    free_.clear();
+    free_slots_.clear();
+    lines_.clear();
+    reserve_huge(lines_, 3 * open_pixels_ + 64);  // grows past it when many pieces are not culled
+    stats_ = {};
+    // Address space only (pages are touched when written): avoids regrowing and copying.
+    raw_.clear();
+    reserve_huge(raw_, open_pixels_ + 16);
+    raw_pts_.clear();
+    reserve_huge(raw_pts_, 4 * open_pixels_ + 64);
+    tile_open_.assign(size_t(tiles_x_) * tiles_y_, 0);
+    for (int j = 0; j < height_; ++j)
+        for (int i = 0; i < width_; ++i) ++tile_open_[size_t(j / kCoverageTile) * tiles_x_ + i / kCoverageTile];
+}
+
+bool CoverageAccumulator::occluded(double x0, double y0, double x1, double y1) const {
+    if (!(x0 <= x1 && y0 <= y1)) return true;  // empty (or NaN) box: nothing to see
+    const int i0 = std::max(0, int(std::floor(std::max(x0, -1.0)))), i1 = std::min(width_ - 1, int(std::floor(std::min(x1, 1e9))));
+    const int j0 = std::max(0, int(std::floor(std::max(y0, -1.0)))), j1 = std::min(height_ - 1, int(std::floor(std::min(y1, 1e9))));
+    if (i0 > i1 || j0 > j1) return true;
+    for (int ty = j0 / kCoverageTile; ty <= j1 / kCoverageTile; ++ty)
+        for (int tx = i0 / kCoverageTile; tx <= i1 / kCoverageTile; ++tx) {
+            if (tile_open_[size_t(ty) * tiles_x_ + tx] == 0) continue;
+            const int ja = std::max(j0, ty * kCoverageTile), jb = std::min(j1, ty * kCoverageTile + kCoverageTile - 1);
+            const int ia = std::max(i0, tx * kCoverageTile), ib = std::min(i1, tx * kCoverageTile + kCoverageTile - 1);
+            for (int j = ja; j <= jb; ++j)
+                for (int i = ia; i <= ib; ++i)
+                    if (state_[size_t(j) * width_ + i] != 1) return false;
+        }
+    return true;
+}
+
+void CoverageAccumulator::close_pixel(size_t pixel) {
+    const uint32_t st = state_[pixel];
+    if (st == 1) return;
+    if (st >= 2) {
+        free_[st - 2].v.clear();
+        free_[st - 2].n.clear();
+        free_slots_.push_back(st - 2);
+    }
+    state_[pixel] = 1;
+    --open_pixels_;
+    ++stats_.pixels_closed;
+    const size_t i = pixel % size_t(width_), j = pixel / size_t(width_);
+    --tile_open_[(j / kCoverageTile) * tiles_x_ + i / kCoverageTile];
+}
+
+void CoverageAccumulator::record(size_t pixel, const Vtx* v, size_t n, int facet, int id, bool transparent) {
+    Raw r{uint32_t(pixel), facet, id, cur_seq_, uint32_t(raw_pts_.size()), uint32_t(n), transparent};
+    for (size_t k = 0; k < n; ++k) raw_pts_.push_back(v[k].p);
+    raw_.push_back(r);
+    any_transparent_ |= transparent;
+    ++stats_.regions;
+}
+
+void CoverageAccumulator::add(const ScreenFacet& f, bool transparent) {
+    thread_local std::vector<Ring2> rings, pieces;
+    rings.clear();
+    pieces.clear();
+    for (const ScreenRing& sr : f.rings) {
+        Ring2 r;
+        r.reserve(sr.size());
+        for (const ScreenVertex& v : sr) r.push_back({v.p.x, v.p.y});
+        rings.push_back(std::move(r));
+    }
+    ++stats_.polygons;
+    cur_seq_ = seq_++;
+    // Triangles go straight in; other polygons are decomposed (a convex ring is kept whole). The
+    // pieces of one facet are disjoint: they share one place in the front-to-back order.
+    if (rings.size() == 1 && rings[0].size() == 3) {
+        add_piece(rings[0].data(), 3, f.facet, f.id, transparent);
+        return;
+    }
+    convex_pieces(rings, pieces);
+    for (const Ring2& p : pieces) add_piece(p.data(), p.size(), f.facet, f.id, transparent);
+}
+
+void CoverageAccumulator::add_convex(const Vec2* v, size_t n, int facet, int id, bool transparent) {
+    ++stats_.polygons;
+    cur_seq_ = seq_++;
+    add_piece(v, n, facet, id, transparent);
+}
+
+void CoverageAccumulator::add_piece(const Vec2* v0, size_t n0, int facet, int id, bool transparent) {
+    thread_local Ring2 v;
+    v.assign(v0, v0 + n0);
+    clean_ring(v);
+    const size_t n = v.size();
+    if (n < 3) return;
+    if (orient(v[0], v[1], v[2]) < 0) std::reverse(v.begin(), v.end());
+    ++stats_.convex_pieces;
+
+    double xmin = v[0].x, xmax = v[0].x, ymin = v[0].y, ymax = v[0].y;
+    for (const Vec2& p : v) {
+        xmin = std::min(xmin, p.x), xmax = std::max(xmax, p.x);
+        ymin = std::min(ymin, p.y), ymax = std::max(ymax, p.y);
+    }
+    if (!(xmax > 0 && ymax > 0 && xmin < width_ && ymin < height_)) return;
+    if (occluded(xmin, ymin, xmax, ymax)) {
+        ++stats_.culled;
+        return;
+    }
+    const uint32_t line0 = uint32_t(lines_.size());
+    for (size_t k = 0; k < n; ++k) lines_.push_back(canonical(v[k], v[(k + 1) % n]));
+
+    const int j0 = std::max(0, int(std::floor(ymin)));
+    const int j1 = std::min(height_ - 1, int(std::ceil(ymax)) - 1);
+    for (int j = j0; j <= j1; ++j) {
+        // The polygon's x extent inside the strip [j, j+1] (rounded: widened, it only culls).
+        double lo = INFINITY, hi = -INFINITY;
+        const double ya = j, yb = j + 1;
+        for (size_t k = 0; k < n; ++k) {
+            const Vec2& p = v[k];
+            const Vec2& q = v[(k + 1) % n];
+            const double e0 = std::max(ya, std::min(p.y, q.y)), e1 = std::min(yb, std::max(p.y, q.y));
+            if (e0 > e1) continue;
+            if (p.y == q.y) {
+                lo = std::min({lo, p.x, q.x});
+                hi = std::max({hi, p.x, q.x});
+                continue;
+            }
+            const double s = (q.x - p.x) / (q.y - p.y);
+            const double x0 = p.x + (e0 - p.y) * s, x1 = p.x + (e1 - p.y) * s;
+            lo = std::min({lo, x0, x1});
+            hi = std::max({hi, x0, x1});
+        }
+        if (!(lo <= hi)) continue;
+        const double margin = 1e-9 * (1.0 + std::max(std::fabs(lo), std::fabs(hi)));
+        const int i0 = std::max(0, int(std::floor(std::max(lo - margin, -1.0))));
+        const int i1 = std::min(width_ - 1, int(std::ceil(std::min(hi + margin, double(width_) + 1))) - 1);
+        const size_t trow = size_t(j / kCoverageTile) * tiles_x_;
+        for (int i = i0; i <= i1; ++i) {
+            if (tile_open_[trow + i / kCoverageTile] == 0) {
+                i = (i / kCoverageTile) * kCoverageTile + kCoverageTile - 1;
+                continue;
+            }
+            visit_pixel(i, j, v.data(), n, line0, facet, id, transparent);
+        }
+    }
+}
+
+void CoverageAccumulator::visit_pixel(int i, int j, const Vec2* v, size_t n, uint32_t line0, int facet, int id,
+                                      bool transparent) {
+    const size_t pixel = size_t(j) * width_ + i;
+    const uint32_t st = state_[pixel];
+    if (st == 1) return;
+    ++stats_.pixel_visits;
+    Scratch& sc = scratch_;
+    const Vec2 o(i, j);
+    const Vec2 corner[4] = {o, o + Vec2(1, 0), o + Vec2(1, 1), o + Vec2(0, 1)};
+
+    const Vtx* src_v;
+    const uint16_t* src_n;
+    size_t src_count;
+    uint16_t square_n = 4;
+    if (st == 0) {
+        // Untouched pixel: closed in one step when the four corners are inside every edge.
+        bool inside = true;
+        for (size_t e = 0; e < n && inside; ++e) {
+            const Vec2& a = v[e];
+            const Vec2& b = v[e + 1 == n ? 0 : e + 1];
+            int outside = 0;
+            for (int c = 0; c < 4; ++c)
+                if (orient(a, b, corner[c]) < 0) ++outside;
+            if (outside == 4) return;  // the pixel is wholly outside this edge
+            if (outside) inside = false;
+        }
+        if (inside) {
+            record(pixel, nullptr, 0, facet, id, transparent);
+            if (!transparent) {
+                close_pixel(pixel);
+                ++stats_.full_closes;
+            }
+            return;
+        }
+        sc.sq = {{corner[0], tag_y(j)}, {corner[1], tag_x(i + 1)}, {corner[2], tag_y(j + 1)}, {corner[3], tag_x(i)}};
+        src_v = sc.sq.data();
+        src_n = &square_n;
+        src_count = 1;
+    } else {
+        const FreeList& fl = free_[st - 2];
+        src_v = fl.v.data();
+        src_n = fl.n.data();
+        src_count = fl.n.size();
+    }
+
+    sc.next_v.clear();
+    sc.next_n.clear();
+    bool touched = false;
+    const Vtx* piece = src_v;
+    for (size_t f = 0; f < src_count; piece += src_n[f], ++f) {
+        // The part of the piece still inside every edge so far: the piece itself until a cut.
+        const Vtx* cv = piece;
+        size_t cn = src_n[f];
+        bool inside = true, cut = false;
+        auto keep_free = [&](const Vtx* fv, size_t fn) {
+            const double ar = area_local(fv, fn, o);
+            if (ar >= sliver_) {
+                sc.next_v.insert(sc.next_v.end(), fv, fv + fn);
+                sc.next_n.push_back(uint16_t(fn));
+            } else if (ar != 0) {
+                ++stats_.slivers;
+                stats_.sliver_area += std::fabs(ar);
+            }
+        };
+        for (size_t e = 0; e < n; ++e) {
+            const int32_t l = int32_t(line0 + e);
+            const Vec2& a = v[e];
+            const Vec2& b = v[e + 1 == n ? 0 : e + 1];
+            const Line& L = lines_[l];
+            auto same = [&](int32_t t) {
+                return t == l || (t >= 0 && lines_[t].a == L.a && lines_[t].b == L.b);
+            };
+            auto on_line = [&](size_t k) { return same(cv[k].tag) || same(cv[k == 0 ? cn - 1 : k - 1].tag); };
+            const int r = split(lines_, cv, cn, l, a, b, on_line, sc.s, sc.in, sc.out);
+            if (r == kAllIn) continue;
+            if (r == kAllOut) {
+                if (!transparent && cut) keep_free(cv, cn);
+                inside = false;
+                break;
+            }
+            cut = true;
+            if (!sc.out.empty() && !transparent) keep_free(sc.out.data(), sc.out.size());
+            if (sc.in.empty()) {
+                inside = false;
+                break;
+            }
+            sc.cur.swap(sc.in);
+            cv = sc.cur.data();
+            cn = sc.cur.size();
+        }
+        if (inside) {
+            touched = true;
+            if (area_local(cv, cn, o) > 0) record(pixel, cv, cn, facet, id, transparent);
+        } else if (cut) {
+            touched = true;
+        } else if (!transparent) {
+            sc.next_v.insert(sc.next_v.end(), piece, piece + src_n[f]);  // untouched: stays free as is
+            sc.next_n.push_back(src_n[f]);
+        }
+    }
+    if (transparent || !touched) return;
+    if (sc.next_n.empty()) {
+        close_pixel(pixel);
+        return;
+    }
+    uint32_t slot;
+    if (st >= 2) {
+        slot = st - 2;
+    } else {
+        if (!free_slots_.empty()) {
+            slot = free_slots_.back();
+            free_slots_.pop_back();
+        } else {
+            slot = uint32_t(free_.size());
+            free_.emplace_back();
+        }
+        state_[pixel] = slot + 2;
+    }
+    free_[slot].v.swap(sc.next_v);
+    free_[slot].n.swap(sc.next_n);
+}
+
+namespace {
+
+// Splits a positively oriented convex ring by the directed line (a, b): `in` gets orient > 0.
+void split_plain(const Ring2& v, const Vec2& a, const Vec2& b, Ring2& in, Ring2& out) {
+    in.clear();
+    out.clear();
+    const size_t n = v.size();
+    std::vector<int> s(n);
+    bool pos = false, neg = false;
+    for (size_t k = 0; k < n; ++k) {
+        s[k] = orient(a, b, v[k]);
+        pos |= s[k] > 0;
+        neg |= s[k] < 0;
+    }
+    if (!neg) { in = v; return; }
+    if (!pos) { out = v; return; }
+    for (size_t k = 0; k < n; ++k) {
+        const size_t kn = (k + 1) % n;
+        const Vec2& p = v[k];
+        const Vec2& q = v[kn];
+        if (s[k] >= 0) in.push_back(p);
+        if (s[k] <= 0) out.push_back(p);
+        if ((s[k] > 0 && s[kn] < 0) || (s[k] < 0 && s[kn] > 0)) {
+            const double dp = cross(b - a, p - a), dq = cross(b - a, q - a);
+            Vec2 x = p + (q - p) * (dp / (dp - dq));
+            x.x = std::clamp(x.x, std::min(p.x, q.x), std::max(p.x, q.x));
+            x.y = std::clamp(x.y, std::min(p.y, q.y), std::max(p.y, q.y));
+            in.push_back(x);
+            out.push_back(x);
+        }
+    }
+    if (in.size() < 3) in.clear();
+    if (out.size() < 3) out.clear();
+}
+
+}  // namespace
+
+VisibleMap CoverageAccumulator::finish() {
+    if (!any_transparent_) return finish_opaque();
+    VisibleMap map(width_, height_);
+    const size_t np = size_t(width_) * height_;
+    // Group the recorded pieces by pixel, keeping their front-to-back order.
+    std::vector<uint32_t> start(np + 1, 0);
+    for (const Raw& r : raw_) ++start[r.pixel + 1];
+    for (size_t p = 0; p < np; ++p) start[p + 1] += start[p];
+    std::vector<uint32_t> order(raw_.size());
+    {
+        std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+        for (uint32_t k = 0; k < raw_.size(); ++k) order[fill[raw_[k].pixel]++] = k;
+    }
+    map.regions.reserve(raw_.size());
+    // The recorded vertices become the map's (regions index them); overlay pieces are appended.
+    map.points = std::move(raw_pts_);
+    raw_pts_ = {};
+
+    Ring2 poly, in, out;
+    std::vector<const Raw*> trans;
+    std::vector<VisibleLayer> layers;
+    auto ring_of = [&](size_t pixel, const Raw& r, Ring2& ring) {
+        if (r.count == 0) {
+            const Vec2 o(double(pixel % width_), double(pixel / width_));
+            ring = {o, o + Vec2(1, 0), o + Vec2(1, 1), o + Vec2(0, 1)};
+        } else {
+            ring.assign(map.points.begin() + r.first, map.points.begin() + r.first + r.count);
+        }
+    };
+    auto emit = [&](size_t pixel, const Ring2* ring, int facet, int id) {
+        if (facet < 0 && layers.empty()) return;
+        VisibleRegion reg;
+        reg.facet = facet;
+        reg.id = id;
+        if (ring) {
+            const Vec2 o(double(pixel % width_), double(pixel / width_));
+            if (!(ring_area_local(ring->data(), ring->size(), o) > 0)) return;
+            reg.first = uint32_t(map.points.size());
+            reg.count = uint32_t(ring->size());
+            map.points.insert(map.points.end(), ring->begin(), ring->end());
+        }
+        reg.layer_first = uint32_t(map.layers.size());
+        reg.layer_count = uint32_t(layers.size());
+        map.layers.insert(map.layers.end(), layers.begin(), layers.end());
+        map.regions.push_back(reg);
+    };
+    // Splits `ring` by the transparent pieces trans[k..] in front of sequence `limit`.
+    std::function<void(size_t, const Ring2&, size_t, uint32_t, int, int)> overlay =
+        [&](size_t pixel, const Ring2& ring, size_t k, uint32_t limit, int facet, int id) {
+            while (k < trans.size() && trans[k]->seq >= limit) ++k;
+            if (k == trans.size()) {
+                emit(pixel, &ring, facet, id);
+                return;
+            }
+            const Raw& t = *trans[k];
+            Ring2 cur = ring, tr;
+            ring_of(pixel, t, tr);
+            for (size_t e = 0; e < tr.size() && !cur.empty(); ++e) {
+                Ring2 a, b;
+                split_plain(cur, tr[e], tr[(e + 1) % tr.size()], a, b);
+                if (!b.empty()) overlay(pixel, b, k + 1, limit, facet, id);
+                cur.swap(a);
+            }
+            if (!cur.empty()) {
+                layers.push_back({t.facet, t.id});
+                overlay(pixel, cur, k + 1, limit, facet, id);
+                layers.pop_back();
+            }
+        };
+
+    for (size_t p = 0; p < np; ++p) {
+        map.pixel_first[p] = uint32_t(map.regions.size());
+        trans.clear();
+        for (uint32_t k = start[p]; k < start[p + 1]; ++k)
+            if (raw_[order[k]].transparent) trans.push_back(&raw_[order[k]]);
+        if (trans.empty()) {
+            for (uint32_t k = start[p]; k < start[p + 1]; ++k) {
+                const Raw& r = raw_[order[k]];
+                VisibleRegion reg;
+                reg.facet = r.facet;
+                reg.id = r.id;
+                reg.first = r.first;
+                reg.count = r.count;
+                reg.layer_first = uint32_t(map.layers.size());
+                map.regions.push_back(reg);
+            }
+            continue;
+        }
+        for (uint32_t k = start[p]; k < start[p + 1]; ++k) {
+            const Raw& r = raw_[order[k]];
+            if (r.transparent) continue;
+            ring_of(p, r, poly);
+            overlay(p, poly, 0, r.seq, r.facet, r.id);
+        }
+        // What is still free is background, seen through the transparent pieces over it.
+        const uint32_t st = state_[p];
+        if (st == 0) {
+            Raw full{uint32_t(p), -1, -1, 0, 0, 0, false};
+            ring_of(p, full, poly);
+            overlay(p, poly, 0, UINT32_MAX, -1, -1);
+        } else if (st >= 2) {
+            const FreeList& fl = free_[st - 2];
+            const Vtx* pv = fl.v.data();
+            for (uint16_t m : fl.n) {
+                poly.clear();
+                for (uint16_t q = 0; q < m; ++q) poly.push_back(pv[q].p);
+                pv += m;
+                overlay(p, poly, 0, UINT32_MAX, -1, -1);
+            }
+        }
+    }
+    map.pixel_first[np] = uint32_t(map.regions.size());
+    reset();
+    return map;
+}
+
+VisibleMap CoverageAccumulator::finish_opaque() {
+    // Nothing transparent was recorded: the map's regions are the recorded pieces, grouped by pixel
+    // in front-to-back order (a counting sort: pixel_first[p] counts up to the end of pixel p, then
+    // each piece, taken from the last, is put at --pixel_first[its pixel]). The background (the
+    // free pieces) is not a region.
+    const size_t np = size_t(width_) * height_;
+    VisibleMap map(0, 0);
+    map.width = width_;
+    map.height = height_;
+    reserve_huge(map.pixel_first, np + 1);
+    map.pixel_first.assign(np + 1, 0);
+    uint32_t* pf = map.pixel_first.data();
+    for (const Raw& r : raw_) ++pf[r.pixel];
+    for (size_t p = 1; p < np; ++p) pf[p] += pf[p - 1];
+    pf[np] = np ? pf[np - 1] : 0;
+    reserve_huge(map.regions, raw_.size());
+    map.regions.resize(raw_.size());
+    for (size_t k = raw_.size(); k-- > 0;) {
+        const Raw& r = raw_[k];
+        VisibleRegion& reg = map.regions[--pf[r.pixel]];
+        reg.facet = r.facet;
+        reg.id = r.id;
+        reg.first = r.first;
+        reg.count = r.count;
+    }
+    map.points = std::move(raw_pts_);
+    raw_pts_ = {};
+    reset();
+    return map;
+}
+
+}  // namespace avis

@@ -1,0 +1,110 @@
+// load_mesh / load_input: file checks, the format by extension, one parser per format
+// (core/io/mesh_soup.hpp), then every face through add_face with id = its 0-based index in the file.
+#include "core/io/io.hpp"
+#include "core/io/mesh_soup.hpp"
+#include "core/io/internal/scene_checks.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+namespace avis {
+namespace {
+
+std::string lower_extension(const std::string& path) {
+    std::string e = std::filesystem::path(path).extension().string();
+    for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return e;
+}
+
+}  // namespace
+
+// Reads a whole file; the error names the file and says why it could not be read.
+Result<std::string> read_file_bytes(const std::string& path) {
+    std::error_code ec;
+    const auto st = std::filesystem::status(path, ec);
+    if (ec || !std::filesystem::exists(st)) return Error{path, 0, "cannot open: no such file"};
+    if (std::filesystem::is_directory(st)) return Error{path, 0, "cannot open: is a directory"};
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return Error{path, 0, std::string("cannot open: ") + std::strerror(errno)};
+    std::string data;
+    in.seekg(0, std::ios::end);
+    const std::streamoff size = in.tellg();
+    if (size < 0) return Error{path, 0, "cannot read: not a regular file"};
+    data.resize(size_t(size));
+    in.seekg(0);
+    in.read(data.data(), size);
+    if (!in) return Error{path, 0, std::string("cannot read: ") + std::strerror(errno)};
+    return data;
+}
+
+Result<MeshSoup> read_mesh_soup(const std::string& path) {
+    const std::string ext = lower_extension(path);
+    Result<MeshSoup> (*parse)(const std::string&, std::string_view) = nullptr;
+    if (ext == ".off") parse = parse_off;
+    else if (ext == ".obj") parse = parse_obj;
+    else if (ext == ".ply") parse = parse_ply;
+    else if (ext == ".stl") parse = parse_stl;
+    else if (ext == ".om") parse = parse_om;
+    else
+        return Error{path, 0, "unknown mesh format '" + ext + "' (expected .obj, .off, .ply, .stl, .om or a .json scene)"};
+    auto data = read_file_bytes(path);
+    if (!data) return data.error();
+    return parse(path, *data);
+}
+
+void add_soup(Scene& scene, const MeshSoup& m, int id_base, int material, int object, const Mat4& transform) {
+    const bool identity = transform == Mat4(1.0);
+    const glm::dmat3 normal_m = glm::transpose(glm::inverse(glm::dmat3(transform)));
+    auto point = [&](const Vec3& p) {
+        if (identity) return p;
+        const Vec4 q = transform * Vec4(p, 1.0);
+        return q.w == 1.0 ? Vec3(q) : Vec3(q) / q.w;
+    };
+    auto normal = [&](const Vec3& n) {
+        if (identity) return n;
+        const Vec3 t = normal_m * n;
+        const double l = glm::length(t);
+        return l > 0 ? t / l : t;
+    };
+    scene.report.input_vertices += m.points.size();
+    scene.report.warnings.insert(scene.report.warnings.end(), m.warnings.begin(), m.warnings.end());
+    scene.facets.reserve(scene.facets.size() + m.faces.size());
+    for (size_t f = 0; f < m.faces.size(); ++f) {
+        const std::vector<int>& face = m.faces[f];
+        Ring3 ring;
+        ring.reserve(face.size());
+        for (int v : face) ring.push_back(point(m.points[size_t(v)]));
+        std::vector<std::vector<Vec3>> nr;
+        std::vector<std::vector<Vec2>> uv;
+        if (f < m.face_normals.size() && !face.empty() && m.face_normals[f].size() == face.size()) {
+            nr.emplace_back();
+            for (int i : m.face_normals[f]) nr[0].push_back(normal(m.normals[size_t(i)]));
+        }
+        if (f < m.face_uvs.size() && !face.empty() && m.face_uvs[f].size() == face.size()) {
+            uv.emplace_back();
+            for (int i : m.face_uvs[f]) uv[0].push_back(m.uvs[size_t(i)]);
+        }
+        add_face(scene, id_base + int(f), {std::move(ring)}, material, object, std::move(nr), std::move(uv));
+    }
+}
+
+Result<Scene> load_mesh(const std::string& path) {
+    auto soup = read_mesh_soup(path);
+    if (!soup) return soup.error();
+    if (soup->faces.size() > size_t(std::numeric_limits<int>::max()))
+        return Error{path, 0, "too many faces for 32-bit facet ids"};
+    Scene scene;
+    add_soup(scene, *soup, 0, 0, 0, Mat4(1.0));
+    scene.objects.push_back(Object{std::filesystem::path(path).stem().string(), Mat4(1.0), 0, scene.facets.size()});
+    finish_report(scene);
+    return scene;
+}
+
+Result<Scene> load_input(const std::string& path) {
+    if (lower_extension(path) == ".json") return load_scene_file(path);
+    return load_mesh(path);
+}
+
+}  // namespace avis

@@ -1,0 +1,124 @@
+// Wavefront OBJ reader: "v x y z [w | r g b]", "vt u [v [w]]", "vn x y z", "f a[/t][/n] ..." with
+// 1-based or negative (relative) indices; other statements (o, g, s, usemtl, mtllib, l, p, ...)
+// are ignored. OpenMesh's OBJ reader removes repeated vertices from a face, drops the faces left
+// with fewer than 3 (so later face ids shift) and reads float coordinates, so avis parses OBJ
+// itself: every "f" statement is a face, in file order.
+#include "core/io/io.hpp"
+#include "core/io/mesh_soup.hpp"
+#include "core/io/internal/text_scan.hpp"
+
+namespace avis {
+namespace {
+
+struct Corner {
+    int64_t v = 0, t = 0, n = 0;  // raw file indices (0 = absent)
+};
+
+// "a", "a/b", "a//c", "a/b/c".
+bool split_corner(std::string_view tok, Corner& c) {
+    int64_t* slots[3] = {&c.v, &c.t, &c.n};
+    for (int k = 0; k < 3; ++k) {
+        const size_t slash = tok.find('/');
+        std::string_view part = tok.substr(0, slash);
+        if (!part.empty()) {
+            if (!parse_int(part, *slots[k]) || *slots[k] == 0) return false;  // OBJ indices start at 1
+        } else if (k == 0) {
+            return false;
+        }
+        if (slash == std::string_view::npos) return true;
+        tok.remove_prefix(slash + 1);
+    }
+    return false;  // more than two slashes
+}
+
+}  // namespace
+
+Result<MeshSoup> parse_obj(const std::string& path, std::string_view text) {
+    auto fail = [&](int line, std::string msg) { return Error{path, line, std::move(msg)}; };
+    TextScanner sc(text);
+    MeshSoup m;
+    struct Pending {
+        std::vector<Corner> corners;
+        int line;
+    };
+    std::vector<Pending> faces;
+    std::string_view tok;
+
+    while (sc.next(tok)) {
+        const int line = sc.line();
+        if (tok == "v" || tok == "vn" || tok == "vt") {
+            const bool is_v = tok == "v", is_vn = tok == "vn";
+            const char* what = is_v ? "vertex" : is_vn ? "normal" : "texture coordinate";
+            double c[3] = {0, 0, 0};
+            int k = 0;
+            while (k < 3 && sc.next_on_line(tok)) {
+                if (!parse_double(tok, c[k])) return fail(line, std::string(what) + ": bad number " + quoted(tok));
+                if (!std::isfinite(c[k])) return fail(line, std::string(what) + ": " + quoted(tok) + " is not finite");
+                ++k;
+            }
+            if (k < (is_v || is_vn ? 3 : 1))
+                return fail(line, std::string(what) + ": expected " + (is_v || is_vn ? "3 numbers" : "a number") +
+                                      ", found " + std::to_string(k));
+            if (m.points.size() + m.normals.size() + m.uvs.size() >= kMaxElements)
+                return fail(line, "more than " + std::to_string(kMaxElements) + " elements");
+            if (is_v) m.points.emplace_back(c[0], c[1], c[2]);
+            else if (is_vn) m.normals.emplace_back(c[0], c[1], c[2]);
+            else m.uvs.emplace_back(c[0], c[1]);
+        } else if (tok == "f" || tok == "fo") {
+            Pending p{{}, line};
+            while (sc.next_on_line(tok)) {
+                Corner c;
+                if (!split_corner(tok, c))
+                    return fail(line, "face: bad vertex reference " + quoted(tok));
+                // Negative indices count back from the last element defined so far.
+                const int64_t counts[3] = {int64_t(m.points.size()), int64_t(m.uvs.size()), int64_t(m.normals.size())};
+                int64_t* slots[3] = {&c.v, &c.t, &c.n};
+                const char* names[3] = {"vertex", "texture coordinate", "normal"};
+                for (int k = 0; k < 3; ++k) {
+                    if (*slots[k] >= 0) continue;
+                    const int64_t r = counts[k] + *slots[k] + 1;
+                    if (r < 1)
+                        return fail(line, "face: relative " + std::string(names[k]) + " index " +
+                                              std::to_string(*slots[k]) + " reaches before the first of the " +
+                                              std::to_string(counts[k]) + " defined so far");
+                    *slots[k] = r;
+                }
+                if (p.corners.size() >= kMaxElements) return fail(line, "face with too many vertices");
+                p.corners.push_back(c);
+            }
+            faces.push_back(std::move(p));
+            if (faces.size() >= kMaxElements) return fail(line, "more than " + std::to_string(kMaxElements) + " faces");
+        }
+        sc.skip_line();
+    }
+
+    // Positive indices may refer to elements defined later in the file (as OpenMesh allows).
+    const int64_t nv = int64_t(m.points.size()), nt = int64_t(m.uvs.size()), nn = int64_t(m.normals.size());
+    m.faces.reserve(faces.size());
+    for (const Pending& p : faces) {
+        std::vector<int> f, ft, fn;
+        bool all_t = !p.corners.empty(), all_n = !p.corners.empty();
+        for (const Corner& c : p.corners) {
+            if (c.v > nv)
+                return fail(p.line, "face: vertex index " + std::to_string(c.v) + " out of range (the file has " +
+                                        std::to_string(nv) + " vertices)");
+            if (c.t > nt)
+                return fail(p.line, "face: texture coordinate index " + std::to_string(c.t) +
+                                        " out of range (the file has " + std::to_string(nt) + ")");
+            if (c.n > nn)
+                return fail(p.line, "face: normal index " + std::to_string(c.n) + " out of range (the file has " +
+                                        std::to_string(nn) + ")");
+            f.push_back(int(c.v - 1));
+            all_t = all_t && c.t > 0;
+            all_n = all_n && c.n > 0;
+            ft.push_back(int(c.t - 1));
+            fn.push_back(int(c.n - 1));
+        }
+        m.faces.push_back(std::move(f));
+        m.face_uvs.push_back(all_t ? std::move(ft) : std::vector<int>{});
+        m.face_normals.push_back(all_n ? std::move(fn) : std::vector<int>{});
+    }
+    return m;
+}
+
+}  // namespace avis
