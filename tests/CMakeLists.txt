@@ -1,11 +1,11 @@
 # One Catch2 executable per test_*.cpp (tests/<folder>/ mirrors the sources they test), sharing
-# one compiled main and the test support library (the exact occlusion oracle); ctest discovers
-# the test cases.
+# one compiled main and the test support library (the exact occlusion oracle and the rational
+# visibility oracle, compiled once); ctest discovers the test cases.
 include(Catch)
 add_library(avis_catch_main OBJECT catch_main.cpp)
 target_link_libraries(avis_catch_main PUBLIC Catch2::Catch2)
 
-add_library(avis_test_support STATIC occlusion_oracle.cpp)
+add_library(avis_test_support STATIC occlusion_oracle.cpp oracle.cpp)
 target_include_directories(avis_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(avis_test_support PUBLIC avis_bsp avis_scanline avis_shadowvol avis_core)
 

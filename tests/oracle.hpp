@@ -1,5 +1,5 @@
-// The exact oracle of issue 5 (notes/exact-visibility.md section 6), independent of the
-// accumulator: exact rational arithmetic (CGAL Epeck, lazy exact) on the projected facets.
+// The exact visibility oracle of the tests, independent of every producer: exact rational
+// arithmetic (CGAL Epeck, lazy exact) on the projected facets.
 //   1. The arrangement of every ring edge, the pixel grid lines, and for every pair of facets the
 //      projection of the line where their planes meet (clipped to the image): inside each face of
 //      it the set of facets covering a point and their depth order are constant.
@@ -9,26 +9,17 @@
 //      z_ndc): the nearest opaque one is seen, the transparent ones in front are its layers.
 //   3. The exact area of the face (outer boundary minus holes): it lies in one pixel.
 // Small scenes only: the cost grows with the square of the facet count.
+// Compiled once in the test support library (tests/oracle.cpp): the arrangement code is the
+// slowest thing to compile in the tests, so this header names no CGAL type.
 #pragma once
 
 #include "core/project.hpp"
 
-#include <CGAL/Arr_segment_traits_2.h>
-#include <CGAL/Arrangement_2.h>
-#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
-
-#include <algorithm>
-#include <cmath>
 #include <map>
+#include <utility>
 #include <vector>
 
 namespace avis::oracle {
-
-using EK = CGAL::Exact_predicates_exact_constructions_kernel;
-using FT = EK::FT;
-using EP = EK::Point_2;
-using Traits = CGAL::Arr_segment_traits_2<EK>;
-using Arr = CGAL::Arrangement_2<Traits>;
 
 // One face of visibility inside one pixel.
 struct Piece {
@@ -38,212 +29,26 @@ struct Piece {
     double area = 0;
 };
 
-// Exact depth plane z = a x + b y + c of a projected facet.
-struct DepthPlane {
-    FT a, b, c;
-    bool ok = false;
-};
+// The visible pieces of `facets` in a width x height image. `transparent[k]` says whether
+// facets[k] is transparent. Pieces are keyed by facets[k].facet.
+std::vector<Piece> visible_pieces(const std::vector<ScreenFacet>& facets, const std::vector<bool>& transparent,
+                                  int width, int height);
 
-// The plane through three of the facet's projected vertices: the
-// first, the one farthest from it, and the one farthest from the line of those two (the choice of
-// scanline/exact_sweep.cpp: a triple that is collinear in world space projects to a sliver whose
-// plane extrapolates the depth wildly, so "the first non-collinear triple" is not enough).
-inline DepthPlane depth_plane(const ScreenFacet& f) {
-    std::vector<Vec3> pts;
-    for (const ScreenRing& r : f.rings)
-        for (const ScreenVertex& v : r) pts.push_back(v.p);
-    DepthPlane d;
-    if (pts.size() < 3) return d;
-    size_t qi = 0, ri = 0;
-    double best = -1;
-    for (size_t k = 1; k < pts.size(); ++k) {
-        const double dd = (pts[k].x - pts[0].x) * (pts[k].x - pts[0].x) + (pts[k].y - pts[0].y) * (pts[k].y - pts[0].y);
-        if (dd > best) best = dd, qi = k;
-    }
-    best = -1;
-    for (size_t k = 1; k < pts.size(); ++k) {
-        const double c = std::fabs((pts[qi].x - pts[0].x) * (pts[k].y - pts[0].y) - (pts[qi].y - pts[0].y) * (pts[k].x - pts[0].x));
-        if (c > best) best = c, ri = k;
-    }
-    const Vec3 &p = pts[0], &q = pts[qi], &r = pts[ri];
-    if (CGAL::collinear(EP(p.x, p.y), EP(q.x, q.y), EP(r.x, r.y))) return d;
-    EK::Plane_3 pl(EK::Point_3(p.x, p.y, p.z), EK::Point_3(q.x, q.y, q.z), EK::Point_3(r.x, r.y, r.z));
-    // A x + B y + C z + D = 0, C != 0 since the projection is not degenerate.
-    d.a = -pl.a() / pl.c();
-    d.b = -pl.b() / pl.c();
-    d.c = -pl.d() / pl.c();
-    d.ok = true;
-    return d;
-}
-
-// Even-odd containment of a point that lies on no ring edge.
-inline bool inside(const ScreenFacet& f, const EP& p) {
-    bool in = false;
-    for (const ScreenRing& r : f.rings)
-        for (size_t k = 0; k < r.size(); ++k) {
-            EP a(r[k].p.x, r[k].p.y), b(r[(k + 1) % r.size()].p.x, r[(k + 1) % r.size()].p.y);
-            if ((a.y() > p.y()) == (b.y() > p.y())) continue;
-            // Crossing of the horizontal through p: is it to the right of p?
-            const CGAL::Orientation o = CGAL::orientation(a, b, p);
-            if ((b.y() > a.y()) == (o == CGAL::LEFT_TURN)) in = !in;
-        }
-    return in;
-}
-
-// The segments of an arrangement of visibility, in the order they are added.
-struct Segments {
-    std::vector<Traits::X_monotone_curve_2> segs;
-    void add(const EP& a, const EP& b) {
-        if (a != b) segs.emplace_back(a, b);
-    }
-    // Every ring edge of f.
-    void edges(const ScreenFacet& f) {
-        for (const ScreenRing& r : f.rings)
-            for (size_t k = 0; k < r.size(); ++k)
-                add(EP(r[k].p.x, r[k].p.y), EP(r[(k + 1) % r.size()].p.x, r[(k + 1) % r.size()].p.y));
-    }
-    // The pixel grid lines of a width x height image.
-    void grid(int width, int height) {
-        for (int i = 0; i <= width; ++i) add(EP(i, 0), EP(i, height));
-        for (int j = 0; j <= height; ++j) add(EP(0, j), EP(width, j));
-    }
-    // The line where two depth planes meet, clipped to the image (none if either is missing or
-    // they are parallel).
-    void meet(const DepthPlane& p, const DepthPlane& q, int width, int height) {
-        if (!p.ok || !q.ok) return;
-        const FT a = p.a - q.a, b = p.b - q.b, c = p.c - q.c;
-        if (a == 0 && b == 0) return;
-        const EK::Line_2 line(a, b, c);
-        const EK::Iso_rectangle_2 box(EP(0, 0), EP(width, height));
-        if (auto x = CGAL::intersection(line, box))
-            if (const EK::Segment_2* s = boost::get<EK::Segment_2>(&*x)) add(s->source(), s->target());
-    }
-    Arr arrangement() const {
-        Arr arr;
-        CGAL::insert(arr, segs.begin(), segs.end());
-        return arr;
-    }
-};
-
-// A bounded face of an arrangement that lies in one pixel of a width x height image: an interior
-// point, the pixel holding it and the exact area.
-struct FaceSample {
-    EP pt;
-    size_t pixel = 0;
-    FT area = 0;
-};
-
-// The sample of a bounded face: false for a degenerate face or one outside the image. The interior
-// point is on a vertical line between the two smallest vertex abscissae, midway between two
-// boundary crossings.
-inline bool face_sample(Arr::Face_const_handle face, int width, int height, FaceSample& s) {
-    // Boundary: the outer ccb and the holes.
-    std::vector<Arr::Ccb_halfedge_const_circulator> ccbs{face->outer_ccb()};
-    for (auto h = face->holes_begin(); h != face->holes_end(); ++h) ccbs.push_back(*h);
-    FT xmin = face->outer_ccb()->source()->point().x();
-    std::vector<FT> xs;
-    FT area = 0;
-    for (size_t c = 0; c < ccbs.size(); ++c) {
-        auto e = ccbs[c];
-        FT a = 0;
-        do {
-            const EP& p = e->source()->point();
-            const EP& q = e->target()->point();
-            a += p.x() * q.y() - q.x() * p.y();
-            xs.push_back(p.x());
-            if (c == 0 && p.x() < xmin) xmin = p.x();
-        } while (++e != ccbs[c]);
-        area += c == 0 ? CGAL::abs(a) / 2 : -CGAL::abs(a) / 2;
-    }
-    FT xnext = xmin;
-    bool have = false;
-    for (const FT& x : xs)
-        if (x > xmin && (!have || x < xnext)) xnext = x, have = true;
-    if (!have) return false;  // degenerate face
-    const FT x0 = (xmin + xnext) / 2;
-    std::vector<FT> ys;
-    for (size_t c = 0; c < ccbs.size(); ++c) {
-        auto e = ccbs[c];
-        do {
-            const EP& p = e->source()->point();
-            const EP& q = e->target()->point();
-            if ((p.x() < x0) != (q.x() < x0)) ys.push_back(p.y() + (q.y() - p.y()) * (x0 - p.x()) / (q.x() - p.x()));
-        } while (++e != ccbs[c]);
-    }
-    std::sort(ys.begin(), ys.end());
-    // Each edge is seen once per side of the face: an edge with the face on both sides (an
-    // antenna) gives a repeated crossing. The first interval between distinct crossings that is
-    // inside by the even-odd count holds an interior point.
-    bool found = false;
-    EP pt;
-    for (size_t k = 0; k + 1 < ys.size(); k += 2)
-        if (ys[k] < ys[k + 1]) {
-            pt = EP(x0, (ys[k] + ys[k + 1]) / 2);
-            found = true;
-            break;
-        }
-    if (!found) return false;
-    if (pt.x() < 0 || pt.y() < 0 || pt.x() > width || pt.y() > height) return false;
-    int i = int(std::floor(CGAL::to_double(pt.x()))), j = int(std::floor(CGAL::to_double(pt.y())));
-    while (FT(i) > pt.x()) --i;
-    while (FT(i + 1) < pt.x()) ++i;
-    while (FT(j) > pt.y()) --j;
-    while (FT(j + 1) < pt.y()) ++j;
-    if (i < 0 || j < 0 || i >= width || j >= height) return false;
-    s.pt = pt;
-    s.pixel = size_t(j) * width + i;
-    s.area = area;
-    return true;
-}
-
-// `transparent[k]` says whether facets[k] is transparent. Pieces are keyed by facets[k].facet.
-inline std::vector<Piece> visible_pieces(const std::vector<ScreenFacet>& facets, const std::vector<bool>& transparent,
-                                         int width, int height) {
-    Segments segs;
-    for (const ScreenFacet& f : facets) segs.edges(f);
-    segs.grid(width, height);
-    std::vector<DepthPlane> planes;
-    for (const ScreenFacet& f : facets) planes.push_back(depth_plane(f));
-    for (size_t f = 0; f < facets.size(); ++f)
-        for (size_t g = f + 1; g < facets.size(); ++g) segs.meet(planes[f], planes[g], width, height);
-    const Arr arr = segs.arrangement();
-
-    std::vector<Piece> out;
-    for (auto fit = arr.faces_begin(); fit != arr.faces_end(); ++fit) {
-        FaceSample s;
-        if (fit->is_unbounded() || !face_sample(fit, width, height, s)) continue;
-        std::vector<std::pair<FT, size_t>> cover;
-        for (size_t f = 0; f < facets.size(); ++f)
-            if (planes[f].ok && inside(facets[f], s.pt))
-                cover.emplace_back(planes[f].a * s.pt.x() + planes[f].b * s.pt.y() + planes[f].c, f);
-        std::sort(cover.begin(), cover.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
-        Piece piece;
-        piece.pixel = s.pixel;
-        for (const auto& [z, f] : cover) {
-            if (transparent[f]) {
-                piece.layers.push_back(facets[f].facet);
-            } else {
-                piece.facet = facets[f].facet;
-                break;
-            }
-        }
-        if (piece.facet < 0 && piece.layers.empty()) continue;
-        piece.area = CGAL::to_double(s.area);
-        out.push_back(std::move(piece));
-    }
-    return out;
-}
+// The exact shadowed area of each pixel (row-major, width x height) under one light, from the
+// projected opaque facets and the projected shadow polygons (`caster[s]`: the facet index, as
+// ScreenFacet::facet, of the facet casting shadow[s]; `sign[s]`: its +1 / -1 count), with the
+// counter starting at c0 at the eye. The arrangement of the facets' edges, the shadow polygons'
+// edges, the pixel grid, the lines where two facets' depth planes meet and the lines where a
+// polygon's depth plane meets a facet's: in each face the visible facet and the counter are
+// constant; at an interior point, C = c0 + the signs of the polygons (not cast by the visible
+// facet) that contain it and are strictly nearer than the visible facet, and the face is
+// shadowed when C > 0.
+std::vector<double> shadowed_area(const std::vector<ScreenFacet>& facets, const std::vector<ScreenFacet>& shadow,
+                                  const std::vector<int>& caster, const std::vector<int>& sign, int c0, int width,
+                                  int height);
 
 // Area per (pixel, opaque facet, layers).
 using AreaKey = std::pair<size_t, std::vector<int>>;  // pixel, {facet, layers...}
-inline std::map<AreaKey, double> by_key(const std::vector<Piece>& pieces) {
-    std::map<AreaKey, double> m;
-    for (const Piece& p : pieces) {
-        std::vector<int> k{p.facet};
-        k.insert(k.end(), p.layers.begin(), p.layers.end());
-        m[{p.pixel, k}] += p.area;
-    }
-    return m;
-}
+std::map<AreaKey, double> by_key(const std::vector<Piece>& pieces);
 
 }  // namespace avis::oracle

@@ -162,20 +162,15 @@ private:
 };
 
 // The exact shadowed area (light 0) of each pixel, in rational arithmetic on the projected
-// doubles (x, y, ndc z), independent of the split: the arrangement of the projected facets' edges,
-// the pixel grid, the lines where two facets' depth planes meet, the projected shadow polygons'
-// edges and the lines where a polygon's depth plane meets a facet's. In each face the visible facet
-// and the counter are constant; at an interior point, C = c0 + the signs of the polygons (not cast
-// by the visible facet) that contain it and are strictly nearer than the visible facet.
+// doubles (x, y, ndc z), independent of the split (oracle::shadowed_area): the projected opaque
+// facets and the projected shadow polygons of light 0.
 inline std::vector<double> shadowed_area(const Shader& shader, const std::vector<ShadowPolygon>& polys, int c0) {
-    using namespace oracle;
     const Camera& cam = shader.camera();
-    const int W = cam.width, H = cam.height;
     const ProjectedScene proj = project_scene(shader);
     std::vector<ScreenFacet> facets;
     for (int f : proj.opaque) facets.push_back(proj.facets[f]);
     std::vector<ScreenFacet> shadow;
-    std::vector<const ShadowPolygon*> src;
+    std::vector<int> caster, sign;
     for (const ShadowPolygon& p : polys) {
         if (p.sign == 0 || p.light != 0) continue;
         std::vector<ClipRing> rings(1);
@@ -183,43 +178,10 @@ inline std::vector<double> shadowed_area(const Shader& shader, const std::vector
         ScreenFacet sf;
         if (!project_facet(cam, rings, 0, -1, sf)) continue;
         shadow.push_back(sf);
-        src.push_back(&p);
+        caster.push_back(p.caster);
+        sign.push_back(p.sign);
     }
-    Segments segs;
-    for (const ScreenFacet& f : facets) segs.edges(f);
-    for (const ScreenFacet& f : shadow) segs.edges(f);
-    segs.grid(W, H);
-    std::vector<DepthPlane> fp, sp;
-    for (const ScreenFacet& f : facets) fp.push_back(depth_plane(f));
-    for (const ScreenFacet& f : shadow) sp.push_back(depth_plane(f));
-    for (size_t f = 0; f < facets.size(); ++f) {
-        for (size_t g = f + 1; g < facets.size(); ++g) segs.meet(fp[f], fp[g], W, H);
-        for (size_t s = 0; s < shadow.size(); ++s) segs.meet(fp[f], sp[s], W, H);
-    }
-    const Arr arr = segs.arrangement();
-    std::vector<double> out(size_t(W) * H, 0.0);
-    for (auto fit = arr.faces_begin(); fit != arr.faces_end(); ++fit) {
-        FaceSample face;  // an interior point, its pixel and the face's area (as in oracle.hpp)
-        if (fit->is_unbounded() || !face_sample(fit, W, H, face)) continue;
-        const EP& pt = face.pt;
-        // The visible facet: the nearest opaque one containing pt.
-        int seen = -1;
-        FT zseen = 0;
-        for (size_t f = 0; f < facets.size(); ++f) {
-            if (!fp[f].ok || !inside(facets[f], pt)) continue;
-            const FT z = fp[f].a * pt.x() + fp[f].b * pt.y() + fp[f].c;
-            if (seen < 0 || z < zseen) seen = int(f), zseen = z;
-        }
-        if (seen < 0) continue;
-        int C = c0;
-        for (size_t s = 0; s < shadow.size(); ++s) {
-            if (src[s]->caster == facets[seen].facet || !sp[s].ok || !inside(shadow[s], pt)) continue;
-            const FT z = sp[s].a * pt.x() + sp[s].b * pt.y() + sp[s].c;
-            if (z < zseen) C += src[s]->sign;
-        }
-        if (C > 0) out[face.pixel] += CGAL::to_double(face.area);
-    }
-    return out;
+    return oracle::shadowed_area(facets, shadow, caster, sign, c0, cam.width, cam.height);
 }
 
 // Shadowed area (light 0) per pixel of a split map, and covered area per pixel and facet.
