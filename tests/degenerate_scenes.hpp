@@ -1,7 +1,7 @@
-// Degenerate scenes of DESIGN.md shared by the scanline tests (ids against the z-buffer) and the
-// exact-coverage tests (both exact producers against each other and the oracle): coplanar
-// overlapping facets with a T-junction, three slabs overlapping cyclically, facets crossing the
-// eye plane.
+// Degenerate scenes and their cameras, shared by the tests of every algorithm: the scanline and
+// the BSP painter (ids against the z-buffer) and the exact-coverage tests (both exact producers
+// against each other and the oracle): coplanar overlapping facets with a T-junction, three slabs
+// overlapping cyclically, facets crossing the eye plane.
 #pragma once
 
 #include "scanline_testing.hpp"
@@ -66,6 +66,19 @@ inline Camera eye_plane_camera(const Scene& s, int w, int h) {
     spec.width = w;
     spec.height = h;
     spec.fov_deg = 70;
+    return make_camera(spec, s.bounds()).value();
+}
+
+// Looks down -z at the square [-8, 8]^2 with a parallel projection: raster = 4 (x + 8), 4 (8 - y)
+// up to the rounding of the camera matrices, so grid points land on (or within ulps of) pixel
+// corners, centres and scanlines.
+inline Camera grid_camera(const Scene& s) {
+    CameraSpec spec;
+    spec.eye = {0, 0, 10};
+    spec.target = {0, 0, 0};
+    spec.fov_deg = 2 * std::atan(0.8) * 180 / M_PI;  // h = 10 tan(fov / 2) = 8
+    spec.width = spec.height = 64;
+    spec.ortho = true;
     return make_camera(spec, s.bounds()).value();
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "core/camera.hpp"
+#include "core/depth_tie.hpp"
 #include "core/error.hpp"
 #include "core/fill.hpp"
 #include "core/generators.hpp"
@@ -88,7 +89,7 @@ inline Camera camera_for(const Scene& s, int w, int h, bool ortho = false, doubl
 struct Comparison {
     size_t samples = 0, covered = 0;
     size_t mismatches = 0;   // ids differ
-    size_t near_ties = 0;    // ... where the two facets' z-buffer depths agree to 1e-10
+    size_t ties = 0;         // ... at an exact depth tie of the two ids (core/depth_tie.hpp)
     size_t colour_diffs = 0; // ids equal but colours differ
     std::string first;       // the first mismatch that is not a tie
 };
@@ -106,7 +107,9 @@ inline bool zbuffer_depth(const ProjectedScene& proj, int f, int W, int i, int j
     return hit;
 }
 
-// Renders with the z-buffer and with the scanline in `mode` and compares sample by sample.
+// Renders with the z-buffer and with the scanline in `mode` and compares sample by sample; a
+// disagreement is forgiven only at an exact depth tie (DepthTieRule on the projected scene both
+// algorithms render).
 inline Comparison compare(const Scene& scene, const Camera& cam, ScanlineMode mode,
                           ShadingMode shading = ShadingMode::flat, int threads = 0) {
     Shader shader(scene, cam, shading);
@@ -114,6 +117,7 @@ inline Comparison compare(const Scene& scene, const Camera& cam, ScanlineMode mo
     const SampleImage z = render_zbuffer(shader, st, threads);
     const SampleImage s = render_scanline(shader, st, mode, threads);
     const ProjectedScene proj = project_scene(shader);
+    const DepthTieRule rule(scene, proj);
     std::vector<int> index_of_id(size_t(scene.max_id() + 1), -1);
     for (size_t f = 0; f < scene.facets.size(); ++f) index_of_id[scene.facets[f].id] = int(f);
     Comparison c;
@@ -126,17 +130,16 @@ inline Comparison compare(const Scene& scene, const Camera& cam, ScanlineMode mo
         }
         ++c.mismatches;
         const int i = int(k % cam.width), j = int(k / cam.width);
-        double za = 0, zb = 0;
-        const bool tie = z.id[k] >= 0 && s.id[k] >= 0 &&
-                         zbuffer_depth(proj, index_of_id[z.id[k]], cam.width, i, j, za) &&
-                         zbuffer_depth(proj, index_of_id[s.id[k]], cam.width, i, j, zb) &&
-                         std::abs(za - zb) <= 1e-10;
-        if (tie) ++c.near_ties;
+        const SampleTruth truth = rule.classify(i, j, z.id[k], s.id[k]);
+        if (truth.tie()) ++c.ties;
         else if (c.first.empty()) {
+            double za = 0, zb = 0;
+            if (z.id[k] >= 0) zbuffer_depth(proj, index_of_id[z.id[k]], cam.width, i, j, za);
+            if (s.id[k] >= 0) zbuffer_depth(proj, index_of_id[s.id[k]], cam.width, i, j, zb);
             std::ostringstream o;
             o.precision(17);
             o << "sample (" << i << ", " << j << "): zbuffer id " << z.id[k] << " z " << za << ", scanline id "
-              << s.id[k] << " z " << zb;
+              << s.id[k] << " z " << zb << " (exact rule, a = zbuffer: " << truth.str() << ")";
             c.first = o.str();
         }
     }

@@ -36,11 +36,4 @@ inline Camera camera(const Scene& sc, int w, int h, Vec3 eye = {0.4, 0.5, 4}, Ve
     return *make_camera(s, sc.bounds());
 }
 
-// Fraction of samples where two id images differ.
-inline double id_mismatch(const SampleImage& a, const SampleImage& b) {
-    size_t n = 0;
-    for (size_t k = 0; k < a.id.size(); ++k) n += a.id[k] != b.id[k];
-    return double(n) / a.id.size();
-}
-
 }  // namespace avis::test

@@ -1,9 +1,12 @@
 // The BSP's traversal and painter's rendering: the back-to-front order agrees with depth for every
 // pair of overlapping fragments (random, piercing and cyclically overlapping triangles); the
-// painter's ids equal the z-buffer's at every pixel centre except depth ties, on random scenes, a
+// painter's ids equal the z-buffer's at every pixel centre except exact depth ties, on random scenes, a
 // closed mesh and degenerate scenes; the output does not depend on the thread count.
 #include "bsp_testing.hpp"
+#include "degenerate_scenes.hpp"
 
+#include "core/depth_tie.hpp"
+#include "core/samples.hpp"
 #include "core/zbuffer.hpp"
 
 #include <catch2/catch.hpp>
@@ -78,22 +81,21 @@ SampleImage zb_image(const Scene& sc, const Camera& cam) {
     return render_zbuffer(sh, st, 1);
 }
 
-// Samples where the ids differ and the two facets' depths along the sample's ray are not tied.
+// Samples where the ids differ and the difference is not an exact depth tie (core/depth_tie.hpp,
+// on the projected scene both renderers share).
 size_t untied_mismatches(const Scene& sc, const Camera& cam, const SampleImage& a, const SampleImage& b) {
-    std::vector<int> by_id(sc.max_id() + 1, -1);
-    for (size_t i = 0; i < sc.facets.size(); ++i) by_id[sc.facets[i].id] = int(i);
+    const Shader sh(sc, cam, ShadingMode::phong);
+    const ProjectedScene proj = project_scene(sh);
+    const DepthTieRule rule(sc, proj);
     size_t bad = 0;
     for (int j = 0; j < cam.height; ++j)
         for (int i = 0; i < cam.width; ++i) {
             const size_t s = size_t(j) * cam.width + i;
             if (a.id[s] == b.id[s]) continue;
-            if (a.id[s] >= 0 && b.id[s] >= 0) {
-                const Vec2 r(i + 0.5, j + 0.5);
-                const double da = ray_depth(cam, r, sc.facets[by_id[a.id[s]]].rings[0]);
-                const double db = ray_depth(cam, r, sc.facets[by_id[b.id[s]]].rings[0]);
-                if (std::abs(da - db) <= 1e-7 * std::abs(da)) continue;  // a tie (piercing line, coplanar)
-            }
-            UNSCOPED_INFO("sample " << i << "," << j << ": bsp " << a.id[s] << " zbuffer " << b.id[s]);
+            const SampleTruth truth = rule.classify(i, j, a.id[s], b.id[s]);
+            if (truth.tie()) continue;
+            UNSCOPED_INFO("sample " << i << "," << j << ": bsp " << a.id[s] << " zbuffer " << b.id[s] << " ("
+                                    << truth.str() << ", a = bsp)");
             ++bad;
         }
     return bad;
@@ -279,4 +281,16 @@ TEST_CASE("degenerate scenes render like the z-buffer", "[bsp][degenerate]") {
         CHECK(compare_with_zbuffer(sc, camera(sc, 100, 100, {0.5, 1.2, 3})) == 0);
         CHECK(compare_with_zbuffer(sc, camera(sc, 100, 100, {0.5, 1.2, 3}), "first") == 0);
     }
+}
+
+TEST_CASE("the shared degenerate scenes render like the z-buffer", "[bsp][degenerate]") {
+    // tests/degenerate_scenes.hpp, with the cameras the scanline and exact tests use.
+    const Scene t = degenerate::coplanar_and_t_junction();
+    CHECK(compare_with_zbuffer(t, degenerate::grid_camera(t)) == 0);
+    CHECK(compare_with_zbuffer(t, degenerate::grid_camera(t), "first") == 0);
+    const Scene c = degenerate::cyclic_slabs();
+    CHECK(compare_with_zbuffer(c, degenerate::grid_camera(c)) == 0);
+    CHECK(compare_with_zbuffer(c, scantest::camera_for(c, 200, 200)) == 0);
+    const Scene e = degenerate::eye_plane_scene();
+    CHECK(compare_with_zbuffer(e, degenerate::eye_plane_camera(e, 200, 150)) == 0);
 }

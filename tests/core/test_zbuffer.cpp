@@ -1,7 +1,9 @@
-// The z-buffer reference: ids against the independent ray caster, transparency, ties,
+// The z-buffer reference: ids against the independent ray caster (up to exact depth ties),
+// transparency, ties,
 // supersampling filters and thread-count independence.
 #include "support.hpp"
 
+#include "core/depth_tie.hpp"
 #include "core/raycast.hpp"
 #include "core/zbuffer.hpp"
 
@@ -21,6 +23,26 @@ SampleImage rc(const Scene& sc, const Camera& cam) {
     Stats st;
     return render_raycast(sh, st);
 }
+// Samples where the ids of a and b differ other than at an exact depth tie (core/depth_tie.hpp on
+// the projected scene). The ray caster works in world space, independently of the projection:
+// it can only disagree with the projected scene's truth within rounding of an edge or a
+// piercing line, which no pixel centre of these scenes is.
+size_t untied(const Scene& sc, const Camera& cam, const SampleImage& a, const SampleImage& b) {
+    const Shader sh(sc, cam, ShadingMode::flat);
+    const ProjectedScene proj = project_scene(sh);
+    const DepthTieRule rule(sc, proj);
+    size_t n = 0;
+    for (int y = 0; y < cam.height; ++y)
+        for (int x = 0; x < cam.width; ++x) {
+            const size_t k = size_t(y) * cam.width + x;
+            if (a.id[k] == b.id[k]) continue;
+            const SampleTruth t = rule.classify(x, y, a.id[k], b.id[k]);
+            if (t.tie()) continue;
+            UNSCOPED_INFO("sample " << x << "," << y << ": " << a.id[k] << " vs " << b.id[k] << " (" << t.str() << ")");
+            ++n;
+        }
+    return n;
+}
 }  // namespace
 
 TEST_CASE("z-buffer ids match a brute-force ray caster on random scenes", "[zbuffer]") {
@@ -28,9 +50,8 @@ TEST_CASE("z-buffer ids match a brute-force ray caster on random scenes", "[zbuf
         const Scene sc = random_triangles(40, seed);
         for (bool ortho : {false, true}) {
             const Camera cam = camera(sc, 96, 80, {0.7 * seed - 2, 0.5, 3.5}, {0, 0, 0}, ortho);
-            const double m = id_mismatch(zb(sc, cam), rc(sc, cam));
             INFO("seed " << seed << " ortho " << ortho);
-            CHECK(m < 0.004);  // only samples within rounding of an edge or a piercing line may differ
+            CHECK(untied(sc, cam, zb(sc, cam), rc(sc, cam)) == 0);
         }
     }
 }
@@ -39,7 +60,7 @@ TEST_CASE("z-buffer on a closed sphere: ids match the ray caster, no holes in th
     const Scene sc = sphere(24);
     const Camera cam = camera(sc, 128, 128, {0.3, 0.4, 3});
     const SampleImage a = zb(sc, cam), b = rc(sc, cam);
-    CHECK(id_mismatch(a, b) < 0.004);
+    CHECK(untied(sc, cam, a, b) == 0);
     // Every sample whose ray passes well inside the silhouette is covered.
     const Vec3 c = cam.raster(cam.clip(Vec3(0)));
     size_t inside = 0;
@@ -67,7 +88,7 @@ TEST_CASE("facets crossing the eye plane are clipped, never wrapped around", "[z
     s.width = s.height = 64;
     const Camera cam = *make_camera(s, sc.bounds());
     const SampleImage a = zb(sc, cam), b = rc(sc, cam);
-    CHECK(id_mismatch(a, b) < 0.01);
+    CHECK(untied(sc, cam, a, b) == 0);
     // Nothing of the floor may appear in the upper half of the image (it lies below the eye).
     for (int j = 0; j < 31; ++j)
         for (int i = 0; i < 64; ++i) CHECK(a.id[size_t(j) * 64 + i] != 0);

@@ -1,4 +1,4 @@
-// The scanline algorithm on the degenerate scenes of DESIGN.md (zero-area facets, repeated and
+// The scanline algorithm on degenerate scenes (zero-area facets, repeated and
 // collinear vertices, coplanar and duplicated facets, T-junctions, cyclic overlaps, facets
 // crossing the eye plane, huge and tiny coordinates) and on horizontal edges and vertices on
 // scanlines and pixel centres: no crash, and the z-buffer's ids at every pixel centre (except at
@@ -17,9 +17,9 @@ void check_both(const Scene& scene, const Camera& cam) {
     for (ScanlineMode mode : {ScanlineMode::span, ScanlineMode::zbuf}) {
         const Comparison c = compare(scene, cam, mode);
         INFO("mode " << (mode == ScanlineMode::span ? "span" : "zbuf") << " covered " << c.covered << " mismatches "
-                     << c.mismatches << " near ties " << c.near_ties << " first: " << c.first);
+                     << c.mismatches << " ties " << c.ties << " first: " << c.first);
         CHECK(c.covered > 0);
-        CHECK(c.mismatches == c.near_ties);
+        CHECK(c.mismatches == c.ties);
         if (mode == ScanlineMode::zbuf) CHECK(c.mismatches == 0);
         CHECK(c.colour_diffs == 0);
     }
@@ -31,18 +31,7 @@ SampleImage render(const Scene& scene, const Camera& cam, ScanlineMode mode) {
     return render_scanline(shader, st, mode);
 }
 
-// Looks down -z at the square [-8, 8]^2 with a parallel projection: raster = 4 (x + 8), 4 (8 - y)
-// up to the rounding of the camera matrices, so grid points land on (or within ulps of) pixel
-// corners, centres and scanlines.
-Camera grid_camera(const Scene& s) {
-    CameraSpec spec;
-    spec.eye = {0, 0, 10};
-    spec.target = {0, 0, 0};
-    spec.fov_deg = 2 * std::atan(0.8) * 180 / M_PI;  // h = 10 tan(fov / 2) = 8
-    spec.width = spec.height = 64;
-    spec.ortho = true;
-    return make_camera(spec, s.bounds()).value();
-}
+using degenerate::grid_camera;
 
 }  // namespace
 
@@ -157,14 +146,17 @@ TEST_CASE("horizontal edges, vertices on scanlines and pixel centres, shared ver
     }
     stairs.push_back({-7.875, -7.875 + 12 * 1.125});
     s.facets.push_back(planar_facet(0, {stairs}, 0.125, 0, 1));
-    // A fan of triangles around a vertex on a pixel centre, tilted, behind the staircase.
+    // A fan of triangles around a vertex on a pixel centre, tilted, piercing the staircase along
+    // y = x + 4 - 1/8, which passes between the grid camera's pixel centres (y - x = 0 mod 1/4
+    // there): on a centre, the z-buffer's rounded depths can pick the facet that the exact rule
+    // finds farther (by 1e-16 in ndc z), a real disagreement that no tolerance may excuse.
     const int n = 24;
     for (int k = 0; k < n; ++k) {
         const double a0 = 2 * M_PI * k / n, a1 = 2 * M_PI * (k + 1) / n;
         Ring2 t{{0.125, 0.125},
                 {std::round((0.125 + 6 * std::cos(a0)) * 8) / 8, std::round((0.125 + 6 * std::sin(a0)) * 8) / 8},
                 {std::round((0.125 + 6 * std::cos(a1)) * 8) / 8, std::round((0.125 + 6 * std::sin(a1)) * 8) / 8}};
-        s.facets.push_back(planar_facet(1 + k, {t}, -0.125, 0.25, 0));
+        s.facets.push_back(planar_facet(1 + k, {t}, -0.125, 0.25, 1.0 / 32));
     }
     const Camera cam = grid_camera(s);
     check_both(s, cam);

@@ -11,11 +11,11 @@ using namespace avis::scantest;
 namespace {
 
 void check(const Comparison& c, ScanlineMode mode) {
-    INFO("samples " << c.samples << " covered " << c.covered << " mismatches " << c.mismatches << " near ties "
-                    << c.near_ties << " first: " << c.first);
+    INFO("samples " << c.samples << " covered " << c.covered << " mismatches " << c.mismatches << " ties "
+                    << c.ties << " first: " << c.first);
     CHECK(c.covered > 0);
-    if (getenv("SCANTEST_VERBOSE")) printf("covered %zu mismatches %zu ties %zu\n", c.covered, c.mismatches, c.near_ties);
-    CHECK(c.mismatches == c.near_ties);  // every disagreement is a depth tie
+    if (getenv("SCANTEST_VERBOSE")) printf("covered %zu mismatches %zu ties %zu\n", c.covered, c.mismatches, c.ties);
+    CHECK(c.mismatches == c.ties);  // every disagreement is a depth tie
     CHECK(c.colour_diffs == 0);          // same visible facet, same colour (core's deferred shading)
     // The line z-buffer computes core fill's very depths: not even ties differ.
     if (mode == ScanlineMode::zbuf) CHECK(c.mismatches == 0);
@@ -141,6 +141,6 @@ TEST_CASE("supersampled through core: ssaa and bartlett frames equal the z-buffe
         CHECK(z.alpha.data == c.alpha.data);  // coverage is core fill's, sample for sample
         size_t differ = 0;
         for (size_t k = 0; k < z.ids.data.size(); ++k) differ += z.ids.data[k] != c.ids.data[k];
-        CHECK(differ <= z.ids.data.size() / 1000);  // depth ties only (none expected here)
+        CHECK(differ == 0);  // no depth tie in this scene
     }
 }

@@ -67,6 +67,7 @@ TEST_CASE("exact sweep: a triangle fan covers its pixels exactly once (no confla
     for (size_t p = 0; p < m.pixel_count(); ++p) CHECK(std::fabs(m.covered(p) - 1.0) <= 1e-12);
 }
 
+#include "core/depth_tie.hpp"
 #include "core/exact/exact_render.hpp"
 #include "scanline_testing.hpp"
 
@@ -79,7 +80,7 @@ TEST_CASE("exact sweep on a closed mesh: no conflation, ids as the z-buffer's", 
     const VisibleMap m = scanline_exact_map(shader, st);
     const Frame exact = render_exact(m, shader);
     const SampleImage z = render_zbuffer(shader, st);
-    size_t inside = 0, same = 0, covered = 0;
+    size_t inside = 0;
     for (int j = 1; j + 1 < cam.height; ++j)
         for (int i = 1; i + 1 < cam.width; ++i) {
             // A pixel whose 3 x 3 neighbourhood is all covered at the centres is inside the silhouette.
@@ -91,19 +92,22 @@ TEST_CASE("exact sweep on a closed mesh: no conflation, ids as the z-buffer's", 
             CHECK(std::fabs(*exact.alpha.at(i, j) - 1.0) <= 1e-6);  // float image: 1 to its precision
             CHECK(std::fabs(m.covered(size_t(j) * cam.width + i) - 1.0) <= 1e-12);
         }
-    for (int k = 0; k < cam.width * cam.height; ++k) {
-        covered += z.id[k] >= 0;
-        same += int(exact.ids.data[k]) == z.id[k];
-    }
+    // Ids at pixel centres: the exact region containing the centre against the z-buffer's sample;
+    // they may differ only at an exact depth tie (an edge shared by two facets through the centre).
+    const ProjectedScene proj = project_scene(shader);
+    const DepthTieRule rule(scene, proj);
+    size_t untied = 0;
+    for (int k = 0; k < cam.width * cam.height; ++k)
+        if (int(exact.ids.data[k]) != z.id[k] && !rule.classify(k % cam.width, k / cam.width, int(exact.ids.data[k]), z.id[k]).tie()) {
+            UNSCOPED_INFO("pixel " << k % cam.width << "," << k / cam.width << ": exact " << int(exact.ids.data[k])
+                                   << " zbuffer " << z.id[k]);
+            ++untied;
+        }
     CHECK(inside > 200);
-    // Ids at pixel centres: the exact region containing the centre against the z-buffer's sample
-    // (they may differ only where an edge or a depth tie passes through the centre).
-    CHECK(same >= size_t(cam.width * cam.height) - 3);
-    (void)covered;
+    CHECK(untied == 0);
 }
 
-// Hidden (about 8 s, all in the oracle): run with test_scanline_exact "[slow]".
-TEST_CASE("exact sweep on a small projected closed mesh against the oracle", "[.][slow][scanline][exact]") {
+TEST_CASE("exact sweep on a small projected closed mesh against the oracle", "[scanline][exact]") {
     using namespace avis::scantest;
     // Small: the oracle's arrangement holds every pair's piercing line.
     const Scene scene = torus(4, 3, 1.0, 0.45);
@@ -165,8 +169,8 @@ std::vector<ScreenFacet> bones_fold_facets() {
 }  // namespace
 
 TEST_CASE("regression: a decision at a gap's apex on a mesh edge is not kept", "[scanline][exact][regression]") {
-    // The oracle (the hidden test below, 12 s in Release, too slow for the sanitizer run) sees no
-    // area of facet 65 in pixel (43, 35): facet 72 is in front over the whole fold.
+    // The oracle (the test below) sees no area of facet 65 in pixel (43, 35): facet 72 is in front
+    // over the whole fold.
     const std::vector<ScreenFacet> facets = bones_fold_facets();
     const VisibleMap m = scanline_visible_map(facets, std::vector<bool>(facets.size(), false), 64, 48);
     const size_t pixel = 35 * 64 + 43;
@@ -180,7 +184,7 @@ TEST_CASE("regression: a decision at a gap's apex on a mesh edge is not kept", "
     CHECK(a72 > 0.1);
 }
 
-TEST_CASE("regression: the bones fold against the oracle", "[.][slow][scanline][exact][regression]") {
+TEST_CASE("regression: the bones fold against the oracle", "[scanline][exact][regression]") {
     const std::vector<ScreenFacet> facets = bones_fold_facets();
     const VisibleMap m = scanline_visible_map(facets, std::vector<bool>(facets.size(), false), 64, 48);
     // The oracle on the same facets translated by (-38, -32), exactly (Sterbenz), on an 8 x 8
