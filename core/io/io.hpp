@@ -1,5 +1,7 @@
-// Scene input: meshes through OpenMesh (OBJ, OFF, PLY, STL, OM) read as a polygon soup, so that
-// every face of the file is a facet, in file order, manifold or not; and JSON scene files.
+// Scene input: meshes (OBJ, OFF, PLY, STL by avis's own parsers, core/io/*_format.cpp; OM through
+// OpenMesh's reader) read as a polygon soup, so that every face of the file is a facet, in file
+// order, manifold or not; and JSON scene files. A file that is not of the format its extension
+// names is an error.
 #pragma once
 
 #include "core/error.hpp"

@@ -1,8 +1,11 @@
 // Wavefront OBJ reader: "v x y z [w | r g b]", "vt u [v [w]]", "vn x y z", "f a[/t][/n] ..." with
-// 1-based or negative (relative) indices; other statements (o, g, s, usemtl, mtllib, l, p, ...)
-// are ignored. OpenMesh's OBJ reader removes repeated vertices from a face, drops the faces left
-// with fewer than 3 (so later face ids shift) and reads float coordinates, so avis parses OBJ
-// itself: every "f" statement is a face, in file order.
+// 1-based or negative (relative) indices; the other statements of the format (o, g, s, usemtl,
+// mtllib, l, p, curves and surfaces, ...) are ignored, and so is an unknown statement after the
+// first one. A file whose first statement is not an OBJ statement (random bytes, a binary file
+// renamed), or that has no statement at all, is not an OBJ file: an error. OpenMesh's OBJ reader
+// removes repeated vertices from a face, drops the faces left with fewer than 3 (so later face
+// ids shift) and reads float coordinates, so avis parses OBJ itself: every "f" statement is a
+// face, in file order.
 #include "core/io/io.hpp"
 #include "core/io/mesh_soup.hpp"
 #include "core/io/internal/text_scan.hpp"
@@ -31,6 +34,19 @@ bool split_corner(std::string_view tok, Corner& c) {
     return false;  // more than two slashes
 }
 
+// The statements of the OBJ format (geometry, elements, grouping, display and free-form
+// attributes), and "fo", the old name of "f".
+bool obj_statement(std::string_view k) {
+    static constexpr std::string_view kStatements[] = {
+        "v",     "vt",    "vn",   "vp",   "f",      "fo",     "l",       "p",        "o",        "g",
+        "s",     "mg",    "usemtl", "mtllib", "cstype", "deg", "bmat",  "step",     "curv",     "curv2",
+        "surf",  "parm",  "trim", "hole", "scrv",   "sp",     "end",     "con",      "bevel",    "c_interp",
+        "d_interp", "lod", "shadow_obj", "trace_obj", "ctech", "stech", "call", "csh", "maplib", "usemap"};
+    for (std::string_view s : kStatements)
+        if (k == s) return true;
+    return false;
+}
+
 }  // namespace
 
 Result<MeshSoup> parse_obj(const std::string& path, std::string_view text) {
@@ -43,9 +59,13 @@ Result<MeshSoup> parse_obj(const std::string& path, std::string_view text) {
     };
     std::vector<Pending> faces;
     std::string_view tok;
+    bool first = true;
 
     while (sc.next(tok)) {
         const int line = sc.line();
+        if (first && !obj_statement(tok))
+            return fail(line, "not an OBJ file: the first statement " + quoted(tok) + " is not an OBJ statement");
+        first = false;
         if (tok == "v" || tok == "vn" || tok == "vt") {
             const bool is_v = tok == "v", is_vn = tok == "vn";
             const char* what = is_v ? "vertex" : is_vn ? "normal" : "texture coordinate";
@@ -91,6 +111,8 @@ Result<MeshSoup> parse_obj(const std::string& path, std::string_view text) {
         }
         sc.skip_line();
     }
+
+    if (first) return fail(0, "not an OBJ file: no OBJ statement (v, f, ...) in it");
 
     // Positive indices may refer to elements defined later in the file (as OpenMesh allows).
     const int64_t nv = int64_t(m.points.size()), nt = int64_t(m.uvs.size()), nn = int64_t(m.normals.size());

@@ -1,6 +1,9 @@
 // Malformed input: each case is an Error naming the file (and the line where there is one),
-// never a crash, a hang or a silently partial scene. Ends with a deterministic fuzz pass over
-// truncated and byte-flipped versions of valid files of every format.
+// never a crash, a hang or a silently partial scene; a file that is not of the format its
+// extension names (random bytes, a binary file renamed) says so, through the library and through
+// the `avis` binary (one line on stderr, non-zero exit, no output file). Ends with a deterministic
+// fuzz pass over truncated and byte-flipped versions of valid files of every format.
+#include "cli_testing.hpp"
 #include "core/io/io.hpp"
 #include "io_test_util.hpp"
 
@@ -30,6 +33,17 @@ Error expect_error(const std::string& name, const std::string& bytes, int line =
 }
 
 const std::string kOff = "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 3\n";
+
+// `n` bytes of a fixed pseudo-random sequence (every byte value, NULs included).
+std::string random_bytes(size_t n, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::string s(n, '\0');
+    for (char& c : s) c = char(rng() & 0xff);
+    return s;
+}
+
+// The first bytes of a PNG file (signature and IHDR chunk), as a binary file renamed.
+const std::string kPngStart("\x89PNG\r\n\x1a\n\0\0\0\rIHDR\0\0\0\x10\0\0\0\x10\x08\x06\0\0\0", 33);
 
 }  // namespace
 
@@ -92,6 +106,47 @@ TEST_CASE("malformed OBJ", "[io][bad][obj]") {
     expect_error("nan.obj", "v 0 0 0\nv 1 NaN 0\n", 2, "not finite");
     expect_error("inf.obj", "v 0 0 0\nvn 1 inf 0\n", 2, "not finite");
     expect_error("bad.obj", "v 0 0 0\nv 1 0,5 0\n", 2, "bad number");
+}
+
+TEST_CASE("a file that is not of its extension's format says so", "[io][bad]") {
+    // OBJ has no header: the first statement must be one of the format's, and there must be one.
+    expect_error("random.obj", random_bytes(600, 1), 0, "not an OBJ file");
+    expect_error("png.obj", kPngStart + random_bytes(200, 2), 1, "not an OBJ file");
+    expect_error("text.obj", "Hello, world.\nv 0 0 0\n", 1, "not an OBJ file");
+    expect_error("empty.obj", "", 0, "no OBJ statement");
+    expect_error("comments.obj", "# nothing but a comment\n\n   \n", 0, "no OBJ statement");
+    // An OBJ whose first statement is known and a later one unknown is read (unknown ignored).
+    const std::string later = write_file(temp_dir("bad_input"), "later.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nxyz 1\nf 1 2 3\n");
+    auto r = load_input(later);
+    REQUIRE(r.ok());
+    CHECK(r->facets.size() == 1);
+    // The other formats have a header or a magic number.
+    expect_error("random.off", random_bytes(600, 3), 0, "not an OFF file");
+    expect_error("png.off", kPngStart, 1, "not an OFF file");
+    expect_error("random.ply", random_bytes(600, 4), 0, "magic");
+    expect_error("png.ply", kPngStart, 1, "magic");
+    expect_error("random.stl", random_bytes(600, 5), 0, "binary STL");
+    expect_error("png.stl", kPngStart, 0, "not an STL file");
+    expect_error("random.om", random_bytes(600, 6), 0, "magic");
+    expect_error("random.json", random_bytes(600, 7), 0, "syntax error");
+    expect_error("png.json", kPngStart, 0, "syntax error");
+}
+
+TEST_CASE("avis render on a file that is not of its extension's format", "[cli][bad]") {
+    const fs::path out = tmpdir() / "notformat.png";
+    for (const char* ext : {"obj", "off", "ply", "stl", "om", "json"})
+        for (int k = 0; k < 2; ++k) {
+            const std::string name = std::string(k ? "png_renamed." : "random_bytes.") + ext;
+            const fs::path in = tmpdir() / name;
+            std::ofstream(in, std::ios::binary) << (k ? kPngStart : random_bytes(700, 10 + k));
+            fs::remove(out);
+            const Run run = run_avis("render " + in.string() + " -o " + out.string());
+            INFO(name << ": exit " << run.code << ", stderr: " << run.err);
+            CHECK(run.code != 0);
+            CHECK(run.err.find(in.string()) != std::string::npos);
+            CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 1);
+            CHECK_FALSE(fs::exists(out));
+        }
 }
 
 TEST_CASE("malformed PLY", "[io][bad][ply]") {
