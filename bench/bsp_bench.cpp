@@ -1,4 +1,4 @@
-// BSP benchmark (issue 3): build time and fragment growth (fragments / facets) per partition
+// BSP benchmark: build time and fragment growth (fragments / facets) per partition
 // heuristic on the libcgal demo meshes and on random triangle soups, with the fitted scaling
 // exponent of build time and fragments against the facet count. Prints JSON.
 //

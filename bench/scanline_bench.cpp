@@ -1,4 +1,4 @@
-// Scanline benchmark (issue 4): the scanline algorithm (span coherence, and the one-line z-buffer
+// Scanline benchmark: the scanline algorithm (span coherence, and the one-line z-buffer
 // variant) timed against the z-buffer and, when avis_bsp is built, the BSP painter, as facets and
 // resolution grow: on the libcgal demo meshes, on tori of growing size, and on scenes of large
 // concave facets with many holes piercing each other, where span coherence should win. Every

@@ -1,4 +1,4 @@
-// Shadow benchmark (issue 6): the cost of cast shadows against no shadows per visibility algorithm
+// Shadow benchmark: the cost of cast shadows against no shadows per visibility algorithm
 // (z-buffer, scanline, BSP painter) and per mesh, for the shadow volumes (the counter) and the
 // shadow map; and the shadow map's error against the volumes (samples whose light-0 shadow state
 // differs) as the map's resolution grows. Each mesh stands on a floor quad, lit by one point light

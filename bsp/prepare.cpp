@@ -1,6 +1,6 @@
 // The input list of the BSP build (course, "Arbre BSP": P = (P1, ..., Pn)): facets become convex
 // planar pieces that keep their facet index. Planes are built from three input vertices of the
-// facet (notes/exact-visibility.md, sections 1 and 2), oriented like the facet's outer ring.
+// facet, never from constructed points, oriented like the facet's outer ring.
 #include "bsp/prepare.hpp"
 
 #include "bsp/kernel.hpp"

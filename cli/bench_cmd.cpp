@@ -1,4 +1,4 @@
-// `avis bench` (issue 7): the matrix algorithms x antialiasing modes x scenes x image sizes, timed
+// `avis bench`: the matrix algorithms x antialiasing modes x scenes x image sizes, timed
 // in one run so that ratios between algorithms are taken on the same machine at the same moment.
 // Scenes: libcgal-demo's meshes (--data DIR, else /tmp/cgaldata/data/meshes when present) and the
 // generated scenes of core/generators.hpp at rising sizes. Writes bench.json (with the machine,

@@ -1,4 +1,4 @@
-// `avis bsp INPUT`: the BSP tree's statistics (issue 3, item 9).
+// `avis bsp INPUT`: the BSP tree's statistics.
 #include "cli/commands.hpp"
 
 #include "core/io/image.hpp"

@@ -1,4 +1,4 @@
-// The pinned camera flags (DESIGN.md, "Camera flags"), shared by every command that renders a
+// The pinned camera flags (README, "The command line"), shared by every command that renders a
 // view: `--eye --target --up --fov --ortho --size`. Parsed before any work; the camera is chosen
 // once the scene is loaded: the flags, else the scene file's camera, else one fitted to the
 // scene's bounding box.

@@ -1,4 +1,4 @@
-// `avis check INPUT` (issue 7): renders the input at the pinned camera with every sample
+// `avis check INPUT`: renders the input at the pinned camera with every sample
 // algorithm at one sample per pixel, compares the ids with the z-buffer's (the reference) sample
 // by sample, and sorts each disagreement into an exact depth tie or a real disagreement by the
 // exact rule of core/depth_tie.hpp. Then compares the exact producers' VisibleMaps (--aa exact):

@@ -1,4 +1,4 @@
-// The camera, exactly as pinned in DESIGN.md: glm::lookAt + glm::perspective (vertical fov)
+// The pinned camera model: glm::lookAt + glm::perspective (vertical fov)
 // or glm::ortho with h = |target - eye| tan(fov/2); near/far from the scene's bounds.
 // The classic viewing parameters (VRP, COP, VPN, VUP, window, f, b) map onto the same model
 // through an off-axis frustum.

@@ -7,7 +7,7 @@
 //     split regions into lit and shadowed pieces;
 //   - the shadow-volume polygons, for algorithms that count them themselves (the scanline).
 // A point is in the shadow of light j when the open segment from it to the light crosses a facet
-// (DESIGN.md, --shadow-mask). Every facet casts shadows, transparent ones included; only the
+// (what --shadow-mask measures). Every facet casts shadows, transparent ones included; only the
 // opaque visible surface receives them (transparent layers in front are lit without shadows).
 #pragma once
 

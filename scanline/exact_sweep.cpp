@@ -1,5 +1,4 @@
-// Exact visibility from the scanline: trapezoids in strips (notes/exact-visibility.md section 4;
-// Watkins 1970 with the course's "facettes qui se coupent", made exact). For each pixel row
+// Exact visibility from the scanline: trapezoids in strips (Watkins 1970 with the course's "facettes qui se coupent", made exact). For each pixel row
 // [j, j+1]: the ring edges that cross it, and for every two facets whose depth order changes
 // there, the projection of the line where their depth planes meet; events at the endpoints and
 // the crossings of those segments inside the strip. Between two consecutive events no two

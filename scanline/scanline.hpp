@@ -43,7 +43,7 @@ struct ScanlineSamples {
 };
 ScanlineSamples scanline_samples(const Shader& shader, Stats& stats, ScanlineMode mode, int threads = 0);
 
-// Exact visibility by trapezoids in pixel-row strips (notes/exact-visibility.md section 4): the
+// Exact visibility by trapezoids in pixel-row strips (scanline/exact_sweep.cpp): the
 // VisibleMap of raster-space facets (rings[0] outer, others holes, even-odd; depth = ndc z on the
 // plane through three of a facet's vertices). `transparent[k]` says whether facets[k] is; region
 // facets are facets[k].facet, layers front to back. Ties in depth: the earlier facet is in front.

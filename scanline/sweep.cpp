@@ -1,6 +1,7 @@
-// The course's scanline structures ("algorithme à balayage de lignes"): the laa's crossings on
-// one scanline paired, facet by facet, into the segments ("segments") that the facet covers by
-// the even-odd rule (Watkins 1970: all facets' crossings in one sorted list).
+// The course's scanline structures ("algorithme à balayage de lignes"): the crossings of the
+// active edge list (laa) on one scanline paired, facet by facet, into the segments ("segments")
+// that the facet covers by the even-odd rule (Watkins 1970: all facets' crossings in one sorted
+// list).
 #include "scanline/sweep.hpp"
 
 #include <algorithm>

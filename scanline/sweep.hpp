@@ -1,5 +1,6 @@
 // Internal to scanline/: the per-scanline state shared by the two visibility variants of the
-// scanline algorithm (Watkins 1970; course, "algorithme à balayage de lignes": the laa).
+// scanline algorithm (Watkins 1970; course, "algorithme à balayage de lignes"): the laa, the
+// course's "liste des arêtes actives", i.e. the active edge list.
 #pragma once
 
 #include "core/project.hpp"
@@ -10,7 +11,7 @@
 
 namespace avis::scan {
 
-// An edge of the edge table (the course's laa entry): x and z at the current scanline centre,
+// An edge of the edge table (an entry of the laa, the active edge list): x and z at the current scanline centre,
 // their increments per line and the count of lines left, set up exactly as core's build_edges
 // does (the attributes are left to core's deferred shading), and the facet it bounds.
 struct ScanEdge {

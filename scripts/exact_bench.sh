@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 5's benchmark: exact area coverage (--aa exact, BSP front to back through the coverage
+# The benchmark of exact area coverage (--aa exact, BSP front to back through the coverage
 # accumulator) against the z-buffer at 1x1, 2x2, 4x4 and 8x8 supersampling (box filter), on
 # libcgal-demo meshes at several sizes. One `avis render` process per configuration, so that GNU
 # time's maximum resident set size is that run's peak memory. The error of each supersampled image

@@ -1,4 +1,4 @@
-// Fixtures shared by the exact-coverage tests (issue 5): raster-space facets on given depth planes,
+// Fixtures shared by the exact-coverage tests: raster-space facets on given depth planes,
 // random triangles and stars, and the comparison of a VisibleMap with the exact rational oracle
 // (tests/oracle.hpp) per (pixel, opaque facet, transparent layers) and per facet.
 #pragma once

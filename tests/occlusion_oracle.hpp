@@ -1,4 +1,4 @@
-// A brute-force, exact reference for cast shadows (what --shadow-mask means, DESIGN.md): a point p
+// A brute-force, exact reference for cast shadows (what --shadow-mask means): a point p
 // is in the shadow of a light when the open segment from p to the light (a ray for a directional
 // light) crosses a facet. For tests and benchmarks: independent of the volumes, the counter and the
 // rasterization (it shares only the orientation predicate used to skip facets p and the light are

@@ -1,6 +1,6 @@
 // Front-to-back exact coverage, per pixel: E. Catmull, "A hidden-surface algorithm with
 // anti-aliasing", SIGGRAPH 1978 (a hidden-surface computation per pixel that stops once the pixel
-// is covered), as laid out in notes/exact-visibility.md section 3.
+// is covered), made exact.
 //
 // Every pixel keeps the part of it not yet covered as a list of convex "free" pieces (initially
 // the pixel square). A polygon added behind everything so far splits each free piece of each

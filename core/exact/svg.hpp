@@ -1,4 +1,4 @@
-// The VisibleMap as vector graphics (issue 5): one SVG path per visible colour key (opaque facet
+// The VisibleMap as vector graphics: one SVG path per visible colour key (opaque facet
 // plus the transparent facets in front of it), its regions merged where they touch: edges shared by
 // two regions of the same key cancel (edges on pixel boundaries are first split at the vertices of
 // the key lying on them), and what is left is chained into closed subpaths filled with the nonzero

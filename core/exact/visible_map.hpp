@@ -1,4 +1,4 @@
-// The VisibleMap (DESIGN.md, "Data flow"): exact visibility as disjoint screen-space regions.
+// The VisibleMap (docs/ARCHITECTURE.md, "Data flow"): exact visibility as disjoint screen-space regions.
 // Each region is a convex polygon inside one pixel, in raster space (x right, y down, pixel (i, j)
 // = [i, i+1] x [j, j+1]); convex up to the rounding of constructed vertices: a producer may leave
 // a reflex turn of a few ulps where it rounds a crossing, so no consumer relies on convexity (area

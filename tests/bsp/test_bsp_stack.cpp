@@ -1,4 +1,4 @@
-// Stack safety of the BSP (issue 3, item 6): build, traversal and destruction use explicit stacks,
+// Stack safety of the BSP: build, traversal and destruction use explicit stacks,
 // so degenerate inputs that give very deep trees cannot overflow the call stack.
 #include "bsp_testing.hpp"
 

@@ -1,4 +1,4 @@
-// Transforms and projection: the pinned camera (DESIGN.md) and the classic viewing parameters.
+// Transforms and projection: the pinned camera (core/camera.hpp) and the classic viewing parameters.
 #include "support.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,4 +1,4 @@
-// Metamorphic robustness tests (issue 7): transformations of the input that must not change what
+// Metamorphic robustness tests: transformations of the input that must not change what
 // is seen. Translating scene and camera together (by 2^k and by 1e6), reordering the facets,
 // re-triangulating planar facets and splitting them into coplanar pieces keep the facet id at
 // every sample, up to exact depth ties (core/depth_tie.hpp) and, for the translations, up to the

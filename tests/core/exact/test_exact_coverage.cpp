@@ -1,5 +1,5 @@
 // The front-to-back coverage accumulator (core/exact/coverage.hpp) against the exact rational oracle
-// (tests/oracle.hpp), and the no-conflation properties of issue 5: partition of unity on triangle
+// (tests/oracle.hpp), and the no-conflation properties: partition of unity on triangle
 // fans and meshes (shifted, rotated, clipped at the border), shared edges summing to the union.
 #include "core/exact/coverage.hpp"
 #include "core/exact/convex_pieces.hpp"

@@ -1,5 +1,5 @@
 // Both exact producers (--aa exact: the BSP front to back through the coverage accumulator, and the
-// scanline sweep) on the degenerate scenes of DESIGN.md: zero-area facets, repeated and collinear
+// scanline sweep) on degenerate scenes: zero-area facets, repeated and collinear
 // vertices, duplicated and coplanar facets, T-junctions, cyclic overlaps, facets crossing the eye
 // plane, huge and tiny coordinates. Their visible areas per pixel and facet must agree within
 // 1e-9 px^2, and on the small ones equal the exact rational oracle's (tests/oracle.hpp).
