@@ -1,8 +1,9 @@
 // Metamorphic robustness tests: transformations of the input that must not change what
 // is seen. Translating scene and camera together (by 2^k and by 1e6), reordering the facets,
 // re-triangulating planar facets and splitting them into coplanar pieces keep the facet id at
-// every sample, up to exact depth ties (core/depth_tie.hpp) and, for the translations, up to the
-// rounding that the view transform itself does on large coordinates (counted and bounded).
+// every sample, up to exact depth ties (core/depth_tie.hpp); for the translations, where the
+// rounding of the translation and of the view transform changes the projected scene, a changed
+// id must be exactly right on each render's own projected scene.
 #include "support.hpp"
 
 #include "bsp/bsp.hpp"
@@ -59,6 +60,36 @@ size_t real_differences(const Scene& ref_scene, const Camera& cam, const SampleI
     return n;
 }
 
+// True when id_a is exactly right against id_b at the centre of (x, y) on `rule`'s projected
+// scene: an exact tie; or id_a's facet covers the sample and id_b's is farther or does not cover
+// it; or id_a is the background and id_b's facet does not cover it.
+bool right_against(const DepthTieRule& rule, int x, int y, int id_a, int id_b) {
+    const SampleTruth t = rule.classify(x, y, id_a, id_b);
+    if (t.tie()) return true;
+    if (id_a < 0) return !t.b_covers;
+    return t.a_covers && (!t.b_covers || t.order < 0);
+}
+
+// Samples where the ids of two renders of different inputs differ and one of them is wrong on its
+// own projected scene by the exact rule. Where both are right, the inputs themselves differ there
+// (rounding moved an edge or a piercing line across the sample centre).
+size_t wrong_differences(const Scene& sa, const Camera& ca, const SampleImage& a, const Scene& sb, const Camera& cb,
+                         const SampleImage& b) {
+    const Shader sha(sa, ca, ShadingMode::flat), shb(sb, cb, ShadingMode::flat);
+    const ProjectedScene pa = project_scene(sha), pb = project_scene(shb);
+    const DepthTieRule ra(sa, pa), rb(sb, pb);
+    size_t n = 0;
+    for (int y = 0; y < a.height; ++y)
+        for (int x = 0; x < a.width; ++x) {
+            const size_t k = size_t(y) * a.width + x;
+            if (a.id[k] == b.id[k]) continue;
+            if (right_against(ra, x, y, a.id[k], b.id[k]) && right_against(rb, x, y, b.id[k], a.id[k])) continue;
+            UNSCOPED_INFO("sample " << x << "," << y << ": " << a.id[k] << " vs " << b.id[k]);
+            ++n;
+        }
+    return n;
+}
+
 size_t differences(const SampleImage& a, const SampleImage& b) {
     size_t n = 0;
     for (size_t k = 0; k < a.id.size(); ++k) n += a.id[k] != b.id[k];
@@ -108,10 +139,11 @@ TEST_CASE("metamorphic: translating scene and camera together by 2^k and by 1e6"
             for (Algo a : kAlgos) {
                 const SampleImage img = render(moved, mcam, a);
                 INFO(name(a) << " translated by " << t);
-                // lookAt computes s.p - s.eye, not s.(p - eye): the rounding of the view transform grows
-                // with the coordinates, so samples within that rounding of an edge or a piercing line
-                // may change; nothing else may.
-                CHECK(real_differences(sc, cam, base, img) <= (t < 2000 ? 0u : base.id.size() / 500));
+                // lookAt computes s.p - s.eye, not s.(p - eye), and p + d rounds: the projected scene
+                // changes with the coordinates, so a sample within that rounding of an edge or a
+                // piercing line may change its id; then each render must be exactly right on its
+                // own projected scene.
+                CHECK(wrong_differences(sc, cam, base, moved, mcam, img) == 0);
             }
         }
     }
