@@ -90,12 +90,6 @@ size_t wrong_differences(const Scene& sa, const Camera& ca, const SampleImage& a
     return n;
 }
 
-size_t differences(const SampleImage& a, const SampleImage& b) {
-    size_t n = 0;
-    for (size_t k = 0; k < a.id.size(); ++k) n += a.id[k] != b.id[k];
-    return n;
-}
-
 // A grid of tilted quads whose coordinates are multiples of 1/64 (exactly planar: two edges
 // parallel to x; midpoints and translations by 2^k up to 2^40 are exact), each piercing its
 // neighbours, over a floor quad.
@@ -197,11 +191,10 @@ TEST_CASE("metamorphic: re-triangulating planar quads and splitting them into co
                              << eye.x << "," << eye.y << "," << eye.z);
                 const SampleImage img = render(*p, cam, a);
                 // The pieces tile the facet exactly and carry its id; their depth planes are the facet's
-                // plane up to the rounding of the projection, so only samples within that rounding of a
-                // piercing line may change.
-                const size_t n = real_differences(sc, cam, base, img);
-                CHECK(n <= base.id.size() / 1000);
-                CHECK(differences(base, img) <= base.id.size() / 1000);
+                // plane up to the rounding of the projection, so a sample within that rounding of a
+                // piercing line may change its id: then both renders must be exactly right on their
+                // own projected scenes.
+                CHECK(wrong_differences(sc, cam, base, *p, cam, img) == 0);
             }
     }
 }
