@@ -13,3 +13,9 @@ target_link_libraries(exact_bench PRIVATE avis_bsp avis_core)
 
 add_executable(shadow_bench shadow_bench.cpp)
 target_link_libraries(shadow_bench PRIVATE avis_shadowvol avis_bsp avis_scanline avis_core)
+
+# peers_bench: avis against Embree and llvmpipe on one scene and camera (bench/peers).
+if(AVIS_PEERS_BUILT)
+  add_executable(peers_bench peers_bench.cpp)
+  target_link_libraries(peers_bench PRIVATE avis_peers avis_bsp avis_core)
+endif()
