@@ -8,7 +8,11 @@
 // ssaa:8, at the first image size). Shadows are one more dimension (--shadows, default none and
 // volume): a scene without lights gets one point light beside the camera (35 degrees about the up
 // axis, raised) so that its shadows are visible, for every run alike; each row with shadows also
-// gets its time ratio to the same run without them.
+// gets its time ratio to the same run without them. With --peers (a build with bench/peers), Embree
+// and llvmpipe run on the same scenes and cameras (cli/bench_peers.hpp): their rows are named by what
+// they did ("embree 4x4", "llvmpipe msaa 4") beside the avis mode they compare with, and every row gets
+// its time ratio to them and its ids / alpha agreement with them.
+#include "cli/bench_peers.hpp"
 #include "cli/commands.hpp"
 #include "cli/parse.hpp"
 #include "cli/svg_plot.hpp"
@@ -51,7 +55,18 @@ struct Row {
     double ratio = std::nan("");  // render_s / the z-buffer's at the same scene, aa, size and shadows
     double shadow_ratio = std::nan("");  // render_s / the same run's without shadows
     std::optional<double> err_color, err_alpha;
+    // --peers: render_s / the peer's at the same scene, aa and size (peers cast no shadows); ids agreement (fraction of
+    // pixel centres with the same facet id) and mean |alpha difference| against the peer's frame.
+    double ratio_embree = std::nan(""), ratio_llvmpipe = std::nan("");
+    std::optional<double> ids_embree, ids_llvmpipe, alpha_embree, alpha_llvmpipe;
 };
+
+double ids_agreement(const Image& a, const Image& b) {
+    if (a.data.empty() || a.data.size() != b.data.size()) return std::nan("");
+    size_t same = 0;
+    for (size_t k = 0; k < a.data.size(); ++k) same += a.data[k] == b.data[k];
+    return double(same) / double(a.data.size());
+}
 
 double cpu_now() { return double(std::clock()) / CLOCKS_PER_SEC; }
 
@@ -121,6 +136,7 @@ int cmd_bench(const BenchArgs& a) {
         }
         shadow_modes.push_back({s, *f});
     }
+    if (a.peers && !BenchPeers::available()) return fail("--peers: " + BenchPeers::missing(), 2);
     std::error_code ec;
     fs::create_directories(a.out, ec);
     if (ec || !fs::is_directory(a.out)) return fail("--out '" + a.out + "': cannot create the directory", 2);
@@ -192,6 +208,31 @@ int cmd_bench(const BenchArgs& a) {
         }
         if (!a.quiet) std::fprintf(stderr, "bench: %s (%zu facets)\n", bs.name.c_str(), bs.scene.facets.size());
         std::optional<Frame> ref;
+        // The peers at every size first (their rows beside the avis rows), once per scene for Embree's BVH.
+        std::vector<std::vector<PeerRun>> peer_runs(sizes.size());
+        if (a.peers) {
+            BenchPeers peers(bs.scene, a.threads);
+            std::vector<std::string> notes;
+            for (size_t si = 0; si < sizes.size(); ++si) {
+                auto cam = make_camera(fit_camera(bounds, sizes[si].first, sizes[si].second, 40, false), bounds);
+                if (!cam) continue;
+                std::vector<AntiAlias> modes;
+                for (const AntiAlias& aa : aas)
+                    if (si == 0 || aa.mode == AAMode::none) modes.push_back(aa);
+                peer_runs[si] = peers.run(*cam, modes, notes);
+                for (const PeerRun& p : peer_runs[si]) {
+                    Row row;
+                    row.scene = bs.name, row.source = bs.source, row.algo = p.what, row.aa = p.aa;
+                    row.facets = bs.scene.facets.size();
+                    row.width = sizes[si].first, row.height = sizes[si].second;
+                    row.build_s = p.build_s, row.render_s = p.render_s, row.cpu_s = std::nan("");
+                    rows.push_back(row);
+                }
+            }
+            std::sort(notes.begin(), notes.end());
+            notes.erase(std::unique(notes.begin(), notes.end()), notes.end());
+            for (const std::string& n : notes) std::fprintf(stderr, "avis: warning: bench: %s: %s\n", bs.name.c_str(), n.c_str());
+        }
         for (const std::string& algo : algos) {
             Stats st;
             const auto t0 = std::chrono::steady_clock::now();
@@ -255,6 +296,12 @@ int cmd_bench(const BenchArgs& a) {
                             row.err_color = mean_abs(fr.color, ref->color);
                             row.err_alpha = mean_abs(fr.alpha, ref->alpha);
                         }
+                        for (const PeerRun& p : peer_runs[si]) {
+                            if (p.aa != row.aa) continue;
+                            const double ids = ids_agreement(fr.ids, p.ids), alpha = mean_abs(fr.alpha, p.alpha);
+                            (p.peer == "embree" ? row.ids_embree : row.ids_llvmpipe) = ids;
+                            (p.peer == "embree" ? row.alpha_embree : row.alpha_llvmpipe) = alpha;
+                        }
                         rows.push_back(row);
                     }
             }
@@ -263,7 +310,10 @@ int cmd_bench(const BenchArgs& a) {
     // Ratios within this run: each render against the z-buffer's on the same scene, aa and size.
     std::map<std::tuple<std::string, std::string, int, int, std::string>, double> zb_time;
     std::map<std::tuple<std::string, std::string, int, int, std::string>, double> unshadowed;
+    std::map<std::tuple<std::string, std::string, int, int, std::string>, double> peer_time;  // key: ..., "embree"/"llvmpipe"
     for (const Row& r : rows) {
+        if (r.algo.rfind("embree ", 0) == 0) peer_time[{r.scene, r.aa, r.width, r.height, "embree"}] = r.render_s;
+        if (r.algo.rfind("llvmpipe ", 0) == 0) peer_time[{r.scene, r.aa, r.width, r.height, "llvmpipe"}] = r.render_s;
         if (r.algo == "zbuffer") zb_time[{r.scene, r.aa, r.width, r.height, r.shadows}] = r.render_s;
         if (r.shadows == "none") unshadowed[{r.scene, r.aa, r.width, r.height, r.algo}] = r.render_s;
     }
@@ -272,6 +322,10 @@ int cmd_bench(const BenchArgs& a) {
         if (it != zb_time.end() && it->second > 0) r.ratio = r.render_s / it->second;
         auto un = unshadowed.find({r.scene, r.aa, r.width, r.height, r.algo});
         if (r.shadows != "none" && un != unshadowed.end() && un->second > 0) r.shadow_ratio = r.render_s / un->second;
+        auto pe = peer_time.find({r.scene, r.aa, r.width, r.height, "embree"});
+        if (pe != peer_time.end() && pe->second > 0) r.ratio_embree = r.render_s / pe->second;
+        auto pl = peer_time.find({r.scene, r.aa, r.width, r.height, "llvmpipe"});
+        if (pl != peer_time.end() && pl->second > 0) r.ratio_llvmpipe = r.render_s / pl->second;
     }
 
     // JSON and CSV.
@@ -279,11 +333,16 @@ int cmd_bench(const BenchArgs& a) {
     j["machine"] = machine_info();
     j["threads"] = a.threads;
     j["quick"] = a.quick;
+    j["peers"] = a.peers;
     j["seed"] = a.seed;
     j["reference"] = "zbuffer at ssaa:8, first size, phong shading, fitted camera (fov 40)";
     j["rows"] = Stats::array();
     std::string csv = "scene,source,facets,algorithm,aa,shadows,width,height,pixels,build_s,render_s,cpu_s,ratio_to_zbuffer,"
-                      "ratio_to_no_shadows,error_color,error_alpha\n";
+                      "ratio_to_no_shadows,error_color,error_alpha" +
+                      std::string(a.peers ? ",ratio_to_embree,ratio_to_llvmpipe,ids_agreement_embree,ids_agreement_llvmpipe,"
+                                            "alpha_diff_embree,alpha_diff_llvmpipe" : "") + "\n";
+    auto opt = [](const std::optional<double>& v) { return v ? csv_num(*v) : std::string(); };
+    auto jopt = [](const std::optional<double>& v) { return v && std::isfinite(*v) ? Stats(*v) : Stats(); };
     for (const Row& r : rows) {
         Stats e{{"scene", r.scene},     {"source", r.source},         {"facets", r.facets}, {"algorithm", r.algo},
                 {"aa", r.aa},           {"shadows", r.shadows},       {"width", r.width},           {"height", r.height}, {"pixels", (long long)r.width * r.height},
@@ -292,12 +351,24 @@ int cmd_bench(const BenchArgs& a) {
         e["ratio_to_no_shadows"] = std::isfinite(r.shadow_ratio) ? Stats(r.shadow_ratio) : Stats();
         e["error_color"] = r.err_color ? Stats(*r.err_color) : Stats();
         e["error_alpha"] = r.err_alpha ? Stats(*r.err_alpha) : Stats();
+        if (a.peers) {
+            e["ratio_to_embree"] = std::isfinite(r.ratio_embree) ? Stats(r.ratio_embree) : Stats();
+            e["ratio_to_llvmpipe"] = std::isfinite(r.ratio_llvmpipe) ? Stats(r.ratio_llvmpipe) : Stats();
+            e["ids_agreement_embree"] = jopt(r.ids_embree);
+            e["ids_agreement_llvmpipe"] = jopt(r.ids_llvmpipe);
+            e["alpha_diff_embree"] = jopt(r.alpha_embree);
+            e["alpha_diff_llvmpipe"] = jopt(r.alpha_llvmpipe);
+        }
         j["rows"].push_back(e);
         csv += r.scene + "," + r.source + "," + std::to_string(r.facets) + "," + r.algo + "," + r.aa + "," + r.shadows + "," +
                std::to_string(r.width) + "," + std::to_string(r.height) + "," + std::to_string((long long)r.width * r.height) +
                "," + csv_num(r.build_s) + "," + csv_num(r.render_s) + "," + csv_num(r.cpu_s) + "," + csv_num(r.ratio) + "," +
                csv_num(r.shadow_ratio) + "," +
-               (r.err_color ? csv_num(*r.err_color) : "") + "," + (r.err_alpha ? csv_num(*r.err_alpha) : "") + "\n";
+               (r.err_color ? csv_num(*r.err_color) : "") + "," + (r.err_alpha ? csv_num(*r.err_alpha) : "") +
+               (a.peers ? "," + csv_num(r.ratio_embree) + "," + csv_num(r.ratio_llvmpipe) + "," + opt(r.ids_embree) + "," +
+                              opt(r.ids_llvmpipe) + "," + opt(r.alpha_embree) + "," + opt(r.alpha_llvmpipe)
+                        : std::string()) +
+               "\n";
     }
     j["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 

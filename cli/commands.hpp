@@ -50,6 +50,7 @@ struct BenchArgs {
     std::string shadows;           // comma-separated none|volume|map; empty: none,volume (when built)
     bool quick = false;
     bool quiet = false;
+    bool peers = false;  // Embree and llvmpipe beside avis (a build with bench/peers)
     int threads = 0;
     int max_facets = 100000;  // meshes with more facets are skipped
     unsigned seed = 1;

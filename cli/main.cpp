@@ -75,6 +75,7 @@ int main(int argc, char** argv) {
     bench->add_option("--threads", bn.threads, "Worker threads (0: all cores)")->capture_default_str();
     bench->add_option("--seed", bn.seed, "Seed of the generated scenes")->capture_default_str();
     bench->add_flag("-q,--quiet", bn.quiet, "No progress lines");
+    bench->add_flag("--peers", bn.peers, "Run Embree and llvmpipe beside avis (a build with -DAVIS_BENCH_PEERS=ON)");
 
     std::string info_input;
     CLI::App* info = app.add_subcommand("info", "Print what a mesh or scene file holds");
