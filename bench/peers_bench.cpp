@@ -1,4 +1,4 @@
-// peers_bench MESH [WxH] [--eye X,Y,Z --target X,Y,Z --up X,Y,Z --fov DEG] [--ns 2,4] [--frames N]
+// peers_bench MESH|gen:KIND:N [WxH] [--eye X,Y,Z --target X,Y,Z --up X,Y,Z --fov DEG] [--ns 2,4] [--frames N]
 //             [--repeat N] [--threads N]:
 // avis against its peers (bench/peers) on one scene and camera, flat shading, and prints JSON:
 // - avis: the exact coverage (`--algo bsp --aa exact`: the BSP built once, then the view:
@@ -9,6 +9,8 @@
 // Every row has its time (best of --repeat, warm frames for GL), its ids agreement (fraction of pixel
 // centres with the facet id of avis's z-buffer at 1 spp) and its alpha agreement (mean |alpha
 // difference| against avis's exact coverage); `comparisons` pairs avis's modes with the peers'.
+// MESH is a mesh or scene file, or gen:KIND:N a generated scene of core/generators.hpp (e.g.
+// gen:icosphere:5, a closed sphere of 20 * 4^5 triangles).
 // The camera is avis's (core/camera.hpp): the flags as for `avis render`, else fitted (fov 40).
 // --threads applies to avis, Embree and llvmpipe alike (LP_NUM_THREADS); default 1.
 #include "machine.hpp"
@@ -16,6 +18,7 @@
 
 #include "bsp/bsp.hpp"
 #include "core/exact/exact_render.hpp"
+#include "core/generators.hpp"
 #include "core/io/io.hpp"
 #include "core/render.hpp"
 #include "core/zbuffer.hpp"
@@ -50,7 +53,7 @@ struct Row {
 }  // namespace
 
 int main(int argc, char** argv) {
-    const char* usage = "usage: peers_bench MESH [WxH] [--eye X,Y,Z --target X,Y,Z --up X,Y,Z --fov DEG] [--ns 2,4] "
+    const char* usage = "usage: peers_bench MESH|gen:KIND:N [WxH] [--eye X,Y,Z --target X,Y,Z --up X,Y,Z --fov DEG] [--ns 2,4] "
                         "[--frames N] [--repeat N] [--threads N]\n";
     if (argc < 2) {
         std::fputs(usage, stderr);
@@ -84,7 +87,19 @@ int main(int argc, char** argv) {
             return 2;
         }
     }
-    auto scene = load_input(path);
+    Result<Scene> scene = Error{};
+    if (path.rfind("gen:", 0) == 0) {
+        const size_t colon = path.find(':', 4);
+        const int n = colon == std::string::npos ? -1 : std::atoi(path.c_str() + colon + 1);
+        if (n < 0) {
+            std::fprintf(stderr, "peers_bench: '%s': expected gen:KIND:N\n", path.c_str());
+            return 2;
+        }
+        scene = gen::generate(path.substr(4, colon - 4), n).scene;
+    } else {
+        scene = load_input(path);
+    }
+    if (scene && scene->facets.empty()) scene = Error{path, 0, "no facets"};
     if (!scene) {
         std::fprintf(stderr, "peers_bench: %s\n", scene.error().what().c_str());
         return 1;
