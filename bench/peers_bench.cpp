@@ -6,7 +6,8 @@
 // - Embree 3: the BVH build once, then per n (1 and --ns) the n x n coverage rays and the centre ids;
 // - llvmpipe (OSMesa, GL 3.3 core): the VBO upload once, then the 1-spp colour + id frame and the MSAA
 //   coverage frame at the largest sample count it offers (at most 16), over warm frames.
-// Every row has its time (best of --repeat, warm frames for GL), its ids agreement (fraction of pixel
+// Every row has its time (best of --repeat, warm frames for GL) and the process CPU time of that run
+// (per frame for GL, llvmpipe's threads included), its ids agreement (fraction of pixel
 // centres with the facet id of avis's z-buffer at 1 spp) and its alpha agreement (mean |alpha
 // difference| against avis's exact coverage); `comparisons` pairs avis's modes with the peers'.
 // MESH is a mesh or scene file, or gen:KIND:N a generated scene of core/generators.hpp (e.g.
@@ -45,7 +46,7 @@ nlohmann::ordered_json num(double v) { return std::isfinite(v) ? nlohmann::order
 
 struct Row {
     std::string renderer, mode;
-    double seconds = 0, build_seconds = std::nan("");
+    double seconds = 0, cpu_seconds = std::nan(""), build_seconds = std::nan("");
     double ids = std::nan(""), alpha = std::nan("");
     nlohmann::ordered_json extra = nlohmann::ordered_json::object();
 };
@@ -135,11 +136,13 @@ int main(int argc, char** argv) {
         r.seconds = 1e300;
         for (int k = 0; k < repeat; ++k) {
             const auto t0 = std::chrono::steady_clock::now();
+            const double c0 = peers::cpu_now();
             Shader shader(*scene, *cam, ShadingMode::flat);
             Stats st;
             VisibleMap map = bsp_exact_map(*tree, shader, st);
             Frame fr = render_exact(map, shader, threads);
-            r.seconds = std::min(r.seconds, since(t0));
+            const double wall = since(t0), cpu = peers::cpu_now() - c0;
+            if (wall < r.seconds) r.seconds = wall, r.cpu_seconds = cpu;
             if (k == 0) exact = std::move(fr), r.extra["regions"] = map.regions.size();
         }
         rows.push_back(r);
@@ -157,8 +160,10 @@ int main(int argc, char** argv) {
         Frame fr;
         for (int k = 0; k < repeat; ++k) {
             const auto t0 = std::chrono::steady_clock::now();
+            const double c0 = peers::cpu_now();
             fr = render_samples(*scene, *cam, opt, [&](const Shader& s, Stats& st) { return render_zbuffer(s, st, threads); });
-            r.seconds = std::min(r.seconds, since(t0));
+            const double wall = since(t0), cpu = peers::cpu_now() - c0;
+            if (wall < r.seconds) r.seconds = wall, r.cpu_seconds = cpu;
         }
         if (n == 1) zb1 = fr;
         r.ids = peers::ids_agreement(fr.ids, zb1.ids);
@@ -181,8 +186,10 @@ int main(int argc, char** argv) {
             r.seconds = 1e300;
             peers::EmbreePeer::Trace best;
             for (int k = 0; k < repeat; ++k) {
+                const double c0 = peers::cpu_now();
                 peers::EmbreePeer::Trace t = (*emb)->trace(*cam, n);
-                if (t.seconds() < r.seconds) r.seconds = t.seconds(), best = std::move(t);
+                const double cpu = peers::cpu_now() - c0;
+                if (t.seconds() < r.seconds) r.seconds = t.seconds(), r.cpu_seconds = cpu, best = std::move(t);
             }
             r.extra["coverage_seconds"] = best.coverage_seconds;
             r.extra["ids_seconds"] = best.ids_seconds;
@@ -207,6 +214,7 @@ int main(int argc, char** argv) {
             Row r{"llvmpipe", s == 1 ? "1 spp" : "msaa " + std::to_string(f.samples)};
             r.build_seconds = g.upload_seconds();
             r.seconds = f.best_seconds;
+            r.cpu_seconds = f.cpu_seconds;
             r.extra["median_seconds"] = f.median_seconds;
             r.extra["readback_seconds"] = f.readback_seconds;
             r.extra["frames"] = frames;
@@ -231,6 +239,7 @@ int main(int argc, char** argv) {
                                {"avis_seconds", a->seconds},
                                {"peer", renderer + " " + peer_mode},
                                {"peer_seconds", p->seconds},
+                               {"cpu_ratio", a->cpu_seconds / p->cpu_seconds},
                                {renderer == "embree" ? "ratio_to_embree" : "ratio_to_llvmpipe", a->seconds / p->seconds}});
     };
     for (int n : ns) compare("exact (bsp)", "embree", std::to_string(n) + "x" + std::to_string(n));
@@ -255,6 +264,7 @@ int main(int argc, char** argv) {
     out["rows"] = nlohmann::ordered_json::array();
     for (const Row& r : rows) {
         nlohmann::ordered_json j{{"renderer", r.renderer}, {"mode", r.mode}, {"seconds", r.seconds}};
+        j["cpu_seconds"] = num(r.cpu_seconds);
         j["build_seconds"] = num(r.build_seconds);
         j["ids_agreement"] = num(r.ids);
         j["alpha_mean_abs_diff"] = num(r.alpha);

@@ -10,10 +10,17 @@ target_include_directories(avis_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(avis_test_support PUBLIC avis_bsp avis_scanline avis_shadowvol avis_core)
 
 file(GLOB_RECURSE AVIS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# tests/bench/: the benchmark peers, only in a build that has them (-DAVIS_BENCH_PEERS=ON).
+if(NOT AVIS_PEERS_BUILT)
+  list(FILTER AVIS_TESTS EXCLUDE REGEX "/tests/bench/")
+endif()
 foreach(src ${AVIS_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} $<TARGET_OBJECTS:avis_catch_main>)
   target_link_libraries(${name} PRIVATE avis_test_support Catch2::Catch2)
+  if(src MATCHES "/tests/bench/")
+    target_link_libraries(${name} PRIVATE avis_peers)
+  endif()
   target_compile_definitions(${name} PRIVATE AVIS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                              AVIS_BINARY="$<TARGET_FILE:avis>")
   catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES TIMEOUT 300)

@@ -244,11 +244,13 @@ GlPeer::Frames GlPeer::render(const Camera& cam, int samples, int frames) {
     };
     frame();  // warm-up: shader variants compiled, buffers touched
     std::vector<double> times;
+    const double c0 = cpu_now();
     for (int k = 0; k < std::max(1, frames); ++k) {
         const auto t0 = std::chrono::steady_clock::now();
         frame();
         times.push_back(since(t0));
     }
+    out.cpu_seconds = (cpu_now() - c0) / double(times.size());
     std::sort(times.begin(), times.end());
     out.best_seconds = times.front();
     out.median_seconds = times[times.size() / 2];

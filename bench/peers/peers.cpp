@@ -4,12 +4,19 @@
 #include "core/triangulate.hpp"
 
 #include <cmath>
+#include <ctime>
 
 namespace avis::peers {
 
 std::string how_to_enable() {
     return "configure with -DAVIS_BENCH_PEERS=ON after installing libembree-dev and libosmesa6-dev "
            "(scripts/benchmarks.sh does both)";
+}
+
+double cpu_now() {
+    timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
 TriangleSoup triangulate_scene(const Scene& scene) {

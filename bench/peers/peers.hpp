@@ -43,6 +43,9 @@ struct PeerImage {
     std::vector<int> id;
 };
 
+// CPU seconds of the whole process (every thread).
+double cpu_now();
+
 // Fraction of the pixels whose facet id at the centre equals `ids` (an avis Frame's ids layer),
 // background included; and the mean |alpha difference| against an avis alpha layer.
 double ids_agreement(const PeerImage& peer, const Image& ids);
@@ -91,9 +94,10 @@ public:
     int max_samples() const;  // GL_MAX_SAMPLES
     std::string renderer() const;  // GL_RENDERER, GL_VERSION
     struct Frames {
-        PeerImage image;  // ids from the 1-spp frame; alpha: the resolved coverage (1 spp: id >= 0)
+        PeerImage image;  // 1 spp: ids and alpha (id >= 0); MSAA: alpha (the resolved coverage), no ids
         int samples = 1;
         double best_seconds = 0, median_seconds = 0;  // per frame, over the warm frames
+        double cpu_seconds = 0;  // process CPU time per warm frame (every thread: llvmpipe's rasterizer threads too)
         double readback_seconds = 0;
     };
     // samples <= 1: the 1-spp colour + id frame; else the MSAA coverage frame at `samples`.

@@ -1,0 +1,325 @@
+#!/usr/bin/env bash
+# Regenerates docs/BENCHMARKS.md: installs what the benchmarks need when missing (Debian packages,
+# the peers Embree 3 and OSMesa included), configures a Release build with the peers in
+# build-bench/, runs the benchmarks and writes the tables, each with the machine, the build, the
+# date and the exact command it came from. The part of docs/BENCHMARKS.md below the history marker
+# (earlier measurements) is kept as it is.
+#
+#   bash scripts/benchmarks.sh            # the full set (long: tens of minutes on 2 cores)
+#   QUICK=1 bash scripts/benchmarks.sh    # smaller sizes and fewer repeats: a few minutes
+#
+# BUILD_DIR (default build-bench), OUT (raw results, default $BUILD_DIR/results), DATA (the
+# libcgal-demo meshes, default /tmp/cgaldata/data/meshes, unpacked from libcgal-demo when missing),
+# THREADS (default 1: every renderer, avis and peers, on one thread), DOC (default docs/BENCHMARKS.md).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+QUICK=${QUICK:-0}
+BUILD_DIR=${BUILD_DIR:-build-bench}
+OUT=${OUT:-$BUILD_DIR/results}
+DATA=${DATA:-/tmp/cgaldata/data/meshes}
+THREADS=${THREADS:-1}
+DOC=${DOC:-docs/BENCHMARKS.md}
+
+packages=(build-essential cmake pkg-config libcgal-dev libgmp-dev libmpfr-dev libboost-dev libopenmesh-dev
+          libglm-dev catch2 libtbb-dev libcli11-dev nlohmann-json3-dev libpng-dev libcgal-demo
+          libembree-dev libosmesa6-dev python3 time)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "benchmarks: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+if [ ! -f "$DATA/bunny00.off" ]; then
+  root=$(dirname "$(dirname "$DATA")")  # DATA is <root>/data/meshes
+  mkdir -p "$root"
+  tar xzf /usr/share/doc/libcgal-dev/data.tar.gz -C "$root"
+  [ -f "$DATA/bunny00.off" ] || { echo "benchmarks: no bunny00.off in $DATA after unpacking libcgal-demo" >&2; exit 1; }
+fi
+
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DAVIS_BENCH_PEERS=ON -DAVIS_TESTS=OFF >/dev/null
+cmake --build "$BUILD_DIR" -j"$(nproc)" --target avis peers_bench shadow_bench bsp_bench
+B=$BUILD_DIR
+mkdir -p "$OUT"
+rm -f "$OUT"/*.json "$OUT"/*.csv "$OUT"/commands.tsv
+
+# run NAME CMD...: runs CMD with its stdout in $OUT/NAME and its stderr in $OUT/NAME.log, and records
+# the command line, the UTC date and the load average before it in $OUT/commands.tsv.
+run() {
+  local name=$1
+  shift
+  echo "benchmarks: $name: $*"
+  printf '%s\t%s\t%s\t%s\n' "$name" "$(date -u +%Y-%m-%dT%H:%M:%SZ)" "$(cut -d' ' -f1-3 /proc/loadavg)" "$*" >>"$OUT/commands.tsv"
+  "$@" >"$OUT/$name" 2>"$OUT/$name.log"
+}
+
+CAMERA=(--eye 1.2,0.5,1.6 --target 0,0,0 --up 0,1,0 --fov 40)
+if [ "$QUICK" = 1 ]; then
+  REPEAT=1; FRAMES=3; LEVELS="3 5"; SIZES=320x240,640x480; BENCH_FLAGS=(--quick); SHADOW_FLAGS=(--quick); BSP_FLAGS=(--quick --max-soup 10000)
+  PEER_MESHES="fandisk bunny00"
+else
+  REPEAT=3; FRAMES=10; LEVELS="2 3 4 5"; SIZES=640x480,1280x960; BENCH_FLAGS=(); SHADOW_FLAGS=(--repeat 2 --size 512); BSP_FLAGS=()
+  PEER_MESHES="fandisk bunny00 armadillo ChineseDragon-10kv elephant knot1"
+fi
+
+# 1. The exact coverage, the z-buffer and their peers on bunny00 at 1024^2 from one camera.
+run peers_bunny00.json "$B/bench/peers_bench" "$DATA/bunny00.off" 1024x1024 "${CAMERA[@]}" --ns 2,4 \
+    --repeat "$REPEAT" --frames "$FRAMES" --threads "$THREADS"
+# 2. The same on a generated closed sphere (icosphere: 20 * 4^level triangles) at rising facet counts.
+for l in $LEVELS; do
+  run "peers_icosphere_$l.json" "$B/bench/peers_bench" "gen:icosphere:$l" 1024x1024 --eye 1.2,0.5,1.6 --target 0,0,0 \
+      --up 0,1,0 --fov 60 --ns 2,4 --repeat "$REPEAT" --frames "$FRAMES" --threads "$THREADS"
+done
+# 3. avis bench with the peers: z-buffer, BSP, scanline at 1 spp against llvmpipe, supersampling
+#    against Embree, on the generated scenes and a few meshes (fitted cameras).
+mkdir -p "$OUT/meshes"
+rm -f "$OUT"/meshes/*
+for m in $PEER_MESHES; do ln -sf "$(realpath "$DATA/$m.off")" "$OUT/meshes/$m.off"; done
+run bench_peers.txt "$B/cli/avis" bench --peers "${BENCH_FLAGS[@]}" --data "$OUT/meshes" --algos zbuffer,bsp,scanline \
+    --aa none,ssaa:2,ssaa:4 --shadows none --sizes "$SIZES" --threads "$THREADS" --out "$OUT/bench" --quiet
+# 4. Shadows: volumes and maps against no shadows per algorithm.
+run shadows.json "$B/bench/shadow_bench" --meshes "$DATA" "${SHADOW_FLAGS[@]}" --threads "$THREADS" --csv "$OUT/shadows.csv"
+# 5. The BSP build per heuristic.
+run bsp.json "$B/bench/bsp_bench" --meshes "$DATA" "${BSP_FLAGS[@]}"
+
+python3 - "$OUT" "$BUILD_DIR" "$DOC" "$QUICK" <<'EOF'
+import csv, json, os, re, sys
+out, build_dir, doc, quick = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4] == "1"
+MARK = "<!-- Earlier measurements: everything below this line is kept by scripts/benchmarks.sh. -->"
+
+commands = {}
+for line in open(os.path.join(out, "commands.tsv")):
+    name, date, load, cmd = line.rstrip("\n").split("\t")
+    commands[name] = (date, load, cmd)
+
+cache = {}
+for line in open(os.path.join(build_dir, "CMakeCache.txt")):
+    m = re.match(r"([A-Za-z_]+):[A-Z]+=(.*)", line.strip())
+    if m: cache[m.group(1)] = m.group(2)
+flags = " ".join(x for x in [cache.get("CMAKE_CXX_FLAGS", ""), cache.get("CMAKE_CXX_FLAGS_RELEASE", ""), "-frounding-math"] if x)
+
+def load(name):
+    p = os.path.join(out, name)
+    try:
+        return json.load(open(p))
+    except Exception:
+        return None
+
+def fmt(v, digits=3):
+    if v is None: return ""
+    if isinstance(v, str): return v
+    if v == 0: return "0"
+    a = abs(v)
+    if a >= 100: return "%.0f" % v
+    if a >= 1: return "%.*f" % (max(0, digits - 1 - int(len(str(int(a))) - 1)), v)
+    return "%.*g" % (digits, v)
+
+def pct(v):
+    return "" if v is None else "%.4f%%" % (100 * v)
+
+def table(head, rows):
+    s = "| " + " | ".join(head) + " |\n|" + "---|" * len(head) + "\n"
+    for r in rows: s += "| " + " | ".join(str(x) for x in r) + " |\n"
+    return s
+
+def about(name, machine=None, extra=""):
+    date, load_avg, cmd = commands.get(name, ("", "", ""))
+    m = machine or {}
+    s = ""
+    if m:
+        s += "Machine: %s, %s cores. Build: %s (`%s`), avis %s, CGAL %s, TBB %s, GLM %s%s.  \n" % (
+            m.get("cpu", "?"), m.get("nproc", "?"), m.get("compiler", "?"), flags, m.get("avis", "?"),
+            m.get("cgal", "?"), m.get("tbb", "?"), m.get("glm", "?"), extra)
+    s += "Run %s, load average before it %s. Command (from the repository root):\n\n```sh\n%s\n```\n" % (date, load_avg, cmd)
+    return s
+
+first_machine = None
+for n in ["peers_bunny00.json"]:
+    j = load(n)
+    if j: first_machine = j["machine"]
+
+md = ["# Benchmarks\n",
+      "Generated by `%sbash scripts/benchmarks.sh` (it installs what it needs, builds avis Release with the peers "
+      "in `build-bench/` and rewrites this file above the history marker; `QUICK=1` for a short run). Every "
+      "renderer runs on %s. Times are wall-clock seconds of one process on a shared machine: compare the "
+      "ratios within a table (same run), not figures across tables. Flat shading unless said otherwise.\n"
+      % ("QUICK=1 " if quick else "", "one thread (`THREADS=1`)" if os.environ.get("THREADS", "1") == "1" else "%s threads" % os.environ.get("THREADS")),
+      "Peers: **Embree 3** traces rays from the near to the far plane of avis's camera through the same "
+      "N x N sub-pixel positions as avis's `ssaa:N` (occlusion rays for the coverage, one closest-hit ray at "
+      "each pixel centre for the id, its primID mapped to the facet id); its BVH is built once per scene "
+      "(*build*). **llvmpipe** (Mesa, through OSMesa, OpenGL 3.3+ core) draws one VBO of the triangulated "
+      "facets with avis's view-projection matrix: a flat-shaded colour plus the facet id in an integer "
+      "colour attachment at 1 spp, and the coverage with MSAA (resolved by a blit); a frame is clear, draw "
+      "(and resolve) and `glFinish`, the best of warm frames after an untimed one; the VBO upload is its "
+      "*build*. *ids agreement*: fraction of pixel centres with the same facet id as avis's z-buffer at "
+      "1 spp (background included). *alpha diff*: mean |alpha difference| per pixel against avis's exact "
+      "coverage (`--aa exact`). avis's *exact* time is the view (`bsp_exact_map` + `render_exact`) with the "
+      "BSP tree built once (its *build*).\n"]
+
+def peers_section(j, name, title):
+    p = j.get("peers", {})
+    extra = ", Embree %s, %s" % (p.get("embree", "absent"), p.get("llvmpipe", "llvmpipe absent"))
+    s = "### %s\n\n" % title + about(name, j["machine"], extra) + "\n"
+    s += "%s, %s facets (%s triangles), %dx%d, camera `%s`.\n\n" % (os.path.basename(j["mesh"]), j["facets"],
+         p.get("triangles", "?"), j["size"][0], j["size"][1], j["camera"])
+    rows = []
+    for r in j["rows"]:
+        rows.append([r["renderer"], r["mode"], fmt(r["seconds"]), fmt(r.get("cpu_seconds")), fmt(r.get("build_seconds")),
+                     pct(r.get("ids_agreement")), fmt(r.get("alpha_mean_abs_diff"))])
+    s += table(["renderer", "mode", "seconds", "CPU s", "build (s)", "ids agreement", "alpha diff"], rows) + "\n"
+    rows = [[c["avis"], fmt(c["avis_seconds"]), c["peer"], fmt(c["peer_seconds"]),
+             "**%s**" % fmt(c.get("ratio_to_embree", c.get("ratio_to_llvmpipe"))), fmt(c.get("cpu_ratio"))]
+            for c in j["comparisons"]]
+    s += table(["avis", "avis (s)", "peer", "peer (s)", "ratio avis / peer", "CPU ratio"], rows) + "\n"
+    for n in j.get("notes", []): s += "Note: %s\n\n" % n
+    return s
+
+md.append("## Exact coverage and the sampled renderers against the peers\n")
+j = load("peers_bunny00.json")
+if j: md.append(peers_section(j, "peers_bunny00.json", "bunny00, 1024^2"))
+
+# The closed sphere at rising facet counts: one row per level.
+levels = sorted((int(re.match(r"peers_icosphere_(\d+)\.json", f).group(1)) for f in os.listdir(out)
+                 if re.match(r"peers_icosphere_\d+\.json$", f)))
+if levels:
+    md.append("### A generated closed sphere at rising facet counts (icosphere, 1024^2)\n")
+    j0 = load("peers_icosphere_%d.json" % levels[0])
+    md.append(about("peers_icosphere_%d.json" % levels[0], j0["machine"]).replace("Command", "First command") + "\n")
+    md.append("The BSP of a convex closed mesh is a chain (every facet's plane leaves all the others on one side), "
+              "so its build grows as the square of the facets.\n")
+    md.append("Camera `%s`; the other levels change `gen:icosphere:L` only. Times in seconds; the ratio is "
+              "avis / peer.\n\n" % j0["camera"])
+    rows = []
+    for l in levels:
+        j = load("peers_icosphere_%d.json" % l)
+        if not j: continue
+        r = {(x["renderer"], x["mode"]): x for x in j["rows"]}
+        g = lambda a, b, k="seconds": r.get((a, b), {}).get(k)
+        ratio = lambda a, b: fmt(a / b) if a and b else ""
+        ex, e2, e4 = g("avis", "exact (bsp)"), g("embree", "2x2"), g("embree", "4x4")
+        z1, l1, z4 = g("avis", "zbuffer none"), g("llvmpipe", "1 spp"), g("avis", "zbuffer ssaa:4")
+        rows.append([l, j["facets"], fmt(g("avis", "exact (bsp)", "build_seconds")), fmt(ex),
+                     fmt(g("embree", "1x1", "build_seconds")), fmt(e2), fmt(e4), ratio(ex, e2), ratio(ex, e4),
+                     fmt(z4), ratio(z4, e4), fmt(z1), fmt(l1), ratio(z1, l1),
+                     fmt(g("embree", "4x4", "alpha_mean_abs_diff")), pct(g("llvmpipe", "1 spp", "ids_agreement"))])
+    md.append(table(["level", "facets", "BSP build", "exact", "Embree build", "Embree 2x2", "Embree 4x4",
+                     "exact / 2x2", "exact / 4x4", "zbuffer ssaa:4", "ssaa:4 / 4x4", "zbuffer 1 spp",
+                     "llvmpipe 1 spp", "zbuffer / llvmpipe", "Embree 4x4 alpha diff", "llvmpipe ids agreement"], rows) + "\n")
+
+# avis bench --peers: pivot per scene and size.
+bj = load("bench/bench.json")
+if bj:
+    rows = bj["rows"]
+    algos = ["zbuffer", "bsp", "scanline"]
+    def pick(scene, w, h, aa, algo):
+        for r in rows:
+            if r["scene"] == scene and r["width"] == w and r["height"] == h and r["aa"] == aa and r["algorithm"] == algo:
+                return r
+        return None
+    keys = []
+    for r in rows:
+        k = (r["scene"], r["facets"], r["width"], r["height"])
+        if k not in keys: keys.append(k)
+    md.append("## z-buffer, BSP and scanline at 1 spp against llvmpipe\n")
+    md.append(about("bench_peers.txt", bj["machine"]) + "\n")
+    md.append("`avis bench --peers`: each scene from the fitted camera (fov 40), Phong shading for avis (the "
+              "peers shade flat), no shadows. Times in seconds; *x* = avis / llvmpipe (`ratio_to_llvmpipe`); "
+              "ids: agreement of the avis algorithm's ids with llvmpipe's.\n\n")
+    t = []
+    for (scene, facets, w, h) in keys:
+        lp = next((r for r in rows if r["scene"] == scene and r["width"] == w and r["aa"] == "none"
+                   and r["algorithm"].startswith("llvmpipe")), None)
+        if not lp: continue
+        line = [scene, facets, "%dx%d" % (w, h), fmt(lp["render_s"])]
+        for a in algos:
+            r = pick(scene, w, h, "none", a)
+            line += [fmt(r["render_s"]) if r else "", fmt(r.get("ratio_to_llvmpipe")) if r else "",
+                     pct(r.get("ids_agreement_llvmpipe")) if r else ""]
+        t.append(line)
+    head = ["scene", "facets", "size", "llvmpipe"]
+    for a in algos: head += [a, "x", "ids"]
+    md.append(table(head, t) + "\n")
+    md.append("## Supersampling against Embree\n")
+    md.append("Same run. Embree traces N x N coverage rays per pixel at the sub-pixel positions of `ssaa:N`; "
+              "*x* = avis / Embree (`ratio_to_embree`); alpha: mean |alpha difference| between the avis "
+              "algorithm's frame and Embree's (0 where both take the same samples and agree).\n\n")
+    t = []
+    for (scene, facets, w, h) in keys:
+        for aa in ["ssaa:2", "ssaa:4"]:
+            em = next((r for r in rows if r["scene"] == scene and r["width"] == w and r["aa"] == aa
+                       and r["algorithm"].startswith("embree")), None)
+            if not em: continue
+            line = [scene, facets, "%dx%d" % (w, h), aa, fmt(em["render_s"]), fmt(em["build_s"])]
+            for a in algos:
+                r = pick(scene, w, h, aa, a)
+                line += [fmt(r["render_s"]) if r else "", fmt(r.get("ratio_to_embree")) if r else "",
+                         fmt(r.get("alpha_diff_embree")) if r else ""]
+            t.append(line)
+    head = ["scene", "facets", "size", "aa", "Embree", "Embree build"]
+    for a in algos: head += [a, "x", "alpha"]
+    md.append(table(head, t) + "\n")
+
+# Shadows.
+sj = load("shadows.json")
+if sj:
+    md.append("## Shadows\n")
+    md.append(about("shadows.json", sj["machine"]) + "\n")
+    md.append("Each mesh on a floor quad, one point light, %s^2, Phong, best of %s; *x* = time with shadows / "
+              "time without, same algorithm; map N: light-0 shadow samples differing from the z-buffer with "
+              "volumes.\n\n" % (sj.get("size"), sj.get("repeat")))
+    t = []
+    for m in sj.get("meshes", []):
+        runs = m.get("runs", [])
+        def g(algo, method, ms=None):
+            for r in runs:
+                if r["algorithm"] == algo and r["shadows"] == method and (ms is None or r.get("map_size") == ms):
+                    return r
+            return None
+        line = ["%s (%s)" % (m["mesh"].replace(".off", ""), m["facets"])]
+        for a in ["zbuffer", "scanline", "bsp"]:
+            n, v, mp = g(a, "none"), g(a, "volume"), g(a, "map", 2048)
+            line += [fmt(n["total_seconds"]) if n else "", ("x%s" % fmt(v["ratio_to_no_shadows"], 2)) if v else "",
+                     ("x%s" % fmt(mp["ratio_to_no_shadows"], 2)) if mp else ""]
+        maps = sorted({r.get("map_size") for r in runs if r["algorithm"] == "zbuffer" and r["shadows"] == "map" and r.get("map_size")})
+        line.append(" / ".join("%d: %s" % (ms, g("zbuffer", "map", ms).get("samples_differing_from_volume", "")) for ms in maps))
+        t.append(line)
+    md.append(table(["mesh (facets)", "zbuffer none (s)", "volume", "map 2048", "scanline none (s)", "volume",
+                     "map 2048", "bsp none (s)", "volume", "map 2048", "map size: samples differing"], t) + "\n")
+
+# BSP build.
+bj = load("bsp.json")
+if bj:
+    md.append("## BSP build\n")
+    md.append(about("bsp.json", bj.get("machine") if "compiler" in bj.get("machine", {}) else first_machine) + "\n")
+    md.append("One core (`tbb::global_control`), per partition heuristic; fragments / facet is the growth "
+              "of the tree.\n\n")
+    t = []
+    for mesh, hs in bj.get("meshes", {}).items():
+        if not isinstance(hs, dict) or "error" in hs: continue
+        for h, r in hs.items():
+            if not isinstance(r, dict): continue
+            t.append([mesh, h, r.get("input_facets", ""), fmt(r.get("fragments_per_facet")), r.get("depth_max", ""),
+                      fmt(r.get("time_total")), fmt(r.get("cpu_seconds"))])
+    for n, r in bj.get("soups", {}).items():
+        if isinstance(r, dict) and "error" not in r:
+            t.append(["soup:%s" % n, r.get("heuristic", ""), r.get("input_facets", ""), fmt(r.get("fragments_per_facet")),
+                      r.get("depth_max", ""), fmt(r.get("time_total")), fmt(r.get("cpu_seconds"))])
+    md.append(table(["mesh", "heuristic", "facets", "fragments / facet", "depth", "seconds", "CPU s"], t) + "\n")
+    sc = bj.get("soup_scaling")
+    if sc:
+        md.append("Random triangle soups (%s): build time grows as n^%s, fragments as n^%s.\n\n" % (
+            sc.get("heuristic"), fmt(sc.get("time_exponent")), fmt(sc.get("fragments_exponent"))))
+
+history = ""
+if os.path.exists(doc):
+    text = open(doc).read()
+    if MARK in text: history = text[text.index(MARK) + len(MARK):]
+md.append(MARK + history if history else MARK + "\n")
+open(doc, "w").write("\n".join(x.strip("\n") + "\n" for x in md))
+print("benchmarks: wrote", doc)
+EOF
