@@ -2,6 +2,7 @@
 #include "core/exact/coverage.hpp"
 
 #include "core/exact/convex_pieces.hpp"
+#include "core/exact/halfplane.hpp"
 #include "core/predicates.hpp"
 
 #include <algorithm>
@@ -31,20 +32,13 @@ namespace {
 using Vtx = CoverageAccumulator::Vtx;
 using Line = CoverageAccumulator::Line;
 
-// Shewchuk's orient2d filter (the same sign as exact::orient2d), exact fallback when uncertain.
-inline int orient(const Vec2& a, const Vec2& b, const Vec2& c) {
-    const double l = (a.x - c.x) * (b.y - c.y);
-    const double r = (a.y - c.y) * (b.x - c.x);
-    const double det = l - r;
-    const double sum = std::fabs(l) + std::fabs(r);
-    const double bound = 3.3306690738754716e-16 * sum;
-    if (sum > 1e-280) {
-        if (det > bound) return 1;
-        if (-det > bound) return -1;
-    }
-    if (c == a || c == b || a == b) return 0;  // a shared vertex: exactly on the line
-    return exact::orient2d(a, b, c);
-}
+using halfplane::canonical;
+using halfplane::orient;
+using halfplane::split;
+using halfplane::tag_x;
+using halfplane::tag_y;
+using halfplane::kAllIn;
+using halfplane::kAllOut;
 
 // Asks the kernel to back the whole 2 MiB pages inside [p, p + bytes) with transparent huge pages
 // when they are first written (Linux, THP in madvise mode). A hint only: the results are the same
@@ -65,125 +59,6 @@ template <class T>
 void reserve_huge(std::vector<T>& v, size_t n) {
     v.reserve(n);
     advise_huge(v.data(), v.capacity() * sizeof(T));
-}
-
-inline bool less_pt(const Vec2& a, const Vec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
-
-inline Line canonical(const Vec2& p, const Vec2& q) { return less_pt(p, q) ? Line{p, q} : Line{q, p}; }
-
-inline bool less_line(const Line& l, const Line& m) {
-    if (l.a != m.a) return less_pt(l.a, m.a);
-    return less_pt(l.b, m.b);
-}
-
-// Tags: >= 0 a line of lines_; pixel boundary x = k is -1 - 2k, y = k is -2 - 2k.
-inline int32_t tag_x(int k) { return -1 - 2 * k; }
-inline int32_t tag_y(int k) { return -2 - 2 * k; }
-
-inline double cross(const Vec2& a, const Vec2& b) { return a.x * b.y - a.y * b.x; }
-
-// The intersection of the line of tag `m` with line `l`: a function of the two lines only (so
-// bit-identical wherever it is built), exact when it is a shared endpoint or on a pixel line in
-// the coordinate of that line. `p`, `q` are the segment of `m` being cut: the fallback and the clamp.
-Vec2 meet(const std::vector<Line>& lines, int32_t m, int32_t l, const Vec2& p, const Vec2& q, const Vec2& la,
-          const Vec2& lb) {
-    const Line& L = lines[l];
-    Vec2 x;
-    bool ok = true;
-    if (m < 0) {
-        const int32_t u = -1 - m;
-        const double k = double(u >> 1);
-        if ((u & 1) == 0) {  // x = k
-            if (L.a.x == k) x = L.a;
-            else if (L.b.x == k) x = L.b;
-            else if (L.a.x == L.b.x) ok = false;
-            else x = {k, L.a.y + (k - L.a.x) * ((L.b.y - L.a.y) / (L.b.x - L.a.x))};
-        } else {  // y = k
-            if (L.a.y == k) x = L.a;
-            else if (L.b.y == k) x = L.b;
-            else if (L.a.y == L.b.y) ok = false;
-            else x = {L.a.x + (k - L.a.y) * ((L.b.x - L.a.x) / (L.b.y - L.a.y)), k};
-        }
-    } else {
-        const Line& M = lines[m];
-        if (M.a == L.a || M.a == L.b) x = M.a;
-        else if (M.b == L.a || M.b == L.b) x = M.b;
-        else {
-            const Line& A = less_line(M, L) ? M : L;
-            const Line& B = less_line(M, L) ? L : M;
-            const Vec2 d1 = A.b - A.a, d2 = B.b - B.a;
-            const double den = cross(d1, d2);
-            if (den == 0) ok = false;
-            else x = A.a + d1 * (cross(B.a - A.a, d2) / den);
-        }
-    }
-    // The crossing lies on the segment being cut. When the two lines are parallel in doubles, or
-    // nearly so (two nearly collinear lines that share an endpoint meet there, though the rounded
-    // points p, q say they cross between p and q), the point of the lines is not on the segment:
-    // then the crossing is taken on the segment itself, at the parameter where the line meets it
-    // (clamped; the midpoint when p and q are both on the line in doubles). The segment is ordered
-    // first so that two pieces sharing it build the same point.
-    if (!ok || !(x.x >= std::min(p.x, q.x) && x.x <= std::max(p.x, q.x) && x.y >= std::min(p.y, q.y) &&
-                 x.y <= std::max(p.y, q.y))) {
-        const Vec2& s0 = less_pt(p, q) ? p : q;
-        const Vec2& s1 = less_pt(p, q) ? q : p;
-        const double d0 = cross(lb - la, s0 - la), d1 = cross(lb - la, s1 - la);
-        double t = d0 / (d0 - d1);
-        t = std::isfinite(t) ? std::clamp(t, 0.0, 1.0) : 0.5;
-        x = s0 + (s1 - s0) * t;
-        x.x = std::clamp(x.x, std::min(p.x, q.x), std::max(p.x, q.x));
-        x.y = std::clamp(x.y, std::min(p.y, q.y), std::max(p.y, q.y));
-    }
-    return x;
-}
-
-
-// Splits the convex polygon v[0..n) by the directed line (a, b) of tag l. Returns kAllIn or
-// kAllOut when the line does not cut it (in and out untouched), else kCut with `in` holding the
-// part with orient > 0 (plus the line) and `out` the rest. `on_line(k)` says vertex k is on the
-// line by construction.
-constexpr int kAllIn = 1, kAllOut = 2, kCut = 3;
-template <class OnLine>
-int split(const std::vector<Line>& lines, const Vtx* v, size_t n, int32_t l, const Vec2& a, const Vec2& b,
-          OnLine&& on_line, std::vector<int>& s, std::vector<Vtx>& in, std::vector<Vtx>& out) {
-    s.resize(n);
-    bool pos = false, neg = false;
-    for (size_t k = 0; k < n; ++k) {
-        s[k] = on_line(k) ? 0 : orient(a, b, v[k].p);
-        pos |= s[k] > 0;
-        neg |= s[k] < 0;
-    }
-    if (!neg) return kAllIn;
-    if (!pos) return kAllOut;
-    in.clear();
-    out.clear();
-    for (size_t k = 0; k < n; ++k) {
-        const size_t kn = k + 1 == n ? 0 : k + 1;
-        const int sk = s[k], sn = s[kn];
-        const Vtx& p = v[k];
-        if ((sk > 0 && sn < 0) || (sk < 0 && sn > 0)) {
-            const Vec2 x = meet(lines, p.tag, l, p.p, v[kn].p, a, b);
-            if (sk > 0) {
-                in.push_back(p);
-                in.push_back({x, l});
-                out.push_back({x, p.tag});
-            } else {
-                out.push_back(p);
-                out.push_back({x, l});
-                in.push_back({x, p.tag});
-            }
-        } else if (sk > 0) {
-            in.push_back(p);
-        } else if (sk < 0) {
-            out.push_back(p);
-        } else {  // on the line
-            in.push_back({p.p, sn < 0 ? l : p.tag});
-            out.push_back({p.p, sn > 0 ? l : p.tag});
-        }
-    }
-    if (in.size() < 3) in.clear();
-    if (out.size() < 3) out.clear();
-    return kCut;
 }
 
 double area_local(const Vtx* v, size_t n, const Vec2& o) {
@@ -423,12 +298,7 @@ void CoverageAccumulator::visit_pixel(int i, int j, const Vec2* v, size_t n, uin
             const int32_t l = int32_t(line0 + e);
             const Vec2& a = v[e];
             const Vec2& b = v[e + 1 == n ? 0 : e + 1];
-            const Line& L = lines_[l];
-            auto same = [&](int32_t t) {
-                return t == l || (t >= 0 && lines_[t].a == L.a && lines_[t].b == L.b);
-            };
-            auto on_line = [&](size_t k) { return same(cv[k].tag) || same(cv[k == 0 ? cn - 1 : k - 1].tag); };
-            const int r = split(lines_, cv, cn, l, a, b, on_line, sc.s, sc.in, sc.out);
+            const int r = split(lines_, cv, cn, l, a, b, sc.s, sc.in, sc.out);
             if (r == kAllIn) continue;
             if (r == kAllOut) {
                 if (!transparent && cut) keep_free(cv, cn);
@@ -479,37 +349,28 @@ void CoverageAccumulator::visit_pixel(int i, int j, const Vec2* v, size_t n, uin
 
 namespace {
 
-// Splits a positively oriented convex ring by the directed line (a, b): `in` gets orient > 0.
+// Splits a positively oriented convex ring by the directed line (a, b) with the half-plane
+// cutter: `in` gets the part with orient > 0, `out` the rest (either may be empty).
 void split_plain(const Ring2& v, const Vec2& a, const Vec2& b, Ring2& in, Ring2& out) {
+    thread_local std::vector<Line> lines;
+    thread_local std::vector<Vtx> piece, vin, vout;
+    thread_local std::vector<int> sides;
     in.clear();
     out.clear();
     const size_t n = v.size();
-    std::vector<int> s(n);
-    bool pos = false, neg = false;
+    lines.clear();
+    piece.clear();
     for (size_t k = 0; k < n; ++k) {
-        s[k] = orient(a, b, v[k]);
-        pos |= s[k] > 0;
-        neg |= s[k] < 0;
+        piece.push_back({v[k], int32_t(k)});
+        lines.push_back(canonical(v[k], v[(k + 1) % n]));
     }
-    if (!neg) { in = v; return; }
-    if (!pos) { out = v; return; }
-    for (size_t k = 0; k < n; ++k) {
-        const size_t kn = (k + 1) % n;
-        const Vec2& p = v[k];
-        const Vec2& q = v[kn];
-        if (s[k] >= 0) in.push_back(p);
-        if (s[k] <= 0) out.push_back(p);
-        if ((s[k] > 0 && s[kn] < 0) || (s[k] < 0 && s[kn] > 0)) {
-            const double dp = cross(b - a, p - a), dq = cross(b - a, q - a);
-            Vec2 x = p + (q - p) * (dp / (dp - dq));
-            x.x = std::clamp(x.x, std::min(p.x, q.x), std::max(p.x, q.x));
-            x.y = std::clamp(x.y, std::min(p.y, q.y), std::max(p.y, q.y));
-            in.push_back(x);
-            out.push_back(x);
-        }
-    }
-    if (in.size() < 3) in.clear();
-    if (out.size() < 3) out.clear();
+    const int32_t l = int32_t(n);
+    lines.push_back(canonical(a, b));
+    const int r = split(lines, piece.data(), n, l, a, b, sides, vin, vout);
+    if (r == kAllIn) return void(in = v);
+    if (r == kAllOut) return void(out = v);
+    for (const Vtx& q : vin) in.push_back(q.p);
+    for (const Vtx& q : vout) out.push_back(q.p);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 
 #include "core/project.hpp"
 #include "core/stats.hpp"
+#include "core/exact/halfplane.hpp"
 #include "core/exact/visible_map.hpp"
 
 #include <cstdint>
@@ -65,13 +66,8 @@ public:
     VisibleMap finish();
 
     // Internal types (public so the implementation's helpers can name them).
-    struct Vtx {
-        Vec2 p;
-        int32_t tag;  // line of the edge from this vertex to the next (see coverage.cpp)
-    };
-    struct Line {
-        Vec2 a, b;  // canonical: a < b lexicographically
-    };
+    using Vtx = halfplane::Vtx;    // a vertex and the tag of the line of its outgoing edge
+    using Line = halfplane::Line;  // canonical: a < b lexicographically
 
 private:
     struct FreeList {
