@@ -1,6 +1,8 @@
 #include "cli/algorithms.hpp"
+#include "cli/parse.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/raycast.hpp"
 #include "core/zbuffer.hpp"
@@ -33,6 +35,16 @@ Status check_algorithm(const std::string& name, const AlgoOptions& opt, bool exa
     return Ok{};
 }
 
+Result<std::vector<std::string>> parse_algorithm_list(const std::string& list) {
+    if (list.empty()) return algorithm_names();
+    std::vector<std::string> algos = split_list(list);
+    for (const std::string& n : algos) {
+        const Status s = check_algorithm(n, AlgoOptions{}, false);
+        if (!s) return s.error();
+    }
+    return algos;
+}
+
 Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene& scene, const AlgoOptions& opt,
                                             int threads, Stats& stats) {
     (void)scene;
@@ -63,6 +75,18 @@ Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene
     std::string known;
     for (const std::string& n : algorithm_names()) known += (known.empty() ? "" : ", ") + n;
     return Error{"", 0, "--algo '" + name + "': unknown algorithm (known: " + known + ")"};
+}
+
+Result<ShadowOptions> parse_shadow_options(const std::string& method, double bias, int map_size) {
+    ShadowOptions opt;
+    auto m = ShadowOptions::parse(method);
+    if (!m) return m.error();
+    opt.method = *m;
+    if (!std::isfinite(bias) || bias < 0 || bias >= 1) return Error{"", 0, "--shadow-bias must be a finite number in [0, 1)"};
+    if (map_size < 1 || map_size > 16384) return Error{"", 0, "--shadow-map-size must be in 1..16384"};
+    opt.bias = bias;
+    opt.map_size = map_size;
+    return opt;
 }
 
 Result<ShadowFactory> shadow_factory(const ShadowOptions& opt, std::shared_ptr<std::optional<Error>> error) {

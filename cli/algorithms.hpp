@@ -6,7 +6,7 @@
 #include "core/render.hpp"
 #include "core/scene.hpp"
 #include "core/shadow.hpp"
-#include "core/exact/visible_map.hpp"
+#include "core/exact/pipeline.hpp"
 
 #include <memory>
 #include <optional>
@@ -22,25 +22,29 @@ struct AlgoOptions {
 };
 
 // A prepared algorithm: view-independent work (e.g. a BSP tree) is done once in prepare, and
-// the renderer may then be called for any camera.
-// An exact producer: the VisibleMap of the scene for the shader's camera (--aa exact).
-using ExactRenderer = std::function<VisibleMap(const Shader& shader, Stats& stats)>;
+// the renderer may then be called for any camera; `exact` is its producer for core's exact
+// pipeline (core/exact/pipeline.hpp, --aa exact).
 
 struct PreparedAlgorithm {
     std::string name;
     SampleRenderer render;
     std::shared_ptr<void> state;  // what `render` refers to (a tree, ...)
-    ExactRenderer exact;          // empty when the algorithm has no exact producer
+    ExactProducer exact;          // empty when the algorithm has no exact producer
 };
 
 std::vector<std::string> algorithm_names();
 // Checks, before any work, that `name` exists, that its options parse, and (exact) that it has an
 // exact producer. The error names the flag.
 Status check_algorithm(const std::string& name, const AlgoOptions& opt, bool exact);
+// The algorithms of a comma-separated --algos list (empty: all of algorithm_names()), each
+// checked to exist; the error names the first unknown one.
+Result<std::vector<std::string>> parse_algorithm_list(const std::string& list);
 // Prepares `name` for `scene` (which must outlive the result); build stats go to `stats`.
 Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene& scene, const AlgoOptions& opt,
                                             int threads, Stats& stats);
 
+// --shadows METHOD with --shadow-bias and --shadow-map-size, checked (the error names the flag).
+Result<ShadowOptions> parse_shadow_options(const std::string& method, double bias, int map_size);
 // The shadows of --shadows (shadowvol's make_shadows) as a factory for RenderOptions::shadows.
 // make_shadows' first error (e.g. too many lights) is kept in `*error`; the factory then returns
 // null, and the caller must report `*error` after rendering. An error here: shadows not built in.

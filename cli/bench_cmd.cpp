@@ -13,7 +13,7 @@
 #include "cli/parse.hpp"
 #include "cli/svg_plot.hpp"
 
-#include "core/exact/exact_render.hpp"
+#include "core/exact/pipeline.hpp"
 #include "core/generators.hpp"
 #include "core/io/image.hpp"
 #include "core/io/io.hpp"
@@ -55,18 +55,6 @@ struct Row {
 
 double cpu_now() { return double(std::clock()) / CLOCKS_PER_SEC; }
 
-std::vector<std::string> split(const std::string& s) {
-    std::vector<std::string> out;
-    size_t a = 0;
-    while (a <= s.size()) {
-        size_t c = s.find(',', a);
-        if (c == std::string::npos) c = s.size();
-        if (c > a) out.push_back(s.substr(a, c - a));
-        a = c + 1;
-    }
-    return out;
-}
-
 double mean_abs(const Image& a, const Image& b) {
     if (a.data.size() != b.data.size() || a.data.empty()) return std::nan("");
     double s = 0;
@@ -87,29 +75,24 @@ int cmd_bench(const BenchArgs& a) {
     const auto t_start = std::chrono::steady_clock::now();
     // Flags first.
     std::vector<std::pair<int, int>> sizes;
-    for (const std::string& s : split(a.sizes.empty() ? (a.quick ? "160x120,320x240" : "320x240,640x480,1280x960") : a.sizes)) {
+    for (const std::string& s : split_list(a.sizes.empty() ? (a.quick ? "160x120,320x240" : "320x240,640x480,1280x960") : a.sizes)) {
         auto v = parse_size("--sizes", s);
         if (!v) return fail(v.error().what(), 2);
         sizes.push_back(*v);
     }
     std::vector<AntiAlias> aas;
-    for (const std::string& s : split(a.aa.empty() ? (a.quick ? "none,ssaa:2,bartlett:3" : "none,ssaa:2,ssaa:4,bartlett:3,bartlett:5") : a.aa)) {
+    for (const std::string& s : split_list(a.aa.empty() ? (a.quick ? "none,ssaa:2,bartlett:3" : "none,ssaa:2,ssaa:4,bartlett:3,bartlett:5") : a.aa)) {
         auto v = AntiAlias::parse(s);
         if (!v) return fail(v.error().what(), 2);
         aas.push_back(*v);
     }
-    const std::vector<std::string> known = algorithm_names();
-    std::vector<std::string> algos = a.algos.empty() ? known : split(a.algos);
-    for (const std::string& n : algos)
-        if (std::find(known.begin(), known.end(), n) == known.end()) {
-            Stats ignored;
-            Scene empty;
-            return fail(prepare_algorithm(n, empty, a.algo_options, a.threads, ignored).error().what(), 2);
-        }
+    auto algo_list = parse_algorithm_list(a.algos);
+    if (!algo_list) return fail(algo_list.error().what(), 2);
+    std::vector<std::string> algos = std::move(*algo_list);
     if (std::find(algos.begin(), algos.end(), "zbuffer") == algos.end()) algos.insert(algos.begin(), "zbuffer");
     std::vector<std::pair<std::string, ShadowFactory>> shadow_modes;
     auto shadow_error = std::make_shared<std::optional<Error>>();
-    for (const std::string& s : split(a.shadows.empty() ? "none,volume" : a.shadows)) {
+    for (const std::string& s : split_list(a.shadows.empty() ? "none,volume" : a.shadows)) {
         auto m = ShadowOptions::parse(s);
         if (!m) return fail(m.error().what(), 2);
         ShadowOptions so;
@@ -223,13 +206,11 @@ int cmd_bench(const BenchArgs& a) {
                         const double c0 = cpu_now();
                         const auto r0 = std::chrono::steady_clock::now();
                         Frame fr;
-                        if (aa.mode == AAMode::exact) {  // the VisibleMap, then its exact box-filtered pixels
+                        if (aa.mode == AAMode::exact) {  // core's exact pipeline: the VisibleMap, then its pixels
                             Shader sh(bs.scene, *cam, ro.shading);
                             Stats es;
                             if (shadows) sh.set_shadows(shadows(sh, es));
-                            VisibleMap map = prepared->exact(sh, es);
-                            if (sh.shadows()) map = sh.shadows()->split(map, sh, es);
-                            fr = render_exact(map, sh, a.threads);
+                            fr = std::move(exact_view(prepared->exact, sh, {true, a.threads}, es).frame);
                         } else {
                             fr = render_samples(bs.scene, *cam, ro, prepared->render);
                         }

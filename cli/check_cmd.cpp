@@ -12,7 +12,7 @@
 #include "cli/parse.hpp"
 
 #include "core/depth_tie.hpp"
-#include "core/exact/visible_map.hpp"
+#include "core/exact/pipeline.hpp"
 #include "core/io/image.hpp"
 #include "core/io/io.hpp"
 #include "core/samples.hpp"
@@ -21,7 +21,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 
 namespace avis::cli {
 
@@ -91,62 +90,35 @@ struct CoverageResult {
     std::vector<CoverageDiff> list;
 };
 
-std::vector<std::string> split_list(const std::string& s) {
-    std::vector<std::string> out;
-    size_t start = 0;
-    while (start <= s.size()) {
-        const size_t comma = s.find(',', start);
-        const std::string part = s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-        if (!part.empty()) out.push_back(part);
-        if (comma == std::string::npos) break;
-        start = comma + 1;
-    }
-    return out;
-}
-
 }  // namespace
 
 int cmd_check(const CheckArgs& a) {
     auto view = parse_camera_flags(a);
     if (!view) return fail(view.error().what(), 2);
-    if (!a.json.empty()) {
-        if (extension(a.json) != "json") return fail("--json '" + a.json + "': unsupported extension (use .json)", 2);
-        const std::filesystem::path dir = std::filesystem::path(a.json).parent_path();
-        if (!dir.empty() && !std::filesystem::is_directory(dir)) return fail("--json '" + a.json + "': no such directory", 2);
+    {
+        const std::string e = check_output("--json", a.json, {"json"});
+        if (!e.empty()) return fail(e, 2);
     }
     if (a.max_print < 0) return fail("--max-print must be >= 0", 2);
-    const std::vector<std::string> known = algorithm_names();
-    std::vector<std::string> algos = a.algos.empty() ? known : split_list(a.algos);
-    for (const std::string& n : algos)
-        if (std::find(known.begin(), known.end(), n) == known.end()) {
-            Stats ignored;
-            Scene empty;
-            return fail(prepare_algorithm(n, empty, a.algo_options, a.threads, ignored).error().what(), 2);
-        }
+    auto algo_list = parse_algorithm_list(a.algos);
+    if (!algo_list) return fail(algo_list.error().what(), 2);
+    std::vector<std::string> algos = std::move(*algo_list);
     algos.erase(std::remove(algos.begin(), algos.end(), "zbuffer"), algos.end());
-    ShadowOptions shadow_opt;
-    {
-        auto m = ShadowOptions::parse(a.shadows.empty() ? kDefaultShadows : a.shadows);
-        if (!m) return fail(m.error().what(), 2);
-        shadow_opt.method = *m;
-    }
+    const ShadowOptions defaults;
+    auto shadow_opt = parse_shadow_options(a.shadows.empty() ? kDefaultShadows : a.shadows, defaults.bias, defaults.map_size);
+    if (!shadow_opt) return fail(shadow_opt.error().what(), 2);
     auto shadow_error = std::make_shared<std::optional<Error>>();
-    auto shadow_factory_r = shadow_factory(shadow_opt, shadow_error);
+    auto shadow_factory_r = shadow_factory(*shadow_opt, shadow_error);
     if (!shadow_factory_r) {
         if (!a.shadows.empty()) return fail(shadow_factory_r.error().what(), 2);
         shadow_factory_r = ShadowFactory{};  // the default, when this build has no shadows
     }
 
-    std::vector<Light> lights;
-    for (const std::string& l : a.lights) {
-        auto v = parse_light("--light", l);
-        if (!v) return fail(v.error().what(), 2);
-        lights.push_back(*v);
-    }
-    auto loaded = load_input_or_demo(a.input);
+    auto lights = parse_lights(a.lights);
+    if (!lights) return fail(lights.error().what(), 2);
+    auto loaded = load_scene(a.input, *lights, false);
     if (!loaded) return fail(loaded.error().what());
     Scene scene = std::move(*loaded);
-    if (!lights.empty()) scene.lights = lights;
     const Bounds bounds = scene.bounds();
     bool fitted = false;
     const CameraSpec spec = choose_camera(*view, scene, bounds, fitted);
@@ -180,8 +152,7 @@ int cmd_check(const CheckArgs& a) {
         res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (prepared->exact && !a.no_exact) {
             const auto e0 = std::chrono::steady_clock::now();
-            VisibleMap map = prepared->exact(shader, st);
-            if (shadows) map = shader.shadows()->split(map, shader, st);
+            const VisibleMap map = exact_view(prepared->exact, shader, {false, a.threads}, st).map;
             const double es = std::chrono::duration<double>(std::chrono::steady_clock::now() - e0).count();
             exact_maps.push_back({name, es, pixel_areas(map)});
         }
@@ -317,7 +288,7 @@ int cmd_check(const CheckArgs& a) {
         j["facets"] = scene.facets.size();
         j["reference"] = {{"name", "zbuffer"}, {"seconds", ref.seconds}};
         j["tie_rule"] = "core/depth_tie.hpp: exact ndc depth on the projected facets' planes, rational arithmetic";
-        j["shadows"] = shadows ? (shadow_opt.method == ShadowMethod::map ? "map" : "volume") : "none";
+        j["shadows"] = shadows ? (shadow_opt->method == ShadowMethod::map ? "map" : "volume") : "none";
         if (shadows) j["shadow_stats"] = shadow_stats;
         j["algorithms"] = Stats::array();
         for (const AlgoResult& r : results) {

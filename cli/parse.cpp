@@ -1,11 +1,13 @@
 #include "cli/parse.hpp"
 
 #include "core/io/io.hpp"
+#include "core/shading.hpp"
 
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <vector>
 
 namespace avis::cli {
@@ -70,9 +72,55 @@ std::string extension(const std::string& path) {
     return e;
 }
 
+std::vector<std::string> split_list(const std::string& s) {
+    std::vector<std::string> out;
+    size_t start = 0;
+    while (start <= s.size()) {
+        const size_t comma = s.find(',', start);
+        const std::string part = s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        if (!part.empty()) out.push_back(part);
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
+    return out;
+}
+
+std::string check_output(const std::string& flag, const std::string& path, std::initializer_list<const char*> exts) {
+    if (path.empty()) return "";
+    const std::string e = extension(path);
+    bool ok = false;
+    std::string list;
+    for (const char* x : exts) {
+        ok = ok || e == x;
+        list += std::string(list.empty() ? "." : ", .") + x;
+    }
+    if (!ok) return flag + " '" + path + "': unsupported extension (use " + list + ")";
+    const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+    if (!dir.empty() && !std::filesystem::is_directory(dir)) return flag + " '" + path + "': no such directory";
+    return "";
+}
+
+Result<std::vector<Light>> parse_lights(const std::vector<std::string>& values) {
+    std::vector<Light> lights;
+    for (const std::string& s : values) {
+        auto l = parse_light("--light", s);
+        if (!l) return l.error();
+        lights.push_back(*l);
+    }
+    return lights;
+}
+
 Result<Scene> load_input_or_demo(const std::string& input) {
     if (input.empty()) return demo_scene();
     return load_input(input);
+}
+
+Result<Scene> load_scene(const std::string& input, const std::vector<Light>& lights, bool normals) {
+    auto s = load_input_or_demo(input);
+    if (!s) return s;
+    if (!lights.empty()) s->lights = lights;
+    if (normals) compute_vertex_normals(*s);
+    return s;
 }
 
 }  // namespace avis::cli

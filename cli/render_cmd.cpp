@@ -2,7 +2,7 @@
 #include "cli/parse.hpp"
 #include "cli/progress_bar.hpp"
 
-#include "core/exact/exact_render.hpp"
+#include "core/exact/pipeline.hpp"
 #include "core/io/io.hpp"
 #include "core/exact/svg.hpp"
 #include "core/render.hpp"
@@ -35,23 +35,6 @@ std::string view_name(const std::string& path, int v, int n) {
     return stem + num + (ext.empty() ? "" : "." + ext);
 }
 
-// An output flag's file must have the right extension and a directory that exists: checked
-// before any work, so that a bad flag costs nothing and leaves nothing behind.
-std::string check_output(const std::string& flag, const std::string& path, std::initializer_list<const char*> exts) {
-    if (path.empty()) return "";
-    const std::string e = extension(path);
-    bool ok = false;
-    std::string list;
-    for (const char* x : exts) {
-        ok = ok || e == x;
-        list += std::string(list.empty() ? "." : ", .") + x;
-    }
-    if (!ok) return flag + " '" + path + "': unsupported extension (use " + list + ")";
-    const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-    if (!dir.empty() && !std::filesystem::is_directory(dir)) return flag + " '" + path + "': no such directory";
-    return "";
-}
-
 Result<ShadingMode> parse_shading(const std::string& s) {
     if (s == "flat") return ShadingMode::flat;
     if (s == "gouraud") return ShadingMode::gouraud;
@@ -74,29 +57,16 @@ int cmd_render(const RenderArgs& a) {
                                  check_output("--ids", a.ids, {"pfm"}), check_output("--shadow-mask", a.shadow_mask, {"pfm"}),
                                  check_output("--stats", a.stats, {"json"})})
         if (!e.empty()) return fail(e, 2);
-    ShadowOptions shadow_opt;
-    {
-        auto m = ShadowOptions::parse(a.shadows);
-        if (!m) return fail(m.error().what(), 2);
-        shadow_opt.method = *m;
-    }
-    if (!std::isfinite(a.shadow_bias) || a.shadow_bias < 0 || a.shadow_bias >= 1)
-        return fail("--shadow-bias must be a finite number in [0, 1)", 2);
-    if (a.shadow_map_size < 1 || a.shadow_map_size > 16384) return fail("--shadow-map-size must be in 1..16384", 2);
-    shadow_opt.bias = a.shadow_bias;
-    shadow_opt.map_size = a.shadow_map_size;
-    if (!a.shadow_mask.empty() && shadow_opt.method == ShadowMethod::none)
+    auto shadow_opt = parse_shadow_options(a.shadows, a.shadow_bias, a.shadow_map_size);
+    if (!shadow_opt) return fail(shadow_opt.error().what(), 2);
+    if (!a.shadow_mask.empty() && shadow_opt->method == ShadowMethod::none)
         return fail("--shadow-mask '" + a.shadow_mask + "': needs --shadows volume or --shadows map", 2);
     auto shadow_error = std::make_shared<std::optional<Error>>();
-    auto shadows = shadow_factory(shadow_opt, shadow_error);
+    auto shadows = shadow_factory(*shadow_opt, shadow_error);
     if (!shadows) return fail(shadows.error().what(), 2);
     if (a.views < 0 || a.views > 10000) return fail("--views must be in 0..10000", 2);
-    std::vector<Light> lights;
-    for (const std::string& s : a.lights) {
-        auto l = parse_light("--light", s);
-        if (!l) return fail(l.error().what(), 2);
-        lights.push_back(*l);
-    }
+    auto lights = parse_lights(a.lights);
+    if (!lights) return fail(lights.error().what(), 2);
     auto view = parse_camera_flags(a);
     if (!view) return fail(view.error().what(), 2);
     {
@@ -120,11 +90,9 @@ int cmd_render(const RenderArgs& a) {
     Scene scene;
     {
         PhaseTimer t(stats, "load");
-        auto s = load_input_or_demo(a.input);
+        auto s = load_scene(a.input, *lights, *shading != ShadingMode::flat);
         if (!s) return fail(s.error().what());
         scene = std::move(*s);
-        if (!lights.empty()) scene.lights = lights;
-        if (*shading != ShadingMode::flat) compute_vertex_normals(scene);
     }
     const Bounds bounds = scene.bounds();
     for (const std::string& w : scene.report.warnings)
@@ -162,14 +130,14 @@ int cmd_render(const RenderArgs& a) {
         Frame frame;
         VisibleMap map;
         std::optional<Shader> exact_shader;
-        if (aa->mode == AAMode::exact) {  // the VisibleMap, then its exact box-filtered pixels
+        if (aa->mode == AAMode::exact) {  // core's exact pipeline: the VisibleMap, then its pixels
             exact_shader.emplace(scene, *cam, opt.shading);
-            if (opt.shadows) exact_shader->set_shadows(opt.shadows(*exact_shader, frame.stats));
-            map = prepared->exact(*exact_shader, frame.stats);
-            if (const Shadows* sh = exact_shader->shadows()) map = sh->split(map, *exact_shader, frame.stats);
-            Frame f = render_exact(map, *exact_shader, opt.threads);
-            f.stats.update(frame.stats, true);
-            frame = std::move(f);
+            Stats exact_stats;
+            if (opt.shadows) exact_shader->set_shadows(opt.shadows(*exact_shader, exact_stats));
+            ExactView ev = exact_view(prepared->exact, *exact_shader, {true, opt.threads}, exact_stats);
+            map = std::move(ev.map);
+            frame = std::move(ev.frame);
+            frame.stats.update(exact_stats, true);
         } else {
             frame = render_samples(scene, *cam, opt, prepared->render);
         }

@@ -1,0 +1,41 @@
+// The exact pipeline (--aa exact), assembled in this one place for every command that renders or
+// compares exact views (`avis render`, `avis check`, `avis bench`):
+//
+//   producer (a VisibleMap of the shader's camera: bsp_exact_map, scanline_exact_map)
+//     -> Shadows::split (when the shader has shadows: opaque regions cut into lit and shadowed
+//        pieces, VisibleRegion::shadow; shadowvol's split_by_shadow_polygons for volumes)
+//     -> render_exact (the box-filtered pixels) and/or write_svg (the map itself).
+//
+// core does not know the producers (they live in bsp/ and scanline/): the caller passes one, as
+// cli/algorithms.cpp's PreparedAlgorithm::exact does.
+#pragma once
+
+#include "core/render.hpp"
+#include "core/shading.hpp"
+#include "core/stats.hpp"
+#include "core/exact/visible_map.hpp"
+
+#include <functional>
+
+namespace avis {
+
+// An exact producer: the VisibleMap of the scene for the shader's camera; its stats go to `stats`.
+using ExactProducer = std::function<VisibleMap(const Shader& shader, Stats& stats)>;
+
+struct ExactOptions {
+    bool frame = true;  // resolve the map into pixels (render_exact); false: the map only
+    int threads = 0;    // render_exact's threads (0: all cores); the output does not depend on it
+};
+
+// One exact view.
+struct ExactView {
+    VisibleMap map;  // the producer's map, split by the shader's shadows when it has some
+    Frame frame;     // render_exact(map, shader) with its own stats; empty when !ExactOptions::frame
+};
+
+// Runs producer -> shadow split -> render_exact for `shader` (its camera, shading and shadows,
+// Shader::set_shadows). The producer's and the split's stats go to `stats`. SVG output is
+// write_svg(view.map, shader) (core/exact/svg.hpp).
+ExactView exact_view(const ExactProducer& producer, const Shader& shader, const ExactOptions& opt, Stats& stats);
+
+}  // namespace avis
