@@ -3,6 +3,7 @@
 // exponent of build time and fragments against the facet count. Prints JSON.
 //
 //   bsp_bench [--meshes DIR] [--max-soup N] [--heuristics h1,h2,...] [--sample N] [--sample-fraction F] [--only MESH] [--quick]
+#include "bench/machine.hpp"
 #include "bsp/bsp.hpp"
 #include "core/io/io.hpp"
 
@@ -12,23 +13,13 @@
 #include <cmath>
 #include <ctime>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <random>
 #include <sstream>
-#include <thread>
 
 using namespace avis;
 
 namespace {
-
-std::string cpu_model() {
-    std::ifstream in("/proc/cpuinfo");
-    std::string line;
-    while (std::getline(in, line))
-        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-    return "unknown";
-}
 
 // n random triangles in the unit cube, each of size ~ s: a soup with piercing triangles.
 Scene soup(size_t n, uint64_t seed) {
@@ -113,12 +104,8 @@ int main(int argc, char** argv) {
     tbb::global_control one_core(tbb::global_control::max_allowed_parallelism, 1);  // the target is one core
 
     nlohmann::ordered_json out;
-    out["machine"] = {{"cpu", cpu_model()}, {"nproc", std::thread::hardware_concurrency()}, {"threads_used", 1}};
-#ifdef NDEBUG
-    out["build_type"] = "Release";
-#else
-    out["build_type"] = "Debug";
-#endif
+    out["machine"] = machine_info();
+    out["machine"]["threads_used"] = 1;
     for (const char* m : {"bunny00", "armadillo", "ChineseDragon-10kv", "elephant", "fandisk"}) {
         if (!only.empty() && only != m) continue;
         auto scene = load_mesh(dir + "/" + m + ".off");
