@@ -3,6 +3,7 @@
 // aimed at the barycentre B of the view pyramid's 8 vertices ("B : barycentre des 8 sommets de la
 // pyramide de vue").
 #include "shadowvol/shadow_map.hpp"
+#include "shadowvol/internal/sample_rows.hpp"
 
 #include "core/fill.hpp"
 #include "core/render.hpp"
@@ -13,6 +14,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <tuple>
 
 namespace avis::shadow {
 namespace {
@@ -141,14 +143,7 @@ ShadowMap::ShadowMap(const Shader& shader, const ShadowOptions& opt, Stats& stat
                     rings.push_back(std::move(cr));
                 }
                 if (!project_facet(v.cam, rings, int(f), 0, sf[f])) continue;
-                double a = INFINITY, b = -INFINITY;
-                for (const ScreenRing& r : sf[f].rings)
-                    for (const ScreenVertex& q : r) {
-                        a = std::min(a, q.p.y);
-                        b = std::max(b, q.p.y);
-                    }
-                lo[f] = std::max(0, int(std::floor(a - 0.5)));
-                hi[f] = std::min(size - 1, int(std::ceil(b)));
+                std::tie(lo[f], hi[f]) = sample_rows(sf[f], size);
             }
             parallel_rows(size, threads, [&](int y0, int y1) {
                 for (size_t f = 0; f < sf.size(); ++f) {

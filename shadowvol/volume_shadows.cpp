@@ -2,6 +2,7 @@
 // sample: every shadow polygon is rasterized like a facet (core's clip, project and fill rule) and
 // counted where it lies strictly in front of the visible point.
 #include "shadowvol/volume_shadows.hpp"
+#include "shadowvol/internal/sample_rows.hpp"
 
 #include "core/fill.hpp"
 #include "core/render.hpp"
@@ -11,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <tuple>
 
 namespace avis::shadow {
 
@@ -27,14 +29,7 @@ VolumeShadows::VolumeShadows(const Shader& shader, Stats& stats) : cam_(shader.c
         std::vector<ClipRing> rings(1);
         for (const Vec3& v : p.ring) rings[0].push_back({cam_.clip(v), Attr{}});
         if (!project_facet(cam_, rings, int(k), -1, screen_[k])) continue;
-        double lo = INFINITY, hi = -INFINITY;
-        for (const ScreenRing& r : screen_[k].rings)
-            for (const ScreenVertex& v : r) {
-                lo = std::min(lo, v.p.y);
-                hi = std::max(hi, v.p.y);
-            }
-        ylo_[k] = std::max(0, int(std::floor(lo - 0.5)));
-        yhi_[k] = std::min(cam_.height - 1, int(std::ceil(hi)));
+        std::tie(ylo_[k], yhi_[k]) = sample_rows(screen_[k], cam_.height);
         ++in_view;
     }
     build_near_grid();
