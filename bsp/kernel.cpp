@@ -188,39 +188,44 @@ int Kernel::orientation(int32_t p, int32_t q) const {
     return sgn(dot(normal<EX>(pts_[P.a], pts_[P.b], pts_[P.c]), normal<EX>(pts_[Q.a], pts_[Q.b], pts_[Q.c])));
 }
 
-// The exact point as numerators over a common denominator (Mpzf), then as rationals.
+// A constructed vertex as numerators over a common denominator, in number type NT: Mpzf (exact),
+// or intervals (under the caller's Protect_FPU_rounding) for the filter box.
 namespace {
-struct Homogeneous {
-    EX x, y, z, w;
+template <class NT> struct Homogeneous {
+    NT x, y, z, w;
 };
-Homogeneous homogeneous(const std::vector<Vec3>& pts, const std::vector<Plane>& planes, const Vertex& v) {
+// x * d: intervals multiply by the double itself, Mpzf by its exact conversion.
+inline EX times(const EX& x, double d) { return x * EX(d); }
+inline IA times(const IA& x, double d) { return x * d; }
+template <class NT>
+Homogeneous<NT> homogeneous(const std::vector<Vec3>& pts, const std::vector<Plane>& planes, const Vertex& v) {
     if (v.kind == Vertex::input) {
         const Vec3& p = pts[v.a];
-        return {EX(p.x), EX(p.y), EX(p.z), EX(1.0)};
+        return {NT(p.x), NT(p.y), NT(p.z), NT(1.0)};
     }
     if (v.kind == Vertex::edge) {
         const Plane& P = planes[v.c];
         const Vec3 &a = pts[v.a], &b = pts[v.b];
-        const EX alpha = eval<EX>(pts[P.a], pts[P.b], pts[P.c], a);
-        const EX beta = eval<EX>(pts[P.a], pts[P.b], pts[P.c], b);
-        return {beta * EX(a.x) - alpha * EX(b.x), beta * EX(a.y) - alpha * EX(b.y), beta * EX(a.z) - alpha * EX(b.z),
-                beta - alpha};
+        const NT alpha = eval<NT>(pts[P.a], pts[P.b], pts[P.c], a);
+        const NT beta = eval<NT>(pts[P.a], pts[P.b], pts[P.c], b);
+        return {times(beta, a.x) - times(alpha, b.x), times(beta, a.y) - times(alpha, b.y),
+                times(beta, a.z) - times(alpha, b.z), beta - alpha};
     }
     auto co = [&](int32_t i) {
         const Plane& P = planes[i];
-        return coeffs<EX>(pts[P.a], pts[P.b], pts[P.c]);
+        return coeffs<NT>(pts[P.a], pts[P.b], pts[P.c]);
     };
-    const Coeffs<EX> S = co(v.a), P = co(v.b), Q = co(v.c);
+    const Coeffs<NT> S = co(v.a), P = co(v.b), Q = co(v.c);
     // Cramer on [nS; nP; nQ] x = -(dS, dP, dQ).
-    const V3<EX> c0{S.n.x, P.n.x, Q.n.x}, c1{S.n.y, P.n.y, Q.n.y}, c2{S.n.z, P.n.z, Q.n.z};
-    const V3<EX> rhs{-S.d, -P.d, -Q.d};
-    const EX D = det3(c0, c1, c2);  // det of the transpose = det
+    const V3<NT> c0{S.n.x, P.n.x, Q.n.x}, c1{S.n.y, P.n.y, Q.n.y}, c2{S.n.z, P.n.z, Q.n.z};
+    const V3<NT> rhs{-S.d, -P.d, -Q.d};
+    const NT D = det3(c0, c1, c2);  // det of the transpose = det
     return {det3(rhs, c1, c2), det3(c0, rhs, c2), det3(c0, c1, rhs), D};
 }
 }  // namespace
 
 std::array<CGAL::Gmpq, 3> Kernel::exact(uint32_t vi) const {
-    const Homogeneous h = homogeneous(pts_, planes_, verts_[vi]);
+    const Homogeneous<EX> h = homogeneous<EX>(pts_, planes_, verts_[vi]);
     const CGAL::Gmpq w(h.w);
     return {CGAL::Gmpq(h.x) / w, CGAL::Gmpq(h.y) / w, CGAL::Gmpq(h.z) / w};
 }
@@ -230,24 +235,8 @@ VertexFilter Kernel::box(const Vertex& v) const {
     IA x, y, z;
     {
         CGAL::Protect_FPU_rounding<true> guard;
-        IA hx, hy, hz, hw;
-        if (v.kind == Vertex::edge) {
-            const Plane& P = planes_[v.c];
-            const Vec3 &a = pts_[v.a], &b = pts_[v.b];
-            const IA alpha = eval<IA>(pts_[P.a], pts_[P.b], pts_[P.c], a);
-            const IA beta = eval<IA>(pts_[P.a], pts_[P.b], pts_[P.c], b);
-            hx = beta * a.x - alpha * b.x, hy = beta * a.y - alpha * b.y, hz = beta * a.z - alpha * b.z;
-            hw = beta - alpha;
-        } else {
-            auto co = [&](int32_t i) {
-                const Plane& P = planes_[i];
-                return coeffs<IA>(pts_[P.a], pts_[P.b], pts_[P.c]);
-            };
-            const Coeffs<IA> S = co(v.a), P = co(v.b), Q = co(v.c);
-            const V3<IA> c0{S.n.x, P.n.x, Q.n.x}, c1{S.n.y, P.n.y, Q.n.y}, c2{S.n.z, P.n.z, Q.n.z};
-            const V3<IA> rhs{-S.d, -P.d, -Q.d};
-            hx = det3(rhs, c1, c2), hy = det3(c0, rhs, c2), hz = det3(c0, c1, rhs), hw = det3(c0, c1, c2);
-        }
+        const Homogeneous<IA> h = homogeneous<IA>(pts_, planes_, v);
+        const IA &hx = h.x, &hy = h.y, &hz = h.z, &hw = h.w;
         if (sgn(hw) == 2 || sgn(hw) == 0) {
             const double inf = std::numeric_limits<double>::infinity();
             return {Vec3(0), Vec3(inf)};
@@ -262,7 +251,7 @@ VertexFilter Kernel::box(const Vertex& v) const {
 Vec3 Kernel::rounded(uint32_t vi) const {
     const Vertex& v = verts_[vi];
     if (v.kind == Vertex::input) return pts_[v.a];
-    const Homogeneous h = homogeneous(pts_, planes_, v);
+    const Homogeneous<EX> h = homogeneous<EX>(pts_, planes_, v);
     return {to_double(h.x, h.w), to_double(h.y, h.w), to_double(h.z, h.w)};
 }
 
