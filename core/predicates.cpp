@@ -17,17 +17,32 @@ int orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
 
 bool collinear(const Vec3& a, const Vec3& b, const Vec3& c) { return CGAL::collinear(p3(a), p3(b), p3(c)); }
 
-bool coplanar(const std::vector<Ring3>& rings) {
-    // Find three non-collinear vertices, then test every vertex against their plane.
-    const Vec3* a = nullptr;
-    const Vec3* b = nullptr;
-    const Vec3* c = nullptr;
+namespace {
+
+// The first vertex a, the first one other than a (b) and the first one off the line ab (c) of
+// `rings`, each null when there is none.
+void spanning_points(const std::vector<Ring3>& rings, const Vec3*& a, const Vec3*& b, const Vec3*& c) {
+    a = b = c = nullptr;
     for (const Ring3& r : rings)
         for (const Vec3& p : r) {
             if (!a) a = &p;
             else if (!b) { if (p != *a) b = &p; }
-            else if (!c) { if (!collinear(*a, *b, p)) c = &p; }
+            else if (!collinear(*a, *b, p)) return void(c = &p);
         }
+}
+
+}  // namespace
+
+bool collinear(const std::vector<Ring3>& rings) {
+    const Vec3 *a, *b, *c;
+    spanning_points(rings, a, b, c);
+    return !c;
+}
+
+bool coplanar(const std::vector<Ring3>& rings) {
+    // Three non-collinear vertices, then every vertex against their plane.
+    const Vec3 *a, *b, *c;
+    spanning_points(rings, a, b, c);
     if (!c) return true;
     for (const Ring3& r : rings)
         for (const Vec3& p : r)  // (a, b, c themselves are skipped: their exact zero defeats the filter)

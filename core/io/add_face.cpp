@@ -37,18 +37,6 @@ size_t distinct_count(const Ring3& r) {
     return size_t(std::unique(v.begin(), v.end()) - v.begin());
 }
 
-bool all_collinear(const std::vector<Ring3>& rings) {
-    const Vec3* a = nullptr;
-    const Vec3* b = nullptr;
-    for (const Ring3& r : rings)
-        for (const Vec3& p : r) {
-            if (!a) a = &p;
-            else if (!b) { if (p != *a) b = &p; }
-            else if (!exact::collinear(*a, *b, p)) return false;
-        }
-    return true;
-}
-
 }  // namespace
 
 void add_face(Scene& scene, int id, std::vector<Ring3> rings, int material, int object,
@@ -81,7 +69,7 @@ void add_face(Scene& scene, int id, std::vector<Ring3> rings, int material, int 
             if (has_t) uvs.erase(uvs.begin() + long(i));
         }
 
-    if (all_collinear(rings)) ++rep.zero_area;
+    if (exact::collinear(rings)) ++rep.zero_area;
     if (exact::coplanar(rings)) {
         scene.facets.push_back(Facet{id, material, object, std::move(rings), std::move(normals), std::move(uvs)});
         return;
