@@ -131,13 +131,14 @@ int cmd_bench(const BenchArgs& a) {
         std::vector<std::pair<std::string, std::vector<int>>> gens =
             a.quick ? std::vector<std::pair<std::string, std::vector<int>>>{{"soup", {100, 1000}}, {"quads", {8, 24}},
                                                                             {"holes", {16, 128}}, {"terrain", {16, 48}},
-                                                                            {"icosphere", {2, 4}}}
+                                                                            {"icosphere", {2, 4}}, {"bumpy", {2000}}}
                     : std::vector<std::pair<std::string, std::vector<int>>>{{"soup", {100, 1000, 10000}},
                                                                             {"quads", {8, 32, 96}},
                                                                             {"holes", {16, 256, 2048}},
                                                                             {"terrain", {16, 64, 192}},
                                                                             {"icosphere", {2, 4, 6}},
-                                                                            {"sphere", {16, 64}}};
+                                                                            {"sphere", {16, 64}},
+                                                                            {"bumpy", {10000, 100000}}};
         for (const auto& [kind, ns] : gens)
             for (int n : ns) {
                 gen::Generated g = gen::generate(kind, n, a.seed);

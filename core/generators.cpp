@@ -1,5 +1,6 @@
 #include "core/generators.hpp"
 
+#include <algorithm>
 #include <array>
 
 #include <cmath>
@@ -57,6 +58,64 @@ Scene uv_sphere(int m, double r, Vec3 c) {
             const Vec3 a = p(i, j), b = p(i + 1, j), cc = p(i + 1, j + 1), d = p(i, j + 1);
             if (i > 0) sc.facets.push_back(triangle(id++, a, d, cc));
             if (i < m - 1) sc.facets.push_back(triangle(id++, a, cc, b));
+        }
+    finish(sc);
+    return sc;
+}
+
+Scene bumpy_sphere(int facets, unsigned seed) {
+    const int m = std::max(2, int(std::lround((1 + std::sqrt(1.0 + std::max(0, facets))) / 2)));
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-1, 1);
+    // Bumps: unit directions, signed heights, widths (radians).
+    struct Bump {
+        Vec3 d;
+        double h, w;
+    };
+    std::vector<Bump> bumps;
+    for (int k = 0; k < 24; ++k) {
+        Vec3 d(u(rng), u(rng), u(rng));
+        if (glm::length(d) < 1e-3) d = Vec3(0, 0, 1);
+        bumps.push_back({glm::normalize(d), 0.12 * u(rng), 0.15 + 0.2 * std::fabs(u(rng))});
+    }
+    const double jitter = 0.1 * M_PI / m;  // a tenth of the grid spacing
+    auto radial = [&](const Vec3& d) {
+        double r = 1;
+        for (const Bump& b : bumps) {
+            const double a = std::acos(std::clamp(glm::dot(d, b.d), -1.0, 1.0)) / b.w;
+            r += b.h * std::exp(-a * a);
+        }
+        return std::max(0.2, r + jitter * u(rng));
+    };
+    auto dir = [&](int i, int j) {
+        const double th = M_PI * i / m, ph = M_PI * j / m;
+        return Vec3(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+    };
+    // Rows 1 .. m-1 of 2m vertices each (column j mod 2m), then the poles.
+    std::vector<Vec3> v;
+    v.reserve(size_t(2 * m) * (m - 1) + 2);
+    for (int i = 1; i < m; ++i)
+        for (int j = 0; j < 2 * m; ++j) {
+            const Vec3 d = dir(i, j);
+            v.push_back(radial(d) * d);
+        }
+    const Vec3 north = radial(Vec3(0, 1, 0)) * Vec3(0, 1, 0), south = radial(Vec3(0, -1, 0)) * Vec3(0, -1, 0);
+    auto p = [&](int i, int j) -> const Vec3& {
+        if (i == 0) return north;
+        if (i == m) return south;
+        return v[size_t(i - 1) * (2 * m) + size_t(j % (2 * m))];
+    };
+    Scene sc;
+    sc.facets.reserve(size_t(4) * m * (m - 1));
+    int id = 0;
+    // (a, b, c, d) = (i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1). theta grows along a -> b, phi
+    // along a -> d, and d_phi x d_theta points outward, so (a, d, c) and (a, c, b) are wound outward.
+    // The first is degenerate in the top row (a = d = north), the second in the bottom row.
+    for (int i = 0; i < m; ++i)
+        for (int j = 0; j < 2 * m; ++j) {
+            const Vec3 &a = p(i, j), &b = p(i + 1, j), &c = p(i + 1, j + 1), &d = p(i, j + 1);
+            if (i > 0) sc.facets.push_back(triangle(id++, a, d, c));
+            if (i < m - 1) sc.facets.push_back(triangle(id++, a, c, b));
         }
     finish(sc);
     return sc;
@@ -193,6 +252,7 @@ Generated generate(const std::string& kind, int size, unsigned seed) {
     else if (kind == "terrain") g.scene = terrain(size, seed);
     else if (kind == "sphere") g.scene = uv_sphere(size);
     else if (kind == "icosphere") g.scene = icosphere(size);
+    else if (kind == "bumpy") g.scene = bumpy_sphere(size, seed);
     else g.name.clear();  // unknown kind: empty name
     return g;
 }

@@ -18,6 +18,14 @@ Scene random_triangles(int n, unsigned seed, double size = 0.8);
 // A closed UV sphere of radius r, `m` segments from pole to pole (2m around): 4m(m-1) triangles.
 Scene uv_sphere(int m, double r = 1, Vec3 c = Vec3(0));
 
+// A closed, outward-oriented, star-shaped (so self-intersection free) bumpy UV sphere of about
+// `facets` triangles (4m(m-1) for m = the nearest integer to (1 + sqrt(1 + facets)) / 2, at least 2):
+// the unit sphere's vertices pushed radially by smooth random bumps (seeded) and a small per-vertex
+// jitter, so that bumps hide each other near the silhouette. The seam and the poles are single
+// vertices, shared bit for bit by every triangle that uses them (every edge is shared by exactly
+// two triangles in opposite directions).
+Scene bumpy_sphere(int facets, unsigned seed = 1);
+
 // A closed icosphere: the icosahedron with each triangle split in four `level` times (20 * 4^level
 // triangles), vertices pushed to the unit sphere.
 Scene icosphere(int level);
@@ -39,8 +47,9 @@ Scene holey_facets(int holes, int spikes = 24);
 // A height field over an n x n grid of [-1, 1]^2 (two triangles per cell), smooth hills plus noise.
 Scene terrain(int n, unsigned seed);
 
-// A generated scene by name, for `avis bench`: soup, quads, holes, terrain, sphere, icosphere, with
-// `size` the generator's size parameter (triangles, grid side, holes, grid side, segments, level).
+// A generated scene by name, for `avis bench`: soup, quads, holes, terrain, sphere, icosphere,
+// bumpy, with `size` the generator's size parameter (triangles, grid side, holes, grid side,
+// segments, level, about that many triangles).
 struct Generated {
     std::string name;  // e.g. "soup:1000"
     Scene scene;
