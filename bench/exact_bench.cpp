@@ -1,14 +1,21 @@
-// exact_bench MESH [WxH] [--order depth|bsp] [--shading flat|gouraud|phong] [--repeat N] [--threads N]:
+// exact_bench MESH|--gen KIND:N [WxH] [--order depth|bsp] [--cull] [--shading flat|gouraud|phong]
+//             [--repeat N (0: no run)] [--threads N] [--write-off PATH]:
 // times exact area coverage (core/exact/coverage.hpp, Catmull 1978 per pixel) on MESH at the fitted
 // camera and prints JSON: projection, front-to-back order, accumulation, VisibleMap assembly, the
 // box-filter resolve, with the accumulator's counts. `--order depth` sorts the projected facets by
 // their nearest vertex (a correct front-to-back order only for scenes without overlapping depth
 // ranges: a timing proxy); `--order bsp` is `avis render --algo bsp --aa exact`'s producer,
 // bsp_exact_map (the BSP's front-to-back walk with subtree culling, projection and accumulation in
-// "visibility", then "finish"; the tree is built once, outside best_time).
+// "visibility", then "finish"; the tree is built once, outside best_time). `--gen KIND:N` renders a
+// generated scene (core/generators.hpp, e.g. bumpy:1000000, a closed bumpy sphere of 1M facets)
+// instead of a file, `--write-off` writes the scene loaded or generated (for other programs), and
+// `--cull` lets bsp_exact_map skip the back faces of closed objects (core/backface.hpp; the closed
+// objects are found once, timed as "closed_objects_seconds", outside best_time).
 #include "machine.hpp"
 
+#include "core/backface.hpp"
 #include "core/exact/coverage.hpp"
+#include "core/generators.hpp"
 #include "core/exact/exact_render.hpp"
 #include "core/io/io.hpp"
 #include "core/samples.hpp"
@@ -31,29 +38,58 @@ double since(std::chrono::steady_clock::time_point t) {
 
 int main(int argc, char** argv) {
     if (argc < 2) {
-        std::fprintf(stderr, "usage: exact_bench MESH [WxH] [--order depth|bsp] [--shading flat|gouraud|phong] "
-                             "[--repeat N] [--threads N]\n");
+        std::fprintf(stderr, "usage: exact_bench MESH|--gen KIND:N [WxH] [--order depth|bsp] [--cull] "
+                             "[--shading flat|gouraud|phong] [--repeat N] [--threads N] [--write-off PATH]\n");
         return 2;
     }
-    const std::string path = argv[1];
+    std::string path;
     int W = 1024, H = 1024, repeat = 3, threads = 0;
-    std::string order = "depth", shading = "flat";
-    for (int i = 2; i < argc; ++i) {
+    std::string order = "depth", shading = "flat", gen_spec, write_path;
+    bool cull = false;
+    for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
-        if (a == "--order" && i + 1 < argc) order = argv[++i];
+        if (i == 1 && a.rfind("--", 0) != 0) path = a;
+        else if (a == "--gen" && i + 1 < argc) gen_spec = argv[++i];
+        else if (a == "--write-off" && i + 1 < argc) write_path = argv[++i];
+        else if (a == "--cull") cull = true;
+        else if (a == "--order" && i + 1 < argc) order = argv[++i];
         else if (a == "--shading" && i + 1 < argc) shading = argv[++i];
-        else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
+        else if (a == "--repeat" && i + 1 < argc) repeat = std::max(0, std::atoi(argv[++i]));
         else if (a == "--threads" && i + 1 < argc) threads = std::max(0, std::atoi(argv[++i]));
         else if (std::sscanf(a.c_str(), "%dx%d", &W, &H) != 2 || W <= 0 || H <= 0) {
             std::fprintf(stderr, "exact_bench: bad argument '%s'\n", a.c_str());
             return 2;
         }
     }
-    auto scene = load_input(path);
+    if (path.empty() == gen_spec.empty()) {
+        std::fprintf(stderr, "exact_bench: give a MESH or --gen KIND:N\n");
+        return 2;
+    }
+    Result<Scene> scene = Error{};
+    if (!gen_spec.empty()) {
+        const size_t colon = gen_spec.find(':');
+        const int n = colon == std::string::npos ? 0 : std::atoi(gen_spec.c_str() + colon + 1);
+        gen::Generated g = gen::generate(gen_spec.substr(0, colon), n);
+        if (g.name.empty() || n <= 0) {
+            std::fprintf(stderr, "exact_bench: --gen '%s': unknown generator or size\n", gen_spec.c_str());
+            return 2;
+        }
+        scene = std::move(g.scene);
+        path = g.name;
+    } else {
+        scene = load_input(path);
+    }
     if (!scene) {
         std::fprintf(stderr, "exact_bench: %s\n", scene.error().what().c_str());
         return 1;
     }
+    if (!write_path.empty()) {
+        if (const Status st = write_off(*scene, write_path); !st) {
+            std::fprintf(stderr, "exact_bench: %s\n", st.error().what().c_str());
+            return 1;
+        }
+    }
+    if (repeat == 0) return 0;  // --repeat 0: only load or generate (and write)
     compute_vertex_normals(*scene);
     const Camera cam = *make_camera(fit_camera(scene->bounds(), W, H, 40, false), scene->bounds());
     const ShadingMode mode = shading == "phong" ? ShadingMode::phong
@@ -68,6 +104,13 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "exact_bench: %s\n", tree.error().what().c_str());
             return 1;
         }
+    }
+    ClosedObjects closed;
+    double closed_seconds = 0;
+    if (cull) {
+        const auto tc = std::chrono::steady_clock::now();
+        closed = find_closed_objects(*scene);
+        closed_seconds = since(tc);
     }
     nlohmann::ordered_json best;
     double best_total = 1e300;
@@ -106,11 +149,15 @@ int main(int argc, char** argv) {
         }
         else {
             Stats st;
-            map = bsp_exact_map(*tree, shader, st);
+            map = bsp_exact_map(*tree, shader, st, cull ? &closed : nullptr);
             t["visibility"] = st["time"]["visibility"];
             t["finish"] = st["time"]["finish"];
             t["fragments_visited"] = st["fragments_visited"];
             t["subtrees_culled"] = st["subtrees_culled"];
+            if (cull) {
+                t["back_faces"] = st["time"]["back_faces"];
+                t["back_faces_culled"] = st["back_faces_culled"];
+            }
             s = st["coverage"];
         }
         tp = std::chrono::steady_clock::now();
@@ -133,6 +180,11 @@ int main(int argc, char** argv) {
     out["shading"] = shading;
     out["repeat"] = repeat;
     if (order == "bsp") out["bsp_build_seconds"] = bsp_build;  // once per scene, not in best_time
+    out["cull"] = cull;
+    if (cull) {
+        out["closed_objects_seconds"] = closed_seconds;  // once per scene, not in best_time
+        out["closed_objects"] = closed.items.size();
+    }
     out["best_time"] = best;
     std::cout << out.dump(2) << "\n";
     return 0;

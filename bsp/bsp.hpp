@@ -137,8 +137,12 @@ Ring3 fragment_ring(const BspTree& tree, const BspFragment& f);
 // last drawn. `tree` must be built from shader.scene(). The output does not depend on `threads`.
 SampleImage render_bsp(const BspTree& tree, const Shader& shader, Stats& stats, int threads = 0);
 // Exact visibility (--aa exact): the fragments front to back through core's coverage
-// accumulator (Catmull per pixel). `tree` must be built from shader.scene().
-VisibleMap bsp_exact_map(const BspTree& tree, const Shader& shader, Stats& stats);
+// accumulator (Catmull per pixel). `tree` must be built from shader.scene(). With `closed`
+// (find_closed_objects of that scene, core/backface.hpp), the back faces of closed objects seen
+// from outside are skipped (the same covered area per pixel; stats "back_faces_culled").
+struct ClosedObjects;
+VisibleMap bsp_exact_map(const BspTree& tree, const Shader& shader, Stats& stats,
+                         const ClosedObjects* closed = nullptr);
 
 // The tree's statistics as JSON (nodes, depth, facets, fragments, splits, times), and as text for
 // `avis bsp INPUT`. add_bsp_stats puts them in stats["bsp"] and the times in stats["time"].

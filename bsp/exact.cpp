@@ -8,6 +8,7 @@
 #include "bsp/bsp.hpp"
 
 #include "bsp/kernel.hpp"
+#include "core/backface.hpp"
 #include "core/exact/coverage.hpp"
 
 #include <algorithm>
@@ -66,11 +67,16 @@ bool box_hidden(const Box& b, const Camera& cam, const CoverageAccumulator& acc)
 
 }  // namespace
 
-VisibleMap bsp_exact_map(const BspTree& tree, const Shader& shader, Stats& stats) {
+VisibleMap bsp_exact_map(const BspTree& tree, const Shader& shader, Stats& stats, const ClosedObjects* closed) {
     const Camera& cam = shader.camera();
     const Scene& scene = shader.scene();
     CoverageAccumulator acc(cam.width, cam.height);
-    size_t visited = 0, projected = 0, subtrees_culled = 0;
+    size_t visited = 0, projected = 0, subtrees_culled = 0, back_faces = 0, back_skipped = 0;
+    std::vector<uint8_t> back;
+    if (closed) {
+        PhaseTimer t(stats, "back_faces");
+        back = back_face_mask(*closed, scene, cam, &back_faces);
+    }
     {
         PhaseTimer t(stats, "visibility");
         const std::vector<Box> box = subtree_boxes(tree);
@@ -78,6 +84,10 @@ VisibleMap bsp_exact_map(const BspTree& tree, const Shader& shader, Stats& stats
         const BspView view = BspView::of(cam);
         auto visit = [&](const BspFragment& fr) {
             ++visited;
+            if (!back.empty() && back[fr.facet]) {
+                ++back_skipped;
+                return;
+            }
             ScreenFacet sf;
             if (project_facet(cam, shader.clip_rings(fr.facet, {fragment_ring(tree, fr)}), fr.facet,
                               scene.facets[fr.facet].id, sf)) {
@@ -113,6 +123,10 @@ VisibleMap bsp_exact_map(const BspTree& tree, const Shader& shader, Stats& stats
     stats["fragments_visited"] = visited;
     stats["fragments_projected"] = projected;
     stats["subtrees_culled"] = subtrees_culled;
+    if (closed) {
+        stats["back_faces_culled"] = back_faces;
+        stats["back_fragments_skipped"] = back_skipped;
+    }
     acc.stats().write(stats["coverage"]);
     PhaseTimer t(stats, "finish");
     return acc.finish();

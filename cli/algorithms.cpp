@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/backface.hpp"
 #include "core/raycast.hpp"
 #include "core/zbuffer.hpp"
 #include "scanline/scanline.hpp"
@@ -57,8 +58,17 @@ Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene
         if (!tree) return tree.error();
         auto t = std::make_shared<BspTree>(std::move(*tree));
         add_bsp_stats(*t, stats);
+        // The closed objects whose back faces the exact producer may cull (view-independent).
+        std::shared_ptr<ClosedObjects> closed;
+        if (!opt.keep_back_faces) {
+            PhaseTimer pt(stats, "closed_objects");
+            closed = std::make_shared<ClosedObjects>(find_closed_objects(scene));
+            stats["closed_objects"] = {{"objects", closed->objects}, {"closed", closed->items.size()},
+                                       {"open", closed->open}, {"inward", closed->inward},
+                                       {"transparent", closed->transparent}};
+        }
         return PreparedAlgorithm{name, [t, threads](const Shader& s, Stats& st) { return render_bsp(*t, s, st, threads); }, t,
-                                 [t](const Shader& s, Stats& st) { return bsp_exact_map(*t, s, st); }};
+                                 [t, closed](const Shader& s, Stats& st) { return bsp_exact_map(*t, s, st, closed.get()); }};
     }
     std::string known;
     for (const std::string& n : algorithm_names()) known += (known.empty() ? "" : ", ") + n;
