@@ -18,6 +18,10 @@ std::vector<std::string> algorithm_names() {
     return names;
 }
 
+// The BSP producer is the fastest exact one: bunny00 at 1024x1024, BSP build and view 14.6 s against
+// the scanline sweep's 56 s (one run, on a loaded 2-core machine).
+std::string default_algorithm(bool exact) { return exact ? "bsp" : "zbuffer"; }
+
 Status check_algorithm(const std::string& name, const AlgoOptions& opt, bool exact) {
     const std::vector<std::string> names = algorithm_names();
     if (std::find(names.begin(), names.end(), name) == names.end()) {

@@ -35,6 +35,8 @@ struct PreparedAlgorithm {
 };
 
 std::vector<std::string> algorithm_names();
+// The algorithm of an empty --algo: the fastest exact producer with --aa exact, else the z-buffer.
+std::string default_algorithm(bool exact);
 // Checks, before any work, that `name` exists, that its options parse, and (exact) that it has an
 // exact producer. The error names the flag.
 Status check_algorithm(const std::string& name, const AlgoOptions& opt, bool exact);

@@ -13,7 +13,7 @@ namespace avis::cli {
 struct RenderArgs : CameraArgs {  // the camera flags, then the rest
     std::string input;  // empty: the built-in demo scene
     std::string output = "out.png";
-    std::string algo = "zbuffer";
+    std::string algo;  // empty: default_algorithm (zbuffer; with --aa exact the fastest exact producer)
     std::string aa = "none";
     std::string shading = "phong";
     std::vector<std::string> lights;

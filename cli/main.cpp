@@ -21,7 +21,9 @@ int main(int argc, char** argv) {
     render->add_option("-o,--output", r.output, "Output image: .png (8-bit sRGB) or .pfm (linear float)")->capture_default_str();
     std::string algos;
     for (const auto& n : algorithm_names()) algos += (algos.empty() ? "" : "|") + n;
-    render->add_option("--algo", r.algo, "Visibility algorithm: " + algos)->capture_default_str();
+    render->add_option("--algo", r.algo,
+                       "Visibility algorithm: " + algos + " (default: " + default_algorithm(false) +
+                           "; with --aa exact: " + default_algorithm(true) + ")");
     render->add_option("--aa", r.aa, "Antialiasing: none | ssaa:N | bartlett:N | exact")->capture_default_str();
     render->add_option("--shading", r.shading, "flat | gouraud | phong")->capture_default_str();
     add_camera_options(*render, r);

@@ -99,8 +99,9 @@ int cmd_render(const RenderArgs& a) {
     }
     auto view = parse_camera_flags(a);
     if (!view) return fail(view.error().what(), 2);
+    const std::string algo = a.algo.empty() ? default_algorithm(aa->mode == AAMode::exact) : a.algo;
     {
-        const Status s = check_algorithm(a.algo, a.algo_options, aa->mode == AAMode::exact);
+        const Status s = check_algorithm(algo, a.algo_options, aa->mode == AAMode::exact);
         if (!s) return fail(s.error().what(), 2);
     }
     const bool svg = extension(a.output) == "svg";
@@ -109,7 +110,7 @@ int cmd_render(const RenderArgs& a) {
     Stats stats;
     stats["avis_version"] = AVIS_VERSION;
     stats["input"] = a.input.empty() ? "(demo scene)" : a.input;
-    stats["algorithm"] = a.algo;
+    stats["algorithm"] = algo;
     stats["aa"] = aa->str();
     stats["shading"] = a.shading;
     stats["threads"] = a.threads;
@@ -146,7 +147,7 @@ int cmd_render(const RenderArgs& a) {
     Stats algo_stats;
     auto prepared = [&] {
         PhaseTimer t(stats, "build");
-        return prepare_algorithm(a.algo, scene, a.algo_options, a.threads, algo_stats);
+        return prepare_algorithm(algo, scene, a.algo_options, a.threads, algo_stats);
     }();
     if (!prepared) return fail(prepared.error().what());
 

@@ -111,6 +111,10 @@ TEST_CASE("exact coverage (--aa exact) with both exact producers, SVG output, an
     }
     CHECK(maxdiff < 1e-6);  // float output of values that agree to 1e-9
     CHECK(sum > 10);
+    // Without --algo, --aa exact uses the default exact producer (the BSP's): the same coverage.
+    const fs::path a0 = tmpdir() / "e_default.pfm";
+    REQUIRE(run_avis(base + " -o " + (tmpdir() / "e0.png").string() + " --alpha " + a0.string()).code == 0);
+    CHECK(slurp(a0) == p1);
     REQUIRE(run_avis(base + " --algo bsp -o " + svg.string()).code == 0);
     CHECK(slurp(svg).find("<path") != std::string::npos);
     check_fails("render " + mesh.string() + " --aa exact --algo zbuffer -o " + (tmpdir() / "e3.png").string(), "--aa exact",
