@@ -1,4 +1,4 @@
-// exact_bench MESH|--gen KIND:N [WxH] [--order depth|bsp] [--cull] [--shading flat|gouraud|phong]
+// exact_bench MESH|--gen KIND:N [WxH] [--order depth|bsp] [--cull|--cull-both] [--shading flat|gouraud|phong]
 //             [--repeat N (0: no run)] [--threads N] [--write-off PATH]:
 // times exact area coverage (core/exact/coverage.hpp, Catmull 1978 per pixel) on MESH at the fitted
 // camera and prints JSON: projection, front-to-back order, accumulation, VisibleMap assembly, the
@@ -10,7 +10,9 @@
 // generated scene (core/generators.hpp, e.g. bumpy:1000000, a closed bumpy sphere of 1M facets)
 // instead of a file, `--write-off` writes the scene loaded or generated (for other programs), and
 // `--cull` lets bsp_exact_map skip the back faces of closed objects (core/backface.hpp; the closed
-// objects are found once, timed as "closed_objects_seconds", outside best_time).
+// objects are found once, timed as "closed_objects_seconds", outside best_time); `--cull-both`
+// alternates runs without and with culling (best_time, best_time_culled). "cpu" is the process's
+// CPU time of a run, steadier than wall time on a shared machine.
 #include "machine.hpp"
 
 #include "core/backface.hpp"
@@ -23,6 +25,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <iostream>
 #include <numeric>
@@ -38,20 +41,21 @@ double since(std::chrono::steady_clock::time_point t) {
 
 int main(int argc, char** argv) {
     if (argc < 2) {
-        std::fprintf(stderr, "usage: exact_bench MESH|--gen KIND:N [WxH] [--order depth|bsp] [--cull] "
+        std::fprintf(stderr, "usage: exact_bench MESH|--gen KIND:N [WxH] [--order depth|bsp] [--cull|--cull-both] "
                              "[--shading flat|gouraud|phong] [--repeat N] [--threads N] [--write-off PATH]\n");
         return 2;
     }
     std::string path;
     int W = 1024, H = 1024, repeat = 3, threads = 0;
     std::string order = "depth", shading = "flat", gen_spec, write_path;
-    bool cull = false;
+    bool cull = false, both = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (i == 1 && a.rfind("--", 0) != 0) path = a;
         else if (a == "--gen" && i + 1 < argc) gen_spec = argv[++i];
         else if (a == "--write-off" && i + 1 < argc) write_path = argv[++i];
         else if (a == "--cull") cull = true;
+        else if (a == "--cull-both") cull = both = true;
         else if (a == "--order" && i + 1 < argc) order = argv[++i];
         else if (a == "--shading" && i + 1 < argc) shading = argv[++i];
         else if (a == "--repeat" && i + 1 < argc) repeat = std::max(0, std::atoi(argv[++i]));
@@ -112,11 +116,12 @@ int main(int argc, char** argv) {
         closed = find_closed_objects(*scene);
         closed_seconds = since(tc);
     }
-    nlohmann::ordered_json best;
-    double best_total = 1e300;
-    for (int r = 0; r < repeat; ++r) {
+    // One timed run; `use_cull`: bsp_exact_map skips back faces. `--cull-both` alternates without and
+    // with culling in each repeat (one process, one tree: the ratio of the two is the measurement).
+    auto run_once = [&](bool use_cull) {
         nlohmann::ordered_json t;
         const auto t0 = std::chrono::steady_clock::now();
+        const std::clock_t c0 = std::clock();
         Shader shader(*scene, cam, mode);
         std::vector<ScreenFacet> frags;
         auto tp = std::chrono::steady_clock::now();
@@ -149,12 +154,12 @@ int main(int argc, char** argv) {
         }
         else {
             Stats st;
-            map = bsp_exact_map(*tree, shader, st, cull ? &closed : nullptr);
+            map = bsp_exact_map(*tree, shader, st, use_cull ? &closed : nullptr);
             t["visibility"] = st["time"]["visibility"];
             t["finish"] = st["time"]["finish"];
             t["fragments_visited"] = st["fragments_visited"];
             t["subtrees_culled"] = st["subtrees_culled"];
-            if (cull) {
+            if (use_cull) {
                 t["back_faces"] = st["time"]["back_faces"];
                 t["back_faces_culled"] = st["back_faces_culled"];
             }
@@ -165,10 +170,23 @@ int main(int argc, char** argv) {
         t["resolve"] = since(tp);
         const double total = since(t0);
         t["total"] = total;
+        t["cpu"] = double(std::clock() - c0) / CLOCKS_PER_SEC;  // process CPU seconds (a loaded machine)
         t["coverage"] = s;
         t["regions"] = map.regions.size();
         t["points"] = map.points.size();
-        if (total < best_total) best_total = total, best = t;
+        return t;
+    };
+    nlohmann::ordered_json best, best_culled;
+    double best_total = 1e300, best_culled_total = 1e300;
+    for (int r = 0; r < repeat; ++r) {
+        if (!cull || both) {
+            nlohmann::ordered_json t = run_once(false);
+            if (t["total"].get<double>() < best_total) best_total = t["total"].get<double>(), best = t;
+        }
+        if (cull) {
+            nlohmann::ordered_json t = run_once(true);
+            if (t["total"].get<double>() < best_culled_total) best_culled_total = t["total"].get<double>(), best_culled = t;
+        }
     }
     nlohmann::ordered_json out;
     out["benchmark"] = "exact";
@@ -185,7 +203,8 @@ int main(int argc, char** argv) {
         out["closed_objects_seconds"] = closed_seconds;  // once per scene, not in best_time
         out["closed_objects"] = closed.items.size();
     }
-    out["best_time"] = best;
+    if (!cull || both) out["best_time"] = best;
+    if (cull) out[both ? "best_time_culled" : "best_time"] = best_culled;
     std::cout << out.dump(2) << "\n";
     return 0;
 }
