@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/backface.hpp"
 #include "core/raycast.hpp"
 #include "core/zbuffer.hpp"
 #include "scanline/scanline.hpp"
@@ -18,6 +19,10 @@ std::vector<std::string> algorithm_names() {
     names.push_back("bsp");
     return names;
 }
+
+// The BSP producer is the fastest exact one: bunny00 at 1024x1024, BSP build and view 14.6 s against
+// the scanline sweep's 56 s (one run, on a loaded 2-core machine).
+std::string default_algorithm(bool exact) { return exact ? "bsp" : "zbuffer"; }
 
 Status check_algorithm(const std::string& name, const AlgoOptions& opt, bool exact) {
     const std::vector<std::string> names = algorithm_names();
@@ -69,8 +74,17 @@ Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene
         if (!tree) return tree.error();
         auto t = std::make_shared<BspTree>(std::move(*tree));
         add_bsp_stats(*t, stats);
+        // The closed objects whose back faces the exact producer may cull (view-independent).
+        std::shared_ptr<ClosedObjects> closed;
+        if (!opt.keep_back_faces) {
+            PhaseTimer pt(stats, "closed_objects");
+            closed = std::make_shared<ClosedObjects>(find_closed_objects(scene));
+            stats["closed_objects"] = {{"objects", closed->objects}, {"closed", closed->items.size()},
+                                       {"open", closed->open}, {"inward", closed->inward},
+                                       {"transparent", closed->transparent}};
+        }
         return PreparedAlgorithm{name, [t, threads](const Shader& s, Stats& st) { return render_bsp(*t, s, st, threads); }, t,
-                                 [t](const Shader& s, Stats& st) { return bsp_exact_map(*t, s, st); }};
+                                 [t, closed](const Shader& s, Stats& st) { return bsp_exact_map(*t, s, st, closed.get()); }};
     }
     std::string known;
     for (const std::string& n : algorithm_names()) known += (known.empty() ? "" : ", ") + n;

@@ -19,6 +19,7 @@ namespace avis::cli {
 struct AlgoOptions {
     std::string bsp_heuristic;  // empty: the algorithm's default
     unsigned seed = 1;
+    bool keep_back_faces = false;  // exact BSP producer: do not cull back faces of closed objects
 };
 
 // A prepared algorithm: view-independent work (e.g. a BSP tree) is done once in prepare, and
@@ -33,6 +34,8 @@ struct PreparedAlgorithm {
 };
 
 std::vector<std::string> algorithm_names();
+// The algorithm of an empty --algo: the fastest exact producer with --aa exact, else the z-buffer.
+std::string default_algorithm(bool exact);
 // Checks, before any work, that `name` exists, that its options parse, and (exact) that it has an
 // exact producer. The error names the flag.
 Status check_algorithm(const std::string& name, const AlgoOptions& opt, bool exact);
