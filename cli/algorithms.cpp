@@ -76,7 +76,7 @@ Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene
         add_bsp_stats(*t, stats);
         // The closed objects whose back faces the exact producer may cull (view-independent).
         std::shared_ptr<ClosedObjects> closed;
-        if (!opt.keep_back_faces) {
+        if (opt.cull_back_faces) {
             PhaseTimer pt(stats, "closed_objects");
             closed = std::make_shared<ClosedObjects>(find_closed_objects(scene));
             stats["closed_objects"] = {{"objects", closed->objects}, {"closed", closed->items.size()},

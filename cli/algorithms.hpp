@@ -19,7 +19,7 @@ namespace avis::cli {
 struct AlgoOptions {
     std::string bsp_heuristic;  // empty: the algorithm's default
     unsigned seed = 1;
-    bool keep_back_faces = false;  // exact BSP producer: do not cull back faces of closed objects
+    bool cull_back_faces = false;  // exact BSP producer: cull back faces of closed objects (assumes no self-intersection)
 };
 
 // A prepared algorithm: view-independent work (e.g. a BSP tree) is done once in prepare, and

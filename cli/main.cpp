@@ -34,8 +34,9 @@ int main(int argc, char** argv) {
     render->add_option("--threads", r.threads, "Worker threads (0: all cores); the output does not depend on it")->capture_default_str();
     render->add_flag("-q,--quiet", r.quiet, "No progress bar, no camera line");
     render->add_option("--bsp-heuristic", r.algo_options.bsp_heuristic, "BSP partition choice: first | random | minsplit:K | balanced");
-    render->add_flag("--keep-back-faces", r.algo_options.keep_back_faces,
-                     "--aa exact --algo bsp: do not skip the back faces of closed objects seen from outside");
+    render->add_flag("--cull-back-faces", r.algo_options.cull_back_faces,
+                     "--aa exact --algo bsp: skip the back faces of closed, outward objects seen from outside "
+                     "(exact facing; assumes the surfaces do not intersect themselves)");
     render->add_option("--views", r.views, "Render N views orbiting the target from one prepared scene (out-000.png, ...)");
     render->add_option("--shadows", r.shadows, "Cast shadows: none | volume (shadow volumes, exact with --aa exact) | map")
         ->capture_default_str();
