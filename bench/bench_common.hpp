@@ -33,7 +33,7 @@ inline double cpu_now() {
 
 struct Algo {
     std::string name;
-    std::function<SampleImage(const Shader&, Stats&)> render;
+    std::function<SampleImage(const RenderContext&, Stats&)> render;
 };
 
 // "256,512,1024" -> {256, 512, 1024}.
@@ -101,7 +101,7 @@ inline void add_bsp(const Scene& scene, const CommonArgs& args, nlohmann::ordere
     auto tree = std::make_shared<BspTree>(std::move(*b));
     j["bsp_fragments"] = tree->fragments.size();
     const int threads = args.threads;
-    algos.push_back({"bsp", [tree, threads](const Shader& s, Stats& st) { return render_bsp(*tree, s, st, threads); }});
+    algos.push_back({"bsp", [tree, threads](const RenderContext& s, Stats& st) { return render_bsp(*tree, s, st, threads); }});
 }
 
 }  // namespace avis::bench

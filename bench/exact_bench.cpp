@@ -122,11 +122,11 @@ int main(int argc, char** argv) {
         nlohmann::ordered_json t;
         const auto t0 = std::chrono::steady_clock::now();
         const std::clock_t c0 = std::clock();
-        Shader shader(*scene, cam, mode);
+        RenderContext ctx(*scene, cam, mode);
         std::vector<ScreenFacet> frags;
         auto tp = std::chrono::steady_clock::now();
         if (order == "depth") {
-            ProjectedScene proj = project_scene(shader);
+            ProjectedScene proj = project_scene(ctx);
             t["project"] = since(tp);
             tp = std::chrono::steady_clock::now();
             std::vector<std::pair<double, int>> key;
@@ -145,7 +145,7 @@ int main(int argc, char** argv) {
         if (order == "depth") {
             tp = std::chrono::steady_clock::now();
             CoverageAccumulator acc(W, H);
-            for (const ScreenFacet& f : frags) acc.add(f, shader.material(f.facet).transparent());
+            for (const ScreenFacet& f : frags) acc.add(f, ctx.material(f.facet).transparent());
             t["accumulate"] = since(tp);
             acc.stats().write(s);
             tp = std::chrono::steady_clock::now();
@@ -154,7 +154,7 @@ int main(int argc, char** argv) {
         }
         else {
             Stats st;
-            map = bsp_exact_map(*tree, shader, st, use_cull ? &closed : nullptr);
+            map = bsp_exact_map(*tree, ctx, st, use_cull ? &closed : nullptr);
             t["visibility"] = st["time"]["visibility"];
             t["finish"] = st["time"]["finish"];
             t["fragments_visited"] = st["fragments_visited"];
@@ -166,7 +166,7 @@ int main(int argc, char** argv) {
             s = st["coverage"];
         }
         tp = std::chrono::steady_clock::now();
-        Frame fr = render_exact(map, shader, threads);
+        Frame fr = render_exact(map, ctx, threads);
         t["resolve"] = since(tp);
         const double total = since(t0);
         t["total"] = total;

@@ -137,10 +137,10 @@ int main(int argc, char** argv) {
         for (int k = 0; k < repeat; ++k) {
             const auto t0 = std::chrono::steady_clock::now();
             const double c0 = peers::cpu_now();
-            Shader shader(*scene, *cam, ShadingMode::flat);
+            RenderContext ctx(*scene, *cam, ShadingMode::flat);
             Stats st;
-            VisibleMap map = bsp_exact_map(*tree, shader, st);
-            Frame fr = render_exact(map, shader, threads);
+            VisibleMap map = bsp_exact_map(*tree, ctx, st);
+            Frame fr = render_exact(map, ctx, threads);
             const double wall = since(t0), cpu = peers::cpu_now() - c0;
             if (wall < r.seconds) r.seconds = wall, r.cpu_seconds = cpu;
             if (k == 0) exact = std::move(fr), r.extra["regions"] = map.regions.size();
@@ -161,7 +161,7 @@ int main(int argc, char** argv) {
         for (int k = 0; k < repeat; ++k) {
             const auto t0 = std::chrono::steady_clock::now();
             const double c0 = peers::cpu_now();
-            fr = render_samples(*scene, *cam, opt, [&](const Shader& s, Stats& st) { return render_zbuffer(s, st, threads); });
+            fr = render_samples(*scene, *cam, opt, [&](const RenderContext& s, Stats& st) { return render_zbuffer(s, st, threads); });
             const double wall = since(t0), cpu = peers::cpu_now() - c0;
             if (wall < r.seconds) r.seconds = wall, r.cpu_seconds = cpu;
         }

@@ -2,7 +2,7 @@
 // variant) timed against the z-buffer and, when avis_bsp is built, the BSP painter, as facets and
 // resolution grow: on the libcgal demo meshes, on tori of growing size, and on scenes of large
 // concave facets with many holes piercing each other, where span coherence should win. Every
-// algorithm renders the same Shader at one sample per pixel; times are the best of --repeat runs;
+// algorithm renders the same RenderContext at one sample per pixel; times are the best of --repeat runs;
 // ratios (time / z-buffer time) are within this one run. Prints JSON; --csv FILE adds a table.
 //
 //   scanline_bench [--meshes DIR] [--sizes 256,512,1024] [--repeat N] [--threads N] [--csv FILE] [--quick]
@@ -96,10 +96,10 @@ int main(int argc, char** argv) {
         if (!args.only.empty() && name.find(args.only) == std::string::npos) continue;
         compute_vertex_normals(scene);
         std::vector<Algo> algos{
-            {"zbuffer", [&](const Shader& s, Stats& st) { return render_zbuffer(s, st, threads); }},
-            {"scanline", [&](const Shader& s, Stats& st) { return render_scanline(s, st, ScanlineMode::span, threads); }},
+            {"zbuffer", [&](const RenderContext& s, Stats& st) { return render_zbuffer(s, st, threads); }},
+            {"scanline", [&](const RenderContext& s, Stats& st) { return render_scanline(s, st, ScanlineMode::span, threads); }},
             {"scanline-zbuf",
-             [&](const Shader& s, Stats& st) { return render_scanline(s, st, ScanlineMode::zbuf, threads); }},
+             [&](const RenderContext& s, Stats& st) { return render_scanline(s, st, ScanlineMode::zbuf, threads); }},
         };
         nlohmann::ordered_json sj;
         sj["scene"] = name;
@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
         bool slow_bsp = false;
         for (int size : sizes) {
             const Camera cam = *make_camera(fit_camera(scene.bounds(), size, size, 40, false), scene.bounds());
-            Shader shader(scene, cam, ShadingMode::phong);
+            RenderContext ctx(scene, cam, ShadingMode::phong);
             nlohmann::ordered_json rj;
             rj["size"] = size;
             double z_total = 0, z_vis = 0, z_cpu = 0;
@@ -120,7 +120,7 @@ int main(int argc, char** argv) {
                     Stats st;
                     const auto t = Clock::now();
                     const double c0 = cpu_now();
-                    const SampleImage img = a.render(shader, st);
+                    const SampleImage img = a.render(ctx, st);
                     const double total = since(t);
                     cpu = std::min(cpu, cpu_now() - c0);
                     if (a.name == "bsp" && total > 20) r = repeat;  // one slow run is enough

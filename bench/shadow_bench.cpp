@@ -94,8 +94,8 @@ int main(int argc, char** argv) {
         Scene scene = std::move(*loaded);
         stage(scene, floor);
         compute_vertex_normals(scene);
-        std::vector<Algo> algos{{"zbuffer", [&](const Shader& s, Stats& st) { return render_zbuffer(s, st, threads); }}};
-        algos.push_back({"scanline", [&](const Shader& s, Stats& st) {
+        std::vector<Algo> algos{{"zbuffer", [&](const RenderContext& s, Stats& st) { return render_zbuffer(s, st, threads); }}};
+        algos.push_back({"scanline", [&](const RenderContext& s, Stats& st) {
                              return render_scanline(s, st, ScanlineMode::span, threads);
                          }});
         nlohmann::ordered_json mj;
@@ -125,17 +125,17 @@ int main(int argc, char** argv) {
             for (int k = 0; k < repeat; ++k) {
                 Stats st;
                 const auto t = Clock::now();
-                Shader shader(scene, cam, ShadingMode::phong);
+                RenderContext ctx(scene, cam, ShadingMode::phong);
                 ShadowOptions opt;
                 opt.method = *ShadowOptions::parse(r.method);
                 if (r.map_size) opt.map_size = r.map_size;
-                auto sh = make_shadows(shader, opt, st);
+                auto sh = make_shadows(ctx, opt, st);
                 if (!sh) {
                     std::fprintf(stderr, "shadow_bench: %s\n", sh.error().what().c_str());
                     return 1;
                 }
-                shader.set_shadows(*sh);
-                img = a.render(shader, st);
+                ctx.set_shadows(*sh);
+                img = a.render(ctx, st);
                 const double s = since(t);
                 if (s < best) best = s, keep = st;
             }

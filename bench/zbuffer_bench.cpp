@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
     double best_total = 1e300;
     for (int r = 0; r < repeat; ++r) {
         const auto t = std::chrono::steady_clock::now();
-        Frame f = render_samples(*scene, cam, opt, [&](const Shader& s, Stats& st) { return render_zbuffer(s, st, threads); });
+        Frame f = render_samples(*scene, cam, opt, [&](const RenderContext& s, Stats& st) { return render_zbuffer(s, st, threads); });
         const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
         if (total < best_total) {
             best_total = total;

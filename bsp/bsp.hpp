@@ -134,14 +134,14 @@ Ring3 fragment_ring(const BspTree& tree, const BspFragment& f);
 
 // Painter's algorithm: the fragments back to front, filled with core's fill and shading, no depth
 // test; transparent facets composited in that order (I = Kt Ir + (1 - Kt) I_behind); id = the
-// last drawn. `tree` must be built from shader.scene(). The output does not depend on `threads`.
-SampleImage render_bsp(const BspTree& tree, const Shader& shader, Stats& stats, int threads = 0);
+// last drawn. `tree` must be built from ctx.scene(). The output does not depend on `threads`.
+SampleImage render_bsp(const BspTree& tree, const RenderContext& ctx, Stats& stats, int threads = 0);
 // Exact visibility (--aa exact): the fragments front to back through core's coverage
-// accumulator (Catmull per pixel). `tree` must be built from shader.scene(). With `closed`
+// accumulator (Catmull per pixel). `tree` must be built from ctx.scene(). With `closed`
 // (find_closed_objects of that scene, core/backface.hpp), the back faces of closed objects seen
 // from outside are skipped (the same covered area per pixel; stats "back_faces_culled").
 struct ClosedObjects;
-VisibleMap bsp_exact_map(const BspTree& tree, const Shader& shader, Stats& stats,
+VisibleMap bsp_exact_map(const BspTree& tree, const RenderContext& ctx, Stats& stats,
                          const ClosedObjects* closed = nullptr);
 
 // The tree's statistics as JSON (nodes, depth, facets, fragments, splits, times), and as text for

@@ -67,9 +67,9 @@ bool box_hidden(const Box& b, const Camera& cam, const CoverageAccumulator& acc)
 
 }  // namespace
 
-VisibleMap bsp_exact_map(const BspTree& tree, const Shader& shader, Stats& stats, const ClosedObjects* closed) {
-    const Camera& cam = shader.camera();
-    const Scene& scene = shader.scene();
+VisibleMap bsp_exact_map(const BspTree& tree, const RenderContext& ctx, Stats& stats, const ClosedObjects* closed) {
+    const Camera& cam = ctx.camera();
+    const Scene& scene = ctx.scene();
     CoverageAccumulator acc(cam.width, cam.height);
     size_t visited = 0, projected = 0, subtrees_culled = 0, back_faces = 0, back_skipped = 0;
     std::vector<uint8_t> back;
@@ -89,10 +89,10 @@ VisibleMap bsp_exact_map(const BspTree& tree, const Shader& shader, Stats& stats
                 return;
             }
             ScreenFacet sf;
-            if (project_facet(cam, shader.clip_rings(fr.facet, {fragment_ring(tree, fr)}), fr.facet,
+            if (project_facet(cam, ctx.clip_rings(fr.facet, {fragment_ring(tree, fr)}), fr.facet,
                               scene.facets[fr.facet].id, sf)) {
                 ++projected;
-                acc.add(sf, shader.material(fr.facet).transparent());
+                acc.add(sf, ctx.material(fr.facet).transparent());
             }
         };
         // traverse_bsp's front-to-back walk (node index * 2, plus 1 for the node's own fragments),

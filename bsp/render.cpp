@@ -13,9 +13,9 @@
 
 namespace avis {
 
-SampleImage render_bsp(const BspTree& tree, const Shader& shader, Stats& stats, int threads) {
-    const Scene& scene = shader.scene();
-    const Camera& cam = shader.camera();
+SampleImage render_bsp(const BspTree& tree, const RenderContext& ctx, Stats& stats, int threads) {
+    const Scene& scene = ctx.scene();
+    const Camera& cam = ctx.camera();
     SampleImage img(cam.width, cam.height, scene.background);
 
     auto t0 = std::chrono::steady_clock::now();
@@ -29,7 +29,7 @@ SampleImage render_bsp(const BspTree& tree, const Shader& shader, Stats& stats, 
     parallel_rows(int(order.size()), threads, [&](int b, int e) {
         for (int i = b; i < e; ++i) {
             const BspFragment& f = tree.fragments[order[i]];
-            const std::vector<ClipRing> rings = shader.clip_rings(f.facet, {fragment_ring(tree, f)});
+            const std::vector<ClipRing> rings = ctx.clip_rings(f.facet, {fragment_ring(tree, f)});
             if (!project_facet(cam, rings, f.facet, scene.facets[f.facet].id, screen[i])) continue;
             double lo = std::numeric_limits<double>::infinity(), hi = -lo;
             for (const ScreenRing& r : screen[i].rings)
@@ -47,7 +47,7 @@ SampleImage render_bsp(const BspTree& tree, const Shader& shader, Stats& stats, 
     // with it: they are painted over).
     std::vector<uint32_t> mask;
     std::vector<int> winner;
-    if (const Shadows* sh = shader.shadows()) {
+    if (const Shadows* sh = ctx.shadows()) {
         const size_t N = size_t(cam.width) * cam.height;
         winner.assign(N, -1);
         std::vector<double> depth(N, std::numeric_limits<double>::infinity());
@@ -64,7 +64,7 @@ SampleImage render_bsp(const BspTree& tree, const Shader& shader, Stats& stats, 
             }
         });
         ProjectedScene none;
-        sh->classify(shader, none, winner, depth, mask, stats, threads);
+        sh->classify(ctx, none, winner, depth, mask, stats, threads);
         img.shadow.assign(N, 0.f);
         for (size_t s = 0; s < N; ++s) img.shadow[s] = winner[s] >= 0 && (mask[s] & 1u) ? 1.f : 0.f;
     }
@@ -80,7 +80,7 @@ SampleImage render_bsp(const BspTree& tree, const Shader& shader, Stats& stats, 
             const double kt = scene.materials[facet.material].kt;
             fill(sf, cam.width, std::max(r0, y0[i]), std::min(r1, y1[i]), [&](int x, int y, double, const Attr& a) {
                 const size_t s = size_t(y) * cam.width + x;
-                const Vec3 c = shader.color(sf.facet, a, !mask.empty() && winner[s] == sf.facet ? mask[s] : 0u);
+                const Vec3 c = ctx.color(sf.facet, a, !mask.empty() && winner[s] == sf.facet ? mask[s] : 0u);
                 img.color[s] = kt < 1 ? kt * c + (1 - kt) * img.color[s] : c;
                 img.cover[s] = 1.f;
                 img.id[s] = sf.id;

@@ -56,14 +56,14 @@ Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene
     (void)opt;
     (void)stats;
     if (name == "zbuffer")
-        return PreparedAlgorithm{name, [threads](const Shader& s, Stats& st) { return render_zbuffer(s, st, threads); }, nullptr, {}};
+        return PreparedAlgorithm{name, [threads](const RenderContext& s, Stats& st) { return render_zbuffer(s, st, threads); }, nullptr, {}};
     if (name == "raycast")
-        return PreparedAlgorithm{name, [threads](const Shader& s, Stats& st) { return render_raycast(s, st, threads); }, nullptr, {}};
+        return PreparedAlgorithm{name, [threads](const RenderContext& s, Stats& st) { return render_raycast(s, st, threads); }, nullptr, {}};
     if (name == "scanline" || name == "scanline-zbuf") {
         const ScanlineMode mode = name == "scanline" ? ScanlineMode::span : ScanlineMode::zbuf;
         PreparedAlgorithm p{
-            name, [threads, mode](const Shader& s, Stats& st) { return render_scanline(s, st, mode, threads); }, nullptr, {}};
-        if (mode == ScanlineMode::span) p.exact = [](const Shader& s, Stats& st) { return scanline_exact_map(s, st); };
+            name, [threads, mode](const RenderContext& s, Stats& st) { return render_scanline(s, st, mode, threads); }, nullptr, {}};
+        if (mode == ScanlineMode::span) p.exact = [](const RenderContext& s, Stats& st) { return scanline_exact_map(s, st); };
         return p;
     }
     if (name == "bsp") {
@@ -83,8 +83,8 @@ Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene
                                        {"open", closed->open}, {"inward", closed->inward},
                                        {"transparent", closed->transparent}};
         }
-        return PreparedAlgorithm{name, [t, threads](const Shader& s, Stats& st) { return render_bsp(*t, s, st, threads); }, t,
-                                 [t, closed](const Shader& s, Stats& st) { return bsp_exact_map(*t, s, st, closed.get()); }};
+        return PreparedAlgorithm{name, [t, threads](const RenderContext& s, Stats& st) { return render_bsp(*t, s, st, threads); }, t,
+                                 [t, closed](const RenderContext& s, Stats& st) { return bsp_exact_map(*t, s, st, closed.get()); }};
     }
     std::string known;
     for (const std::string& n : algorithm_names()) known += (known.empty() ? "" : ", ") + n;
@@ -105,8 +105,8 @@ Result<ShadowOptions> parse_shadow_options(const std::string& method, double bia
 
 Result<ShadowFactory> shadow_factory(const ShadowOptions& opt, std::shared_ptr<std::optional<Error>> error) {
     if (opt.method == ShadowMethod::none) return ShadowFactory{};
-    return ShadowFactory{[opt, error](const Shader& shader, Stats& stats) -> ShadowsPtr {
-        auto s = make_shadows(shader, opt, stats);
+    return ShadowFactory{[opt, error](const RenderContext& ctx, Stats& stats) -> ShadowsPtr {
+        auto s = make_shadows(ctx, opt, stats);
         if (s) return *s;
         if (!*error) *error = s.error();
         return nullptr;

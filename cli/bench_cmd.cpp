@@ -249,7 +249,7 @@ int cmd_bench(const BenchArgs& a) {
                         const auto r0 = std::chrono::steady_clock::now();
                         Frame fr;
                         if (aa.mode == AAMode::exact) {  // core's exact pipeline: the VisibleMap, then its pixels
-                            Shader sh(bs.scene, *cam, ro.shading);
+                            RenderContext sh(bs.scene, *cam, ro.shading);
                             Stats es;
                             if (shadows) sh.set_shadows(shadows(sh, es));
                             fr = std::move(exact_view(prepared->exact, sh, {true, a.threads}, es).frame);

@@ -126,13 +126,13 @@ int cmd_check(const CheckArgs& a) {
     if (!cam) return fail(cam.error().what(), 2);
     if (!a.quiet) std::printf("camera: %s\n", spec.flags().c_str());
 
-    Shader shader(scene, *cam, ShadingMode::flat);
+    RenderContext ctx(scene, *cam, ShadingMode::flat);
     Stats shadow_stats;
     if (*shadow_factory_r) {
-        shader.set_shadows((*shadow_factory_r)(shader, shadow_stats));
+        ctx.set_shadows((*shadow_factory_r)(ctx, shadow_stats));
         if (*shadow_error) return fail(a.input.empty() ? (*shadow_error)->what() : a.input + ": " + (*shadow_error)->what());
     }
-    const bool shadows = shader.shadows() != nullptr;
+    const bool shadows = ctx.shadows() != nullptr;
     // Exact producers (--aa exact): their VisibleMaps, compared with the first one's afterwards.
     struct ExactMap {
         std::string name;
@@ -148,11 +148,11 @@ int cmd_check(const CheckArgs& a) {
             res.error = prepared.error().what();
             return std::nullopt;
         }
-        SampleImage img = prepared->render(shader, st);
+        SampleImage img = prepared->render(ctx, st);
         res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (prepared->exact && !a.no_exact) {
             const auto e0 = std::chrono::steady_clock::now();
-            const VisibleMap map = exact_view(prepared->exact, shader, {false, a.threads}, st).map;
+            const VisibleMap map = exact_view(prepared->exact, ctx, {false, a.threads}, st).map;
             const double es = std::chrono::duration<double>(std::chrono::steady_clock::now() - e0).count();
             exact_maps.push_back({name, es, pixel_areas(map)});
         }
@@ -163,7 +163,7 @@ int cmd_check(const CheckArgs& a) {
     ref.name = "zbuffer";
     const std::optional<SampleImage> zb = run("zbuffer", ref);
     if (!zb) return fail("zbuffer: " + ref.error);
-    const ProjectedScene proj = project_scene(shader);
+    const ProjectedScene proj = project_scene(ctx);
     const DepthTieRule rule(scene, proj);
 
     std::vector<AlgoResult> results;

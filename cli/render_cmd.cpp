@@ -130,12 +130,12 @@ int cmd_render(const RenderArgs& a) {
         if (!cam) return fail(cam.error().what(), 2);
         Frame frame;
         VisibleMap map;
-        std::optional<Shader> exact_shader;
+        std::optional<RenderContext> exact_ctx;
         if (aa->mode == AAMode::exact) {  // core's exact pipeline: the VisibleMap, then its pixels
-            exact_shader.emplace(scene, *cam, opt.shading);
+            exact_ctx.emplace(scene, *cam, opt.shading);
             Stats exact_stats;
-            if (opt.shadows) exact_shader->set_shadows(opt.shadows(*exact_shader, exact_stats));
-            ExactView ev = exact_view(prepared->exact, *exact_shader, {true, opt.threads}, exact_stats);
+            if (opt.shadows) exact_ctx->set_shadows(opt.shadows(*exact_ctx, exact_stats));
+            ExactView ev = exact_view(prepared->exact, *exact_ctx, {true, opt.threads}, exact_stats);
             map = std::move(ev.map);
             frame = std::move(ev.frame);
             frame.stats.update(exact_stats, true);
@@ -151,7 +151,7 @@ int cmd_render(const RenderArgs& a) {
         {
             PhaseTimer t(stats, "output");
             if (svg) {
-                const Status s = write_svg(view_name(a.output, v, nviews), map, *exact_shader);
+                const Status s = write_svg(view_name(a.output, v, nviews), map, *exact_ctx);
                 if (!s) return fail(s.error().what());
             }
             for (auto [path, img] : {std::pair{svg ? std::string() : a.output, &frame.color}, std::pair{a.alpha, &frame.alpha},

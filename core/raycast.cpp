@@ -94,9 +94,9 @@ bool inside(const Facet& f, int axis, const Vec3& x) {
 
 }  // namespace
 
-SampleImage render_raycast(const Shader& shader, Stats& stats, int threads) {
-    const Scene& scene = shader.scene();
-    const Camera& cam = shader.camera();
+SampleImage render_raycast(const RenderContext& ctx, Stats& stats, int threads) {
+    const Scene& scene = ctx.scene();
+    const Camera& cam = ctx.camera();
     const int W = cam.width, H = cam.height, F = int(scene.facets.size());
     SampleImage img(W, H, scene.background);
 
@@ -151,7 +151,7 @@ SampleImage render_raycast(const Shader& shader, Stats& stats, int threads) {
                             const double den = glm::dot(normal[f], d);
                             if (den == 0) continue;
                             const double tt = glm::dot(normal[f], scene.facets[f].rings[0][0] - o) / den;
-                            const bool transparent = shader.material(f).transparent();
+                            const bool transparent = ctx.material(f).transparent();
                             // Equal depths keep the facet first in the scene, as the z-buffer does.
                             const double cur = transparent ? bestt : best;
                             const int curf = transparent ? besttf : bestf;
@@ -175,8 +175,8 @@ SampleImage render_raycast(const Shader& shader, Stats& stats, int threads) {
     ProjectedScene proj;
     {
         PhaseTimer t(stats, "shading");
-        proj = project_scene(shader);
-        shade_visible(shader, proj, winner, depth, img, threads, &stats);
+        proj = project_scene(ctx);
+        shade_visible(ctx, proj, winner, depth, img, threads, &stats);
     }
     // Ids and coverage are the ray caster's own decisions.
     for (size_t k = 0; k < nearest.size(); ++k) {

@@ -9,6 +9,6 @@
 
 namespace avis {
 
-SampleImage render_raycast(const Shader& shader, Stats& stats, int threads = 0);
+SampleImage render_raycast(const RenderContext& ctx, Stats& stats, int threads = 0);
 
 }  // namespace avis

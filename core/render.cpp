@@ -79,9 +79,9 @@ Frame render_samples(const Scene& scene, const Camera& cam, const RenderOptions&
     const Camera sc = cam.scaled(n);
     SampleImage s;
     {
-        Shader shader(scene, sc, opt.shading);
-        if (opt.shadows) shader.set_shadows(opt.shadows(shader, fr.stats));
-        s = algo(shader, fr.stats);
+        RenderContext ctx(scene, sc, opt.shading);
+        if (opt.shadows) ctx.set_shadows(opt.shadows(ctx, fr.stats));
+        s = algo(ctx, fr.stats);
     }
     PhaseTimer timer(fr.stats, "resolve");
     const int W = cam.width, H = cam.height;
@@ -115,9 +115,9 @@ Frame render_samples(const Scene& scene, const Camera& cam, const RenderOptions&
             }
     });
     if (n % 2 == 0) {  // no sample at the pixel centre: one more pass at one sample per pixel
-        Shader shader(scene, cam, opt.shading);
+        RenderContext ctx(scene, cam, opt.shading);
         Stats ignored;
-        const SampleImage one = algo(shader, ignored);
+        const SampleImage one = algo(ctx, ignored);
         for (size_t k = 0; k < one.id.size(); ++k) fr.ids.data[k] = float(one.id[k]);
         fr.stats["ids_pass"] = ignored["time"];
     }

@@ -24,9 +24,9 @@ struct AntiAlias {
     std::string str() const;
 };
 
-// Builds the shadows of the scene for a shader's camera (shadowvol's make_shadows, bound to its
+// Builds the shadows of the scene for a render context's camera (shadowvol's make_shadows, bound to its
 // options by the caller, who also keeps any error it meets); empty, or returning null: no shadows.
-using ShadowFactory = std::function<ShadowsPtr(const Shader& shader, Stats& stats)>;
+using ShadowFactory = std::function<ShadowsPtr(const RenderContext& ctx, Stats& stats)>;
 
 struct RenderOptions {
     ShadingMode shading = ShadingMode::phong;
@@ -60,13 +60,13 @@ struct Frame {
 };
 
 // A visibility algorithm: renders the scene at the camera's raster resolution.
-using SampleRenderer = std::function<SampleImage(const Shader& shader, Stats& stats)>;
+using SampleRenderer = std::function<SampleImage(const RenderContext& ctx, Stats& stats)>;
 
 // Renders through `algo` at n x n samples per pixel and filters: box for ssaa, tent weights
 // w(i) = min(i + 1, n - i) per axis for bartlett (the course's filter: the largest weight at
 // the centre). The ids are those of the sample at the pixel centre (an extra 1-spp pass when n
 // is even). With opt.shadows, the shadows are built for the sample grid's camera and handed to
-// the algorithm through its Shader; the shadow mask is filtered like the alpha.
+// the algorithm through its RenderContext; the shadow mask is filtered like the alpha.
 Frame render_samples(const Scene& scene, const Camera& cam, const RenderOptions& opt, const SampleRenderer& algo);
 
 // Runs `body(row_begin, row_end)` over [0, height) in fixed blocks of rows, in parallel. Blocks

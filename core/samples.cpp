@@ -10,16 +10,16 @@
 
 namespace avis {
 
-ProjectedScene project_scene(const Shader& shader) {
-    const Scene& scene = shader.scene();
-    const int H = shader.camera().height;
+ProjectedScene project_scene(const RenderContext& ctx) {
+    const Scene& scene = ctx.scene();
+    const int H = ctx.camera().height;
     const int F = int(scene.facets.size());
     ProjectedScene ps;
     ps.facets.resize(F);
     ps.ylo.assign(F, 0);
     ps.yhi.assign(F, -1);
     tbb::parallel_for(0, F, [&](int f) {
-        if (!shader.project(f, ps.facets[f])) return;
+        if (!ctx.project(f, ps.facets[f])) return;
         double lo = std::numeric_limits<double>::infinity(), hi = -lo;
         for (const ScreenRing& r : ps.facets[f].rings)
             for (const ScreenVertex& v : r) {
@@ -31,7 +31,7 @@ ProjectedScene project_scene(const Shader& shader) {
     });
     for (int f = 0; f < F; ++f)
         if (ps.ylo[f] <= ps.yhi[f] && !ps.facets[f].rings.empty())
-            (shader.material(f).transparent() ? ps.transparent : ps.opaque).push_back(f);
+            (ctx.material(f).transparent() ? ps.transparent : ps.opaque).push_back(f);
     return ps;
 }
 
@@ -44,14 +44,14 @@ struct Layer {
 };
 }  // namespace
 
-long long shade_visible(const Shader& shader, const ProjectedScene& proj, const std::vector<int>& winner,
+long long shade_visible(const RenderContext& ctx, const ProjectedScene& proj, const std::vector<int>& winner,
                         const std::vector<double>& depth, SampleImage& img, int threads, Stats* stats,
                         const std::vector<uint32_t>* shadow) {
     const int W = img.width;
     std::vector<uint32_t> classified;
-    if (!shadow && shader.shadows()) {
+    if (!shadow && ctx.shadows()) {
         Stats ignored;
-        shader.shadows()->classify(shader, proj, winner, depth, classified, stats ? *stats : ignored, threads);
+        ctx.shadows()->classify(ctx, proj, winner, depth, classified, stats ? *stats : ignored, threads);
         shadow = &classified;
     }
     if (shadow) {
@@ -66,7 +66,7 @@ long long shade_visible(const Shader& shader, const ProjectedScene& proj, const 
             fill(proj.facets[f], W, y0, y1, [&](int i, int j, double, const Attr& a) {
                 const size_t k = size_t(j) * W + i;
                 if (winner[k] != f) return;
-                img.color[k] = shader.color(f, a, shadow ? (*shadow)[k] : 0u);
+                img.color[k] = ctx.color(f, a, shadow ? (*shadow)[k] : 0u);
                 img.id[k] = id;
                 img.cover[k] = 1;
             });
@@ -77,7 +77,7 @@ long long shade_visible(const Shader& shader, const ProjectedScene& proj, const 
             if (!proj.in_rows(f, y0, y1)) continue;
             fill(proj.facets[f], W, y0, y1, [&](int i, int j, double z, const Attr& a) {
                 const size_t k = size_t(j) * W + i;
-                if (z < depth[k]) list.push_back({k, z, f, shader.color(f, a)});
+                if (z < depth[k]) list.push_back({k, z, f, ctx.color(f, a)});
             });
         }
         std::sort(list.begin(), list.end(), [](const Layer& a, const Layer& b) {
@@ -86,7 +86,7 @@ long long shade_visible(const Shader& shader, const ProjectedScene& proj, const 
             return a.facet > b.facet;
         });
         for (const Layer& l : list) {
-            const double kt = shader.material(l.facet).kt;
+            const double kt = ctx.material(l.facet).kt;
             img.color[l.pixel] = kt * l.color + (1 - kt) * img.color[l.pixel];
             img.id[l.pixel] = proj.facets[l.facet].id;
             img.cover[l.pixel] = 1;

@@ -19,7 +19,7 @@ struct ProjectedScene {
 };
 
 // Clips and projects every facet (in parallel; the result does not depend on the thread count).
-ProjectedScene project_scene(const Shader& shader);
+ProjectedScene project_scene(const RenderContext& ctx);
 
 // Deferred shading. `winner[k]` is the facet index (into Scene::facets) of the opaque facet
 // visible at sample k, or -1; `depth[k]` its ndc depth. Fills each opaque facet again with its
@@ -27,10 +27,10 @@ ProjectedScene project_scene(const Shader& shader);
 // opaque depth, composited back to front per sample with I = Kt Ir + (1 - Kt) I_behind (equal
 // depths: the facet first in the scene ends in front). Sets color, cover and id of `img`.
 // Returns the number of transparent layers composited.
-// Shadows: when shader.shadows() is set, the opaque samples are shaded with the light masks its
+// Shadows: when ctx.shadows() is set, the opaque samples are shaded with the light masks its
 // classify() gives (its statistics go to `stats`; img.shadow is set from light 0); `shadow`, when given, is a mask per
 // sample computed by the algorithm itself (the scanline's own counter) and used instead.
-long long shade_visible(const Shader& shader, const ProjectedScene& proj, const std::vector<int>& winner,
+long long shade_visible(const RenderContext& ctx, const ProjectedScene& proj, const std::vector<int>& winner,
                         const std::vector<double>& depth, SampleImage& img, int threads, Stats* stats = nullptr,
                         const std::vector<uint32_t>* shadow = nullptr);
 

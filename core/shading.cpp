@@ -53,7 +53,7 @@ Vec2 drop(const Vec3& p, int axis) { return axis == 0 ? Vec2(p.y, p.z) : axis ==
 
 }  // namespace
 
-Shader::Shader(const Scene& scene, const Camera& cam, ShadingMode mode) : scene_(scene), cam_(cam), mode_(mode) {
+RenderContext::RenderContext(const Scene& scene, const Camera& cam, ShadingMode mode) : scene_(scene), cam_(cam), mode_(mode) {
     lights_ = scene.lights;
     if (lights_.empty()) {  // a headlight, so that an unlit mesh is still readable
         Light h;
@@ -84,12 +84,12 @@ Shader::Shader(const Scene& scene, const Camera& cam, ShadingMode mode) : scene_
     }
 }
 
-const Material& Shader::material(int facet) const {
+const Material& RenderContext::material(int facet) const {
     const int m = scene_.facets[facet].material;
     return scene_.materials[m >= 0 && size_t(m) < scene_.materials.size() ? m : 0];
 }
 
-Attr Shader::vertex_attr(int facet, size_t ring, size_t i) const {
+Attr RenderContext::vertex_attr(int facet, size_t ring, size_t i) const {
     const Facet& f = scene_.facets[facet];
     Attr a;
     a.world = f.rings[ring][i];
@@ -105,7 +105,7 @@ Attr Shader::vertex_attr(int facet, size_t ring, size_t i) const {
     return a;
 }
 
-std::vector<ClipRing> Shader::clip_rings(int facet) const {
+std::vector<ClipRing> RenderContext::clip_rings(int facet) const {
     const Facet& f = scene_.facets[facet];
     std::vector<ClipRing> out(f.rings.size());
     for (size_t r = 0; r < f.rings.size(); ++r) {
@@ -115,7 +115,7 @@ std::vector<ClipRing> Shader::clip_rings(int facet) const {
     return out;
 }
 
-Attr Shader::interpolate(int facet, const Vec3& x) const {
+Attr RenderContext::interpolate(int facet, const Vec3& x) const {
     const Facet& f = scene_.facets[facet];
     const int axis = dominant_axis(normal_[facet] == Vec3(0) ? Vec3(0, 0, 1) : normal_[facet]);
     const Vec2 p = drop(x, axis);
@@ -171,7 +171,7 @@ Attr Shader::interpolate(int facet, const Vec3& x) const {
     return a;
 }
 
-std::vector<ClipRing> Shader::clip_rings(int facet, const std::vector<Ring3>& piece) const {
+std::vector<ClipRing> RenderContext::clip_rings(int facet, const std::vector<Ring3>& piece) const {
     std::vector<ClipRing> out(piece.size());
     for (size_t r = 0; r < piece.size(); ++r) {
         out[r].resize(piece[r].size());
@@ -180,11 +180,11 @@ std::vector<ClipRing> Shader::clip_rings(int facet, const std::vector<Ring3>& pi
     return out;
 }
 
-bool Shader::project(int facet, ScreenFacet& out) const {
+bool RenderContext::project(int facet, ScreenFacet& out) const {
     return project_facet(cam_, clip_rings(facet), facet, scene_.facets[facet].id, out);
 }
 
-Attr Shader::attr_at(int facet, const Vec2& raster) const {
+Attr RenderContext::attr_at(int facet, const Vec2& raster) const {
     const double nx = 2.0 * raster.x / cam_.width - 1.0, ny = 1.0 - 2.0 * raster.y / cam_.height;
     const Vec4 a = inv_viewproj_ * Vec4(nx, ny, -1.0, 1.0), b = inv_viewproj_ * Vec4(nx, ny, 1.0, 1.0);
     const Vec3 p = Vec3(a) / a.w, q = Vec3(b) / b.w;
@@ -196,7 +196,7 @@ Attr Shader::attr_at(int facet, const Vec2& raster) const {
     return interpolate(facet, p + (q - p) * t);
 }
 
-Vec3 Shader::color(int facet, const Attr& a, uint32_t shadowed) const {
+Vec3 RenderContext::color(int facet, const Attr& a, uint32_t shadowed) const {
     switch (mode_) {
         case ShadingMode::flat: {
             if (!shadowed) return flat_[facet];

@@ -24,10 +24,12 @@ Vec3 illuminate(const std::vector<Light>& lights, const Vec3& ambient, const Mat
 // The diffuse + specular term of one light at that point (what the light adds to the ambient).
 Vec3 light_term(const Light& light, const Material& m, const Vec3& p, const Vec3& n, const Vec3& to_eye);
 
-// Sets up the per-vertex attributes of facets for a camera and shades their samples.
-class Shader {
+// The render context of one view: the scene, its camera, the shading mode, the lights and the
+// shadows. Every algorithm projects and clips facets, interpolates their attributes and shades
+// their samples through it, so that two algorithms that agree on a sample agree on its colour.
+class RenderContext {
 public:
-    Shader(const Scene& scene, const Camera& cam, ShadingMode mode);
+    RenderContext(const Scene& scene, const Camera& cam, ShadingMode mode);
 
     // The facet's rings in clip space with their attributes (world position, normal facing the
     // eye, uv, and the Gouraud intensity when the mode is gouraud).
@@ -51,7 +53,7 @@ public:
     Vec3 color(int facet, const Attr& a, uint32_t shadowed = 0) const;
 
     // The shadows the visibility algorithms and color() consult (none by default). Built for
-    // this shader's camera by shadowvol/ (RenderOptions::shadows).
+    // this context's camera by shadowvol/ (RenderOptions::shadows).
     void set_shadows(ShadowsPtr s) { shadows_ = std::move(s); }
     const Shadows* shadows() const { return shadows_.get(); }
 

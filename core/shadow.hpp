@@ -2,7 +2,7 @@
 // geometry itself (shadow-volume polygons, the counter, the shadow map) lives in shadowvol/;
 // core only defines what a visibility algorithm and the shading exchange with it:
 //   - per sample, a mask of the lights the visible point is in the shadow of (bit j: light j of
-//     Shader::lights()), which Shader::color() honours;
+//     RenderContext::lights()), which RenderContext::color() honours;
 //   - per VisibleMap region, the same mask (VisibleRegion::shadow), after the exact path has
 //     split regions into lit and shadowed pieces;
 //   - the shadow-volume polygons, for algorithms that count them themselves (the scanline).
@@ -22,7 +22,7 @@
 
 namespace avis {
 
-class Shader;
+class RenderContext;
 struct ProjectedScene;
 struct VisibleMap;
 
@@ -71,20 +71,20 @@ public:
 
     virtual ShadowMethod method() const = 0;
 
-    // Per sample k of the shader's raster (row-major), sets mask[k] to the lights the visible
+    // Per sample k of the ctx's raster (row-major), sets mask[k] to the lights the visible
     // point is in the shadow of. The visible point of sample k is on opaque facet winner[k] (an
     // index into Scene::facets, -1: none, mask 0) at ndc depth depth[k] (the ray through the
     // sample centre). `mask` is resized to the sample count. `proj` is the algorithm's projected
     // scene when it has one; it may be empty (the BSP has fragments instead): implementations
     // must not need it. Adds stats["shadows"].
-    virtual void classify(const Shader& shader, const ProjectedScene& proj, const std::vector<int>& winner,
+    virtual void classify(const RenderContext& ctx, const ProjectedScene& proj, const std::vector<int>& winner,
                           const std::vector<double>& depth, std::vector<uint32_t>& mask, Stats& stats,
                           int threads) const = 0;
 
     // The exact path: `map` with every opaque region split into pieces that are either lit or in
     // the shadow of each light (VisibleRegion::shadow set), so that shadow edges are exactly
     // antialiased. Adds stats["shadows"].
-    virtual VisibleMap split(const VisibleMap& map, const Shader& shader, Stats& stats) const = 0;
+    virtual VisibleMap split(const VisibleMap& map, const RenderContext& ctx, Stats& stats) const = 0;
 
     // Shadow-volume polygons of all lights (empty for the shadow map), for algorithms that count
     // them along their spans, and the count C0 the counter starts from at sample k for light j:

@@ -13,16 +13,16 @@
 
 namespace avis {
 
-SampleImage render_zbuffer(const Shader& shader, Stats& stats, int threads) {
-    const Scene& scene = shader.scene();
-    const Camera& cam = shader.camera();
+SampleImage render_zbuffer(const RenderContext& ctx, Stats& stats, int threads) {
+    const Scene& scene = ctx.scene();
+    const Camera& cam = ctx.camera();
     const int W = cam.width, H = cam.height;
     SampleImage img(W, H, scene.background);
 
     ProjectedScene proj;
     {
         PhaseTimer t(stats, "project");
-        proj = project_scene(shader);
+        proj = project_scene(ctx);
     }
     std::vector<double> depth(size_t(W) * H, std::numeric_limits<double>::infinity());
     std::vector<int> winner(size_t(W) * H, -1);
@@ -52,7 +52,7 @@ SampleImage render_zbuffer(const Shader& shader, Stats& stats, int threads) {
     long long layers;
     {
         PhaseTimer t(stats, "shading");
-        layers = shade_visible(shader, proj, winner, depth, img, threads, &stats);
+        layers = shade_visible(ctx, proj, winner, depth, img, threads, &stats);
     }
     stats["algorithm"] = "zbuffer";
     stats["facets_in_view"] = proj.opaque.size() + proj.transparent.size();

@@ -8,6 +8,6 @@
 
 namespace avis {
 
-SampleImage render_zbuffer(const Shader& shader, Stats& stats, int threads = 0);
+SampleImage render_zbuffer(const RenderContext& ctx, Stats& stats, int threads = 0);
 
 }  // namespace avis

@@ -34,7 +34,7 @@ void check_against(const SampleImage& ref, const SampleImage& img, const DepthTi
 void render_all(const Scene& sc, const CameraSpec& spec) {
     auto cam = make_camera(spec, sc.bounds());
     if (!cam) return;
-    const Shader sh(sc, *cam, ShadingMode::phong);
+    const RenderContext sh(sc, *cam, ShadingMode::phong);
     Stats st;
     const SampleImage zb = render_zbuffer(sh, st, 1);
     check_ids(zb, sc);

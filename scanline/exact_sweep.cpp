@@ -514,11 +514,11 @@ VisibleMap scanline_visible_map(const std::vector<ScreenFacet>& facets, const st
     return m;
 }
 
-VisibleMap scanline_exact_map(const Shader& shader, Stats& stats) {
+VisibleMap scanline_exact_map(const RenderContext& ctx, Stats& stats) {
     ProjectedScene proj;
     {
         PhaseTimer t(stats, "project");
-        proj = project_scene(shader);
+        proj = project_scene(ctx);
     }
     PhaseTimer t(stats, "visibility");
     std::vector<ScreenFacet> facets;
@@ -530,7 +530,7 @@ VisibleMap scanline_exact_map(const Shader& shader, Stats& stats) {
         }
     stats["algorithm"] = "scanline";
     stats["facets_in_view"] = facets.size();
-    const Camera& cam = shader.camera();
+    const Camera& cam = ctx.camera();
     return scanline_visible_map(facets, transparent, cam.width, cam.height, &stats);
 }
 

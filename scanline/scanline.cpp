@@ -82,13 +82,13 @@ void render_block(const ProjectedScene& proj, const std::vector<int>& facets, Sc
 
 }  // namespace
 
-ScanlineSamples scanline_samples(const Shader& shader, Stats& stats, ScanlineMode mode, int threads) {
-    const Camera& cam = shader.camera();
+ScanlineSamples scanline_samples(const RenderContext& ctx, Stats& stats, ScanlineMode mode, int threads) {
+    const Camera& cam = ctx.camera();
     const int W = cam.width, H = cam.height;
     ScanlineSamples out;
     {
         PhaseTimer t(stats, "project");
-        out.proj = project_scene(shader);
+        out.proj = project_scene(ctx);
     }
     const ProjectedScene& proj = out.proj;
     out.winner.assign(size_t(W) * H, -1);
@@ -97,7 +97,7 @@ ScanlineSamples scanline_samples(const Shader& shader, Stats& stats, ScanlineMod
     scan::ShadowSpans shadows;
     {
         PhaseTimer t(stats, "shadow_polygons");
-        shadows = scan::project_shadow_polygons(shader);
+        shadows = scan::project_shadow_polygons(ctx);
         if (shadows.active()) out.shadow.assign(size_t(W) * H, 0);
     }
     {
@@ -126,17 +126,17 @@ ScanlineSamples scanline_samples(const Shader& shader, Stats& stats, ScanlineMod
     return out;
 }
 
-SampleImage render_scanline(const Shader& shader, Stats& stats, ScanlineMode mode, int threads) {
-    const Scene& scene = shader.scene();
-    const Camera& cam = shader.camera();
+SampleImage render_scanline(const RenderContext& ctx, Stats& stats, ScanlineMode mode, int threads) {
+    const Scene& scene = ctx.scene();
+    const Camera& cam = ctx.camera();
     SampleImage img(cam.width, cam.height, scene.background);
-    const ScanlineSamples v = scanline_samples(shader, stats, mode, threads);
+    const ScanlineSamples v = scanline_samples(ctx, stats, mode, threads);
     const ProjectedScene& proj = v.proj;
     long long layers;
     {
         PhaseTimer t(stats, "shading");
         // The volume method's counter ran along the spans: its masks replace classify().
-        layers = shade_visible(shader, proj, v.winner, v.depth, img, threads, &stats,
+        layers = shade_visible(ctx, proj, v.winner, v.depth, img, threads, &stats,
                                v.shadow.empty() ? nullptr : &v.shadow);
     }
     stats["algorithm"] = mode == ScanlineMode::span ? "scanline" : "scanline-zbuf";

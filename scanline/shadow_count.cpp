@@ -16,14 +16,14 @@
 
 namespace avis::scan {
 
-ShadowSpans project_shadow_polygons(const Shader& shader) {
+ShadowSpans project_shadow_polygons(const RenderContext& ctx) {
     ShadowSpans sh;
-    const Shadows* s = shader.shadows();
+    const Shadows* s = ctx.shadows();
     if (!s || s->method() != ShadowMethod::volume) return sh;
     sh.shadows = s;
-    sh.scene = &shader.scene();
-    sh.lights = int(std::min<size_t>(shader.lights().size(), kMaxShadowLights));
-    const Camera& cam = shader.camera();
+    sh.scene = &ctx.scene();
+    sh.lights = int(std::min<size_t>(ctx.lights().size(), kMaxShadowLights));
+    const Camera& cam = ctx.camera();
     const std::vector<ShadowPolygon>& polys = s->polygons();
     std::vector<ScreenFacet> all(polys.size());
     std::vector<char> keep(polys.size(), 0);

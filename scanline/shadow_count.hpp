@@ -25,8 +25,8 @@ struct ShadowSpans {
     bool active() const { return shadows != nullptr; }
 };
 
-// Empty (inactive) unless shader.shadows() is a volume method with polygons.
-ShadowSpans project_shadow_polygons(const Shader& shader);
+// Empty (inactive) unless ctx.shadows() is a volume method with polygons.
+ShadowSpans project_shadow_polygons(const RenderContext& ctx);
 
 // The edges of the shadow polygons of `block` (rows [y0, y1)), set up exactly as the facets'
 // (edge_table.cpp), with ScanEdge::facet = offset + k for polys[k].

@@ -291,8 +291,8 @@ void bin_tiles(int W, int H, ScreenPolygons& sp) {
 
 // 2. The plane (three input points, the eye's side) and the largest projected ndc depth of every
 // facet with a region in the map.
-std::vector<FacetPlane> facet_planes(const VisibleMap& map, const Shader& shader, int threads) {
-    const Scene& scene = shader.scene();
+std::vector<FacetPlane> facet_planes(const VisibleMap& map, const RenderContext& ctx, int threads) {
+    const Scene& scene = ctx.scene();
     std::vector<FacetPlane> planes(scene.facets.size());
     std::vector<char> seen(scene.facets.size(), 0);
     for (const VisibleRegion& r : map.regions)
@@ -300,9 +300,9 @@ std::vector<FacetPlane> facet_planes(const VisibleMap& map, const Shader& shader
     parallel_rows(int(scene.facets.size()), threads, [&](int a, int b) {
         for (int f = a; f < b; ++f)
             if (seen[f]) {
-                planes[f] = facet_plane(scene.facets[f], shader.camera());
+                planes[f] = facet_plane(scene.facets[f], ctx.camera());
                 ScreenFacet sf;
-                if (shader.project(f, sf)) {
+                if (ctx.project(f, sf)) {
                     double z1 = -std::numeric_limits<double>::infinity();
                     for (const ScreenRing& r : sf.rings)
                         for (const ScreenVertex& v : r) z1 = std::max(z1, v.p.z);
@@ -325,9 +325,9 @@ struct BlockOut {
 // of its facet into pieces of constant count, which get their masks.
 class BlockSplitter {
 public:
-    BlockSplitter(const VisibleMap& map, const Shader& shader, const Shadows& shadows, const ScreenPolygons& sp,
+    BlockSplitter(const VisibleMap& map, const RenderContext& ctx, const Shadows& shadows, const ScreenPolygons& sp,
                   const std::vector<FacetPlane>& planes, int L, size_t first_pixel, BlockOut& out)
-        : map_(map), cam_(shader.camera()), shadows_(shadows), polys_(shadows.polygons()), sp_(sp), planes_(planes),
+        : map_(map), cam_(ctx.camera()), shadows_(shadows), polys_(shadows.polygons()), sp_(sp), planes_(planes),
           L_(L), first_pixel_(first_pixel), out_(out), base_(L) {}
 
     // Appends the pieces of every region of pixel p (at column i, row j) to the block's output.
@@ -588,26 +588,26 @@ VisibleMap merge_blocks(const VisibleMap& map, const std::vector<BlockOut>& bloc
 
 }  // namespace
 
-VisibleMap split_by_shadow_polygons(const VisibleMap& map, const Shader& shader, const Shadows& shadows, Stats& stats,
+VisibleMap split_by_shadow_polygons(const VisibleMap& map, const RenderContext& ctx, const Shadows& shadows, Stats& stats,
                                     int threads) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<ShadowPolygon>& polys = shadows.polygons();
-    const int L = int(std::min<size_t>(shader.lights().size(), kMaxShadowLights));
+    const int L = int(std::min<size_t>(ctx.lights().size(), kMaxShadowLights));
     const int W = map.width, H = map.height;
 
     // 1. The polygons projected, their twins, their tiles. 2. The planes of the facets seen.
     ScreenPolygons sp;
-    project_polygons(polys, shader.camera(), L, threads, sp);
+    project_polygons(polys, ctx.camera(), L, threads, sp);
     find_twins(polys, sp);
     bin_tiles(W, H, sp);
-    const std::vector<FacetPlane> planes = facet_planes(map, shader, threads);
+    const std::vector<FacetPlane> planes = facet_planes(map, ctx, threads);
 
     // 3-4. Regions, by blocks of rows (fixed, so the output does not depend on `threads`).
     std::vector<BlockOut> blocks((H + kRowBlock - 1) / kRowBlock);
     parallel_rows(H, threads, [&](int y0, int y1) {
         BlockOut& out = blocks[y0 / kRowBlock];
         out.per_pixel.assign(size_t(y1 - y0) * W, 0);
-        BlockSplitter splitter(map, shader, shadows, sp, planes, L, size_t(y0) * W, out);
+        BlockSplitter splitter(map, ctx, shadows, sp, planes, L, size_t(y0) * W, out);
         for (int j = y0; j < y1; ++j)
             for (int i = 0; i < W; ++i) splitter.pixel(size_t(j) * W + i, i, j);
     });

@@ -15,7 +15,7 @@ namespace avis {
 // Returns `map` with every opaque region (facet F) split into convex pieces of constant counter,
 // VisibleRegion::shadow set per piece (bit j: C_j > 0); regions over the background and their
 // transparent layers are copied unchanged. The caller provides:
-//   - `shader`: the camera of `map`'s raster (the one `shadows` was built for);
+//   - `ctx`: the camera of `map`'s raster (the one `shadows` was built for);
 //   - `shadows.polygons()`: planar convex world-space rings with their light, sign and caster;
 //     a polygon never counts on its own caster facet, and polygons with sign 0 count nowhere;
 //   - `shadows.start_count(j, x, y)`: C0 for light j along the ray of raster point (x, y). It is
@@ -26,7 +26,7 @@ namespace avis {
 // on those projected doubles. Projected polygons are binned per tile so that each region meets only
 // the polygons over it. Adds stats["shadow_split"] (polygons, candidates, regions split, pieces,
 // time). The result does not depend on `threads` (0: all cores).
-VisibleMap split_by_shadow_polygons(const VisibleMap& map, const Shader& shader, const Shadows& shadows, Stats& stats,
+VisibleMap split_by_shadow_polygons(const VisibleMap& map, const RenderContext& ctx, const Shadows& shadows, Stats& stats,
                                     int threads = 0);
 
 }  // namespace avis

@@ -9,18 +9,18 @@
 
 namespace avis {
 
-Result<ShadowsPtr> make_shadows(const Shader& shader, const ShadowOptions& opt, Stats& stats) {
+Result<ShadowsPtr> make_shadows(const RenderContext& ctx, const ShadowOptions& opt, Stats& stats) {
     if (opt.method == ShadowMethod::none) return ShadowsPtr{};
-    const size_t n = shader.lights().size();
+    const size_t n = ctx.lights().size();
     if (n > size_t(kMaxShadowLights))
         return Error{"", 0, "shadows: " + std::to_string(n) + " lights, at most " + std::to_string(kMaxShadowLights) +
                                 " can cast shadows"};
-    if (opt.method == ShadowMethod::volume) return ShadowsPtr(std::make_shared<shadow::VolumeShadows>(shader, stats));
+    if (opt.method == ShadowMethod::volume) return ShadowsPtr(std::make_shared<shadow::VolumeShadows>(ctx, stats));
     if (!(opt.map_size >= 1 && opt.map_size <= 16384))
         return Error{"", 0, "--shadow-map-size " + std::to_string(opt.map_size) + ": expected 1..16384"};
     if (!(std::isfinite(opt.bias) && opt.bias >= 0))
         return Error{"", 0, "--shadow-bias: expected a finite value >= 0"};
-    return ShadowsPtr(std::make_shared<shadow::ShadowMap>(shader, opt, stats));
+    return ShadowsPtr(std::make_shared<shadow::ShadowMap>(ctx, opt, stats));
 }
 
 }  // namespace avis

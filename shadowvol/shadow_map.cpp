@@ -37,10 +37,10 @@ Camera light_camera(const Mat4& view, const Mat4& proj, int size, double n, doub
 
 }  // namespace
 
-ShadowMap::ShadowMap(const Shader& shader, const ShadowOptions& opt, Stats& stats, int threads)
-    : cam_(shader.camera()), bias_(opt.bias) {
+ShadowMap::ShadowMap(const RenderContext& ctx, const ShadowOptions& opt, Stats& stats, int threads)
+    : cam_(ctx.camera()), bias_(opt.bias) {
     const auto t0 = std::chrono::steady_clock::now();
-    const Scene& scene = shader.scene();
+    const Scene& scene = ctx.scene();
     const int size = opt.map_size;
     // The view pyramid's 8 corners and their barycentre B.
     std::array<Vec3, 8> corner;
@@ -55,7 +55,7 @@ ShadowMap::ShadowMap(const Shader& shader, const ShadowOptions& opt, Stats& stat
     normal_.reserve(scene.facets.size());
     for (const Facet& f : scene.facets) normal_.push_back(facet_normal(f));
     int cubes = 0;
-    for (const Light& l : shader.lights()) {
+    for (const Light& l : ctx.lights()) {
         std::vector<View> vs;
         if (l.kind == Light::Kind::directional) {
             const Vec3 d = glm::normalize(l.position);
@@ -164,7 +164,7 @@ ShadowMap::ShadowMap(const Shader& shader, const ShadowOptions& opt, Stats& stat
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     Stats& st = stats["shadows"];
     st["method"] = "map";
-    st["lights"] = shader.lights().size();
+    st["lights"] = ctx.lights().size();
     st["map_size"] = size;
     st["bias"] = bias_;
     st["cube_maps"] = cubes;
@@ -218,7 +218,7 @@ bool ShadowMap::shadowed(int light, const Vec3& p, const Vec3* normal) const {
     return dq > linear(*v, zb) + tolerance;
 }
 
-void ShadowMap::classify(const Shader&, const ProjectedScene&, const std::vector<int>& winner,
+void ShadowMap::classify(const RenderContext&, const ProjectedScene&, const std::vector<int>& winner,
                          const std::vector<double>& depth, std::vector<uint32_t>& mask, Stats& stats, int threads) const {
     const auto t0 = std::chrono::steady_clock::now();
     const int W = cam_.width;
@@ -248,7 +248,7 @@ void ShadowMap::classify(const Shader&, const ProjectedScene&, const std::vector
     st["classify_seconds"] = (st["classify_seconds"].is_number() ? st["classify_seconds"].get<double>() : 0.0) + s;
 }
 
-VisibleMap ShadowMap::split(const VisibleMap& map, const Shader& shader, Stats& stats) const {
+VisibleMap ShadowMap::split(const VisibleMap& map, const RenderContext& ctx, Stats& stats) const {
     const auto t0 = std::chrono::steady_clock::now();
     VisibleMap out = map;
     parallel_rows(map.height, 0, [&](int y0, int y1) {
@@ -256,7 +256,7 @@ VisibleMap ShadowMap::split(const VisibleMap& map, const Shader& shader, Stats& 
             for (uint32_t r = map.begin(p); r < map.end(p); ++r) {
                 VisibleRegion& reg = out.regions[r];
                 if (reg.facet < 0) continue;
-                const Vec3 w = shader.attr_at(reg.facet, map.centroid(p, reg)).world;
+                const Vec3 w = ctx.attr_at(reg.facet, map.centroid(p, reg)).world;
                 uint32_t m = 0;
                 for (size_t l = 0; l < views_.size(); ++l)
                     if (shadowed(int(l), w, &normal_[reg.facet])) m |= 1u << l;

@@ -25,17 +25,17 @@ namespace avis::shadow {
 
 class ShadowMap final : public Shadows {
 public:
-    // Renders the depth images of every light of shader.lights() (opaque and transparent facets
-    // all cast) at opt.map_size texels per side. The shader must outlive this object.
-    ShadowMap(const Shader& shader, const ShadowOptions& opt, Stats& stats, int threads = 0);
+    // Renders the depth images of every light of ctx.lights() (opaque and transparent facets
+    // all cast) at opt.map_size texels per side. The render context must outlive this object.
+    ShadowMap(const RenderContext& ctx, const ShadowOptions& opt, Stats& stats, int threads = 0);
 
     ShadowMethod method() const override { return ShadowMethod::map; }
-    void classify(const Shader& shader, const ProjectedScene& proj, const std::vector<int>& winner,
+    void classify(const RenderContext& ctx, const ProjectedScene& proj, const std::vector<int>& winner,
                   const std::vector<double>& depth, std::vector<uint32_t>& mask, Stats& stats,
                   int threads) const override;
     // Each opaque region takes the test at the world point seen at its centroid (the map has no
     // exact boundaries to cut regions at).
-    VisibleMap split(const VisibleMap& map, const Shader& shader, Stats& stats) const override;
+    VisibleMap split(const VisibleMap& map, const RenderContext& ctx, Stats& stats) const override;
     const std::vector<ShadowPolygon>& polygons() const override { return none_; }
     int start_count(int, double, double) const override { return 0; }
 

@@ -13,10 +13,10 @@
 
 namespace avis {
 
-// Builds the shadows of shader.lights() for shader.camera() with `opt.method` (none: a null
-// pointer). The shader, its scene and camera must outlive the result. Errors: more than
+// Builds the shadows of ctx.lights() for ctx.camera() with `opt.method` (none: a null
+// pointer). The render context, its scene and camera must outlive the result. Errors: more than
 // kMaxShadowLights lights, a shadow map size outside [1, 16384], a negative or non-finite bias.
 // Adds stats["shadows"] (method, lights, polygons, volumes, volumes containing the eye, time).
-Result<ShadowsPtr> make_shadows(const Shader& shader, const ShadowOptions& opt, Stats& stats);
+Result<ShadowsPtr> make_shadows(const RenderContext& ctx, const ShadowOptions& opt, Stats& stats);
 
 }  // namespace avis

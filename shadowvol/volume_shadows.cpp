@@ -16,9 +16,9 @@
 
 namespace avis::shadow {
 
-VolumeShadows::VolumeShadows(const Shader& shader, Stats& stats) : cam_(shader.camera()), scene_(shader.scene()) {
+VolumeShadows::VolumeShadows(const RenderContext& ctx, Stats& stats) : cam_(ctx.camera()), scene_(ctx.scene()) {
     const auto t0 = std::chrono::steady_clock::now();
-    vol_ = build_shadow_volumes(shader.scene(), shader.lights(), cam_);
+    vol_ = build_shadow_volumes(ctx.scene(), ctx.lights(), cam_);
     screen_.resize(vol_.polygons.size());
     ylo_.assign(vol_.polygons.size(), 0);
     yhi_.assign(vol_.polygons.size(), -1);
@@ -212,7 +212,7 @@ std::vector<int> VolumeShadows::counts(int light, const std::vector<int>& winner
     return c;
 }
 
-void VolumeShadows::classify(const Shader&, const ProjectedScene&, const std::vector<int>& winner,
+void VolumeShadows::classify(const RenderContext&, const ProjectedScene&, const std::vector<int>& winner,
                              const std::vector<double>& depth, std::vector<uint32_t>& mask, Stats& stats,
                              int threads) const {
     const auto t0 = std::chrono::steady_clock::now();
@@ -240,9 +240,9 @@ int VolumeShadows::count_at(int light, const Vec3& p) const {
 
 // The exact path: regions cut at the projected shadow polygons in front of their facet
 // (exact_split.hpp), so shadow edges are antialiased exactly.
-VisibleMap VolumeShadows::split(const VisibleMap& map, const Shader& shader, Stats& stats) const {
+VisibleMap VolumeShadows::split(const VisibleMap& map, const RenderContext& ctx, Stats& stats) const {
     const auto t0 = std::chrono::steady_clock::now();
-    VisibleMap out = split_by_shadow_polygons(map, shader, *this, stats);
+    VisibleMap out = split_by_shadow_polygons(map, ctx, *this, stats);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     stats["shadows"]["split"] = "exact";
     stats["shadows"]["split_seconds"] = s;

@@ -14,15 +14,15 @@ namespace avis::shadow {
 
 class VolumeShadows final : public Shadows {
 public:
-    // Builds the volumes of shader.lights() for shader.camera() and projects their polygons on its
-    // raster. The shader (its scene and camera) must outlive this object.
-    VolumeShadows(const Shader& shader, Stats& stats);
+    // Builds the volumes of ctx.lights() for ctx.camera() and projects their polygons on its
+    // raster. The render context (its scene and camera) must outlive this object.
+    VolumeShadows(const RenderContext& ctx, Stats& stats);
 
     ShadowMethod method() const override { return ShadowMethod::volume; }
-    void classify(const Shader& shader, const ProjectedScene& proj, const std::vector<int>& winner,
+    void classify(const RenderContext& ctx, const ProjectedScene& proj, const std::vector<int>& winner,
                   const std::vector<double>& depth, std::vector<uint32_t>& mask, Stats& stats,
                   int threads) const override;
-    VisibleMap split(const VisibleMap& map, const Shader& shader, Stats& stats) const override;
+    VisibleMap split(const VisibleMap& map, const RenderContext& ctx, Stats& stats) const override;
     const std::vector<ShadowPolygon>& polygons() const override { return vol_.polygons; }
     int start_count(int light, double x, double y) const override;
 

@@ -72,7 +72,7 @@ struct ShadowVolumes {
     int start_count(int light, const Vec3& p) const;
 };
 
-// Builds the volumes of `lights` (Shader::lights()) for `cam`. The caller must provide at most
+// Builds the volumes of `lights` (RenderContext::lights()) for `cam`. The caller must provide at most
 // kMaxShadowLights lights. Quads are extruded far enough beyond the scene, the eye and the near
 // rectangle that, clipped by the view volume, they bound every visible point's count.
 ShadowVolumes build_shadow_volumes(const Scene& scene, const std::vector<Light>& lights, const Camera& cam);

@@ -112,11 +112,11 @@ inline bool zbuffer_depth(const ProjectedScene& proj, int f, int W, int i, int j
 // algorithms render).
 inline Comparison compare(const Scene& scene, const Camera& cam, ScanlineMode mode,
                           ShadingMode shading = ShadingMode::flat, int threads = 0) {
-    Shader shader(scene, cam, shading);
+    RenderContext ctx(scene, cam, shading);
     Stats st;
-    const SampleImage z = render_zbuffer(shader, st, threads);
-    const SampleImage s = render_scanline(shader, st, mode, threads);
-    const ProjectedScene proj = project_scene(shader);
+    const SampleImage z = render_zbuffer(ctx, st, threads);
+    const SampleImage s = render_scanline(ctx, st, mode, threads);
+    const ProjectedScene proj = project_scene(ctx);
     const DepthTieRule rule(scene, proj);
     std::vector<int> index_of_id(size_t(scene.max_id() + 1), -1);
     for (size_t f = 0; f < scene.facets.size(); ++f) index_of_id[scene.facets[f].id] = int(f);

@@ -123,7 +123,7 @@ public:
     TestShadows(const Camera& cam, std::vector<ShadowPolygon> polys, std::vector<int> c0)
         : cam_(cam), polys_(std::move(polys)), c0_(std::move(c0)) {}
     ShadowMethod method() const override { return ShadowMethod::volume; }
-    void classify(const Shader&, const ProjectedScene&, const std::vector<int>& winner, const std::vector<double>& depth,
+    void classify(const RenderContext&, const ProjectedScene&, const std::vector<int>& winner, const std::vector<double>& depth,
                   std::vector<uint32_t>& mask, Stats&, int threads) const override {
         const int W = cam_.width, H = cam_.height;
         std::vector<int> count(c0_.size() * winner.size(), 0);
@@ -149,8 +149,8 @@ public:
             for (size_t l = 0; l < c0_.size(); ++l)
                 if (winner[k] >= 0 && c0_[l] + count[l * winner.size() + k] > 0) mask[k] |= 1u << l;
     }
-    VisibleMap split(const VisibleMap& map, const Shader& shader, Stats& stats) const override {
-        return split_by_shadow_polygons(map, shader, *this, stats);
+    VisibleMap split(const VisibleMap& map, const RenderContext& ctx, Stats& stats) const override {
+        return split_by_shadow_polygons(map, ctx, *this, stats);
     }
     const std::vector<ShadowPolygon>& polygons() const override { return polys_; }
     int start_count(int light, double, double) const override { return c0_[light]; }
@@ -164,9 +164,9 @@ private:
 // The exact shadowed area (light 0) of each pixel, in rational arithmetic on the projected
 // doubles (x, y, ndc z), independent of the split (oracle::shadowed_area): the projected opaque
 // facets and the projected shadow polygons of light 0.
-inline std::vector<double> shadowed_area(const Shader& shader, const std::vector<ShadowPolygon>& polys, int c0) {
-    const Camera& cam = shader.camera();
-    const ProjectedScene proj = project_scene(shader);
+inline std::vector<double> shadowed_area(const RenderContext& ctx, const std::vector<ShadowPolygon>& polys, int c0) {
+    const Camera& cam = ctx.camera();
+    const ProjectedScene proj = project_scene(ctx);
     std::vector<ScreenFacet> facets;
     for (int f : proj.opaque) facets.push_back(proj.facets[f]);
     std::vector<ScreenFacet> shadow;

@@ -80,7 +80,7 @@ struct Visible {
 };
 
 // The nearest opaque facet and its ndc depth per sample (first facet wins at equal depth).
-inline Visible visible(const Shader& sh) {
+inline Visible visible(const RenderContext& sh) {
     const Camera& cam = sh.camera();
     Visible v;
     v.winner.assign(size_t(cam.width) * cam.height, -1);
@@ -139,7 +139,7 @@ void for_each_visible(const Camera& cam, const Visible& v, Fn&& fn) {
 }
 
 // Compares mask bit j of every covered sample with the oracle at the visible point.
-inline OracleCompare compare_with_oracle(const Shader& sh, const Visible& v, const std::vector<uint32_t>& mask,
+inline OracleCompare compare_with_oracle(const RenderContext& sh, const Visible& v, const std::vector<uint32_t>& mask,
                                          double delta) {
     OracleCompare r;
     for_each_visible(sh.camera(), v, [&](size_t k, const Vec3& p, int winner) {
@@ -158,14 +158,14 @@ inline OracleCompare compare_with_oracle(const Shader& sh, const Visible& v, con
 }
 
 // The masks `s` gives the visible samples `v` of `sh`, classified with `threads` threads.
-inline std::vector<uint32_t> masks_of(const Shadows& s, const Shader& sh, const Visible& v, Stats& st, int threads) {
+inline std::vector<uint32_t> masks_of(const Shadows& s, const RenderContext& sh, const Visible& v, Stats& st, int threads) {
     std::vector<uint32_t> mask;
     s.classify(sh, ProjectedScene{}, v.winner, v.depth, mask, st, threads);
     return mask;
 }
 
 // The masks of `s` at the visible samples of `sh` (visible(sh), two threads) against the oracle.
-inline OracleCompare shadows_vs_oracle(const Shadows& s, const Shader& sh, Stats& st, double delta = 1e-6) {
+inline OracleCompare shadows_vs_oracle(const Shadows& s, const RenderContext& sh, Stats& st, double delta = 1e-6) {
     const Visible v = visible(sh);
     return compare_with_oracle(sh, v, masks_of(s, sh, v, st, 2), delta);
 }

@@ -4,31 +4,31 @@
 namespace avis {
 
 namespace {
-Vec3 facet_color(const Shader& shader, int facet, const Vec2& at, uint32_t shadow) {
-    if (shader.mode() == ShadingMode::flat) return shader.color(facet, Attr{}, shadow);
-    return shader.color(facet, shader.attr_at(facet, at), shadow);
+Vec3 facet_color(const RenderContext& ctx, int facet, const Vec2& at, uint32_t shadow) {
+    if (ctx.mode() == ShadingMode::flat) return ctx.color(facet, Attr{}, shadow);
+    return ctx.color(facet, ctx.attr_at(facet, at), shadow);
 }
 }  // namespace
 
-Vec3 region_color(const VisibleMap& map, size_t pixel, const VisibleRegion& r, const Shader& shader) {
-    const Scene& scene = shader.scene();
+Vec3 region_color(const VisibleMap& map, size_t pixel, const VisibleRegion& r, const RenderContext& ctx) {
+    const Scene& scene = ctx.scene();
     const Vec2 c = map.centroid(pixel, r);
-    Vec3 col = r.facet >= 0 ? facet_color(shader, r.facet, c, r.shadow) : scene.background;
+    Vec3 col = r.facet >= 0 ? facet_color(ctx, r.facet, c, r.shadow) : scene.background;
     // Back to front over the layers: I = Kt Ir + (1 - Kt) I_behind.
     for (uint32_t l = r.layer_count; l-- > 0;) {
         const int f = map.layers[r.layer_first + l].facet;
-        const double kt = shader.material(f).kt;
-        col = kt * facet_color(shader, f, c, 0) + (1 - kt) * col;
+        const double kt = ctx.material(f).kt;
+        col = kt * facet_color(ctx, f, c, 0) + (1 - kt) * col;
     }
     return col;
 }
 
-Frame render_exact(const VisibleMap& map, const Shader& shader, int threads) {
+Frame render_exact(const VisibleMap& map, const RenderContext& ctx, int threads) {
     Frame fr;
-    const bool shadows = shader.shadows() != nullptr;
+    const bool shadows = ctx.shadows() != nullptr;
     PhaseTimer timer(fr.stats, "resolve");
     const int W = map.width, H = map.height;
-    const Vec3 bg = shader.scene().background;
+    const Vec3 bg = ctx.scene().background;
     fr.color = Image(W, H, 3);
     fr.alpha = Image(W, H, 1);
     fr.ids = Image(W, H, 1, -1.f);
@@ -44,7 +44,7 @@ Frame render_exact(const VisibleMap& map, const Shader& shader, int threads) {
                     const double ar = map.area(p, r);
                     a += ar;
                     if (r.facet >= 0 && (r.shadow & 1u)) sh += ar;
-                    c += ar * region_color(map, p, r, shader);
+                    c += ar * region_color(map, p, r, ctx);
                 }
                 c += std::max(0.0, 1.0 - a) * bg;
                 float* px = fr.color.at(x, y);

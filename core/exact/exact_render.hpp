@@ -6,7 +6,7 @@
 // I = Kt Ir + (1 - Kt) I_behind. alpha is the covered fraction (transparent coverage counts);
 // ids are those of the region containing the pixel centre (its nearest facet, transparent or not),
 // by exact point-in-polygon with a consistent boundary rule. Shadows: each region is shaded with its
-// shadow mask (VisibleRegion::shadow, set by Shadows::split); when the shader has shadows, the
+// shadow mask (VisibleRegion::shadow, set by Shadows::split); when the ctx has shadows, the
 // frame's shadow layer is the area of the regions in the shadow of light 0.
 #pragma once
 
@@ -15,12 +15,12 @@
 
 namespace avis {
 
-// Resolves `map` (built at the raster size of shader.camera()) into a frame. The output does not
+// Resolves `map` (built at the raster size of ctx.camera()) into a frame. The output does not
 // depend on `threads`. Adds stats["time"]["resolve"] and the region count.
-Frame render_exact(const VisibleMap& map, const Shader& shader, int threads = 0);
+Frame render_exact(const VisibleMap& map, const RenderContext& ctx, int threads = 0);
 
 // The colour of region `r` of pixel `pixel`: its facet's shading at the region's centroid (or the
 // background), with the transparent layers in front composited over it.
-Vec3 region_color(const VisibleMap& map, size_t pixel, const VisibleRegion& r, const Shader& shader);
+Vec3 region_color(const VisibleMap& map, size_t pixel, const VisibleRegion& r, const RenderContext& ctx);
 
 }  // namespace avis

@@ -5,11 +5,11 @@
 
 namespace avis {
 
-ExactView exact_view(const ExactProducer& producer, const Shader& shader, const ExactOptions& opt, Stats& stats) {
+ExactView exact_view(const ExactProducer& producer, const RenderContext& ctx, const ExactOptions& opt, Stats& stats) {
     ExactView v;
-    v.map = producer(shader, stats);
-    if (const Shadows* sh = shader.shadows()) v.map = sh->split(v.map, shader, stats);
-    if (opt.frame) v.frame = render_exact(v.map, shader, opt.threads);
+    v.map = producer(ctx, stats);
+    if (const Shadows* sh = ctx.shadows()) v.map = sh->split(v.map, ctx, stats);
+    if (opt.frame) v.frame = render_exact(v.map, ctx, opt.threads);
     return v;
 }
 

@@ -1,8 +1,8 @@
 // The exact pipeline (--aa exact), assembled in this one place for every command that renders or
 // compares exact views (`avis render`, `avis check`, `avis bench`):
 //
-//   producer (a VisibleMap of the shader's camera: bsp_exact_map, scanline_exact_map)
-//     -> Shadows::split (when the shader has shadows: opaque regions cut into lit and shadowed
+//   producer (a VisibleMap of the ctx's camera: bsp_exact_map, scanline_exact_map)
+//     -> Shadows::split (when the ctx has shadows: opaque regions cut into lit and shadowed
 //        pieces, VisibleRegion::shadow; shadowvol's split_by_shadow_polygons for volumes)
 //     -> render_exact (the box-filtered pixels) and/or write_svg (the map itself).
 //
@@ -19,8 +19,8 @@
 
 namespace avis {
 
-// An exact producer: the VisibleMap of the scene for the shader's camera; its stats go to `stats`.
-using ExactProducer = std::function<VisibleMap(const Shader& shader, Stats& stats)>;
+// An exact producer: the VisibleMap of the scene for the ctx's camera; its stats go to `stats`.
+using ExactProducer = std::function<VisibleMap(const RenderContext& ctx, Stats& stats)>;
 
 struct ExactOptions {
     bool frame = true;  // resolve the map into pixels (render_exact); false: the map only
@@ -29,13 +29,13 @@ struct ExactOptions {
 
 // One exact view.
 struct ExactView {
-    VisibleMap map;  // the producer's map, split by the shader's shadows when it has some
-    Frame frame;     // render_exact(map, shader) with its own stats; empty when !ExactOptions::frame
+    VisibleMap map;  // the producer's map, split by the ctx's shadows when it has some
+    Frame frame;     // render_exact(map, ctx) with its own stats; empty when !ExactOptions::frame
 };
 
-// Runs producer -> shadow split -> render_exact for `shader` (its camera, shading and shadows,
-// Shader::set_shadows). The producer's and the split's stats go to `stats`. SVG output is
-// write_svg(view.map, shader) (core/exact/svg.hpp).
-ExactView exact_view(const ExactProducer& producer, const Shader& shader, const ExactOptions& opt, Stats& stats);
+// Runs producer -> shadow split -> render_exact for `ctx` (its camera, shading and shadows,
+// RenderContext::set_shadows). The producer's and the split's stats go to `stats`. SVG output is
+// write_svg(view.map, ctx) (core/exact/svg.hpp).
+ExactView exact_view(const ExactProducer& producer, const RenderContext& ctx, const ExactOptions& opt, Stats& stats);
 
 }  // namespace avis

@@ -128,7 +128,7 @@ void group_path(Group& g, std::string& d) {
 
 }  // namespace
 
-std::string encode_svg(const VisibleMap& map, const Shader& shader) {
+std::string encode_svg(const VisibleMap& map, const RenderContext& ctx) {
     std::map<Key, Group> groups;
     Ring2 ring;
     for (size_t p = 0; p < map.pixel_count(); ++p)
@@ -141,7 +141,7 @@ std::string encode_svg(const VisibleMap& map, const Shader& shader) {
             Group& g = groups[key];
             const double a = map.area(p, r);
             g.area += a;
-            g.color += a * region_color(map, p, r, shader);
+            g.color += a * region_color(map, p, r, ctx);
             map.ring(p, r, ring);
             for (size_t q = 0; q < ring.size(); ++q) g.edges.push_back({ring[q], ring[(q + 1) % ring.size()]});
         }
@@ -150,22 +150,22 @@ std::string encode_svg(const VisibleMap& map, const Shader& shader) {
     s += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(map.width) + "\" height=\"" +
          std::to_string(map.height) + "\" viewBox=\"0 0 " + std::to_string(map.width) + " " +
          std::to_string(map.height) + "\">\n";
-    s += "<rect width=\"100%\" height=\"100%\" fill=\"" + hex_color(shader.scene().background) + "\"/>\n";
+    s += "<rect width=\"100%\" height=\"100%\" fill=\"" + hex_color(ctx.scene().background) + "\"/>\n";
     for (auto& [key, g] : groups) {
         std::string d;
         group_path(g, d);
         if (d.empty()) continue;
         const Vec3 c = g.area > 0 ? g.color / g.area : Vec3(0);
         s += "<path";
-        if (key.ids[0] >= 0) s += " data-facet-id=\"" + std::to_string(shader.scene().facets[key.ids[0]].id) + "\"";
+        if (key.ids[0] >= 0) s += " data-facet-id=\"" + std::to_string(ctx.scene().facets[key.ids[0]].id) + "\"";
         s += " fill=\"" + hex_color(c) + "\" d=\"" + d + "\"/>\n";
     }
     s += "</svg>\n";
     return s;
 }
 
-Status write_svg(const std::string& path, const VisibleMap& map, const Shader& shader) {
-    return write_file_atomic(path, encode_svg(map, shader));
+Status write_svg(const std::string& path, const VisibleMap& map, const RenderContext& ctx) {
+    return write_file_atomic(path, encode_svg(map, ctx));
 }
 
 }  // namespace avis

@@ -14,8 +14,8 @@
 
 namespace avis {
 
-std::string encode_svg(const VisibleMap& map, const Shader& shader);
+std::string encode_svg(const VisibleMap& map, const RenderContext& ctx);
 // Written atomically (core/io/image.hpp's write_file_atomic).
-Status write_svg(const std::string& path, const VisibleMap& map, const Shader& shader);
+Status write_svg(const std::string& path, const VisibleMap& map, const RenderContext& ctx);
 
 }  // namespace avis

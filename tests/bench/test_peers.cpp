@@ -49,7 +49,7 @@ Frame zbuffer(const Scene& s, const Camera& cam, int n) {
     opt.shading = ShadingMode::flat;
     opt.threads = 1;
     if (n > 1) opt.aa = AntiAlias{AAMode::ssaa, n};
-    return render_samples(s, cam, opt, [](const Shader& sh, Stats& st) { return render_zbuffer(sh, st, 1); });
+    return render_samples(s, cam, opt, [](const RenderContext& sh, Stats& st) { return render_zbuffer(sh, st, 1); });
 }
 
 }  // namespace

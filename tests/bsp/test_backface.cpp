@@ -49,13 +49,13 @@ Scene reversed(Scene s) {
 // Culled and unculled maps: the same covered area per pixel and the same area per facet, and every
 // culled facet has no area in the unculled map.
 void check_equivalent(const Scene& sc, const Camera& cam, size_t& culled_total) {
-    Shader shader(sc, cam, ShadingMode::flat);
+    RenderContext ctx(sc, cam, ShadingMode::flat);
     auto tree = build_bsp(sc);
     REQUIRE(tree.ok());
     const ClosedObjects closed = find_closed_objects(sc);
     Stats s0, s1;
-    const VisibleMap m0 = bsp_exact_map(*tree, shader, s0);
-    const VisibleMap m1 = bsp_exact_map(*tree, shader, s1, &closed);
+    const VisibleMap m0 = bsp_exact_map(*tree, ctx, s0);
+    const VisibleMap m1 = bsp_exact_map(*tree, ctx, s1, &closed);
     size_t culled = 0;
     const std::vector<uint8_t> mask = back_face_mask(closed, sc, cam, &culled);
     CHECK(s1["back_faces_culled"].get<size_t>() == culled);

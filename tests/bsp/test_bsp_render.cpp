@@ -71,12 +71,12 @@ size_t check_order(const BspTree& t, const Camera& cam) {
 }
 
 SampleImage bsp_image(const BspTree& t, const Scene& sc, const Camera& cam, int threads = 0) {
-    Shader sh(sc, cam, ShadingMode::phong);
+    RenderContext sh(sc, cam, ShadingMode::phong);
     Stats st;
     return render_bsp(t, sh, st, threads);
 }
 SampleImage zb_image(const Scene& sc, const Camera& cam) {
-    Shader sh(sc, cam, ShadingMode::phong);
+    RenderContext sh(sc, cam, ShadingMode::phong);
     Stats st;
     return render_zbuffer(sh, st, 1);
 }
@@ -84,7 +84,7 @@ SampleImage zb_image(const Scene& sc, const Camera& cam) {
 // Samples where the ids differ and the difference is not an exact depth tie (core/depth_tie.hpp,
 // on the projected scene both renderers share).
 size_t untied_mismatches(const Scene& sc, const Camera& cam, const SampleImage& a, const SampleImage& b) {
-    const Shader sh(sc, cam, ShadingMode::phong);
+    const RenderContext sh(sc, cam, ShadingMode::phong);
     const ProjectedScene proj = project_scene(sh);
     const DepthTieRule rule(sc, proj);
     size_t bad = 0;

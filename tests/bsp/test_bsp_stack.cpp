@@ -82,7 +82,7 @@ TEST_CASE("traversal, rendering and destruction of a tree of depth 100k", "[bsp]
         CHECK(order.front() == uint32_t(n - 1));
         CHECK(order.back() == 0);
         const Camera cam = camera(sc, 16, 16, {250, 250, -300}, {250, 250, 0});
-        Shader sh(sc, cam, ShadingMode::flat);
+        RenderContext sh(sc, cam, ShadingMode::flat);
         Stats st;
         const SampleImage img = render_bsp(t, sh, st, 1);
         const SampleImage ref = render_zbuffer(sh, st, 1);

@@ -15,15 +15,15 @@ using namespace avis;
 
 namespace {
 
-VisibleMap bsp_exact(const BspTree& tree, const Shader& shader) {
-    const Camera& cam = shader.camera();
+VisibleMap bsp_exact(const BspTree& tree, const RenderContext& ctx) {
+    const Camera& cam = ctx.camera();
     CoverageAccumulator acc(cam.width, cam.height);
     for (uint32_t k : bsp_order(tree, BspView::of(cam), BspOrder::front_to_back)) {
         const BspFragment& fr = tree.fragments[k];
         ScreenFacet sf;
         const std::vector<Ring3> piece{fragment_ring(tree, fr)};
-        if (project_facet(cam, shader.clip_rings(fr.facet, piece), fr.facet, shader.scene().facets[fr.facet].id, sf))
-            acc.add(sf, shader.material(fr.facet).transparent());
+        if (project_facet(cam, ctx.clip_rings(fr.facet, piece), fr.facet, ctx.scene().facets[fr.facet].id, sf))
+            acc.add(sf, ctx.material(fr.facet).transparent());
     }
     return acc.finish();
 }
@@ -36,15 +36,15 @@ TEST_CASE("BSP front to back + coverage accumulator agree with the exact oracle"
         for (bool ortho : {false, true}) {
             const Scene sc = test::random_triangles(7, seed, 0.9);
             const Camera cam = test::camera(sc, 12, 10, {0.4, 0.5, 4}, {0, 0, 0}, ortho);
-            Shader shader(sc, cam, ShadingMode::flat);
+            RenderContext ctx(sc, cam, ShadingMode::flat);
             auto tree = build_bsp(sc);
             REQUIRE(tree.ok());
-            const VisibleMap m = bsp_exact(*tree, shader);
+            const VisibleMap m = bsp_exact(*tree, ctx);
             std::vector<ScreenFacet> proj;
             std::vector<bool> tr;
             for (size_t f = 0; f < sc.facets.size(); ++f) {
                 ScreenFacet sf;
-                if (!shader.project(int(f), sf)) continue;
+                if (!ctx.project(int(f), sf)) continue;
                 proj.push_back(sf);
                 tr.push_back(false);
             }
@@ -127,11 +127,11 @@ TEST_CASE("bsp_exact_map's subtree culling skips hidden fragments only", "[exact
         for (bool ortho : {false, true})
             for (Vec3 eye : {Vec3{0.2, 0.3, 4}, Vec3{0.1, -0.2, 0.3}}) {
                 const Camera cam = test::camera(sc, 24, 20, eye, {0, 0, -1}, ortho);
-                Shader shader(sc, cam, ShadingMode::flat);
+                RenderContext ctx(sc, cam, ShadingMode::flat);
                 Stats st;
-                const VisibleMap culled = bsp_exact_map(*tree, shader, st);
+                const VisibleMap culled = bsp_exact_map(*tree, ctx, st);
                 INFO("glass " << glass << " ortho " << ortho << " eye z " << eye.z);
-                check_same_map(culled, bsp_exact(*tree, shader));
+                check_same_map(culled, bsp_exact(*tree, ctx));
                 if (!glass && eye.z > 1) {
                     // The opaque quad fills the view: the grid behind it is never projected.
                     CHECK(st["subtrees_culled"].get<size_t>() > 0);

@@ -97,7 +97,7 @@ TEST_CASE("depth tie rule on a rendered scene: duplicates tie, a piercing pair d
     sc.facets.push_back(test::triangle(1, {-1, -1, 0}, {1, -1, 0}, {0, 1, 0}));
     sc.facets.push_back(test::triangle(2, {-1, -1, -0.5}, {1, -1, 0.5}, {0, 1, 0}));
     const Camera cam = test::camera(sc, 32, 32, {0, 0, 4});
-    const Shader sh(sc, cam, ShadingMode::flat);
+    const RenderContext sh(sc, cam, ShadingMode::flat);
     const ProjectedScene proj = project_scene(sh);
     const DepthTieRule rule(sc, proj);
     const SampleTruth t01 = rule.classify(16, 20, 0, 1);

@@ -37,7 +37,7 @@ Camera cam_of(const Scene& sc, Vec3 eye, Vec3 target, int w = 96, int h = 72) {
 }
 
 SampleImage render(const Scene& sc, const Camera& cam, Algo a) {
-    const Shader sh(sc, cam, ShadingMode::flat);
+    const RenderContext sh(sc, cam, ShadingMode::flat);
     Stats st;
     if (a == Algo::zbuffer) return render_zbuffer(sh, st, 1);
     if (a == Algo::scanline) return render_scanline(sh, st, ScanlineMode::span, 1);
@@ -48,7 +48,7 @@ SampleImage render(const Scene& sc, const Camera& cam, Algo a) {
 
 // Samples where the ids differ and the difference is not an exact tie of `ref`'s projection.
 size_t real_differences(const Scene& ref_scene, const Camera& cam, const SampleImage& a, const SampleImage& b) {
-    const Shader sh(ref_scene, cam, ShadingMode::flat);
+    const RenderContext sh(ref_scene, cam, ShadingMode::flat);
     const ProjectedScene proj = project_scene(sh);
     const DepthTieRule rule(ref_scene, proj);
     size_t n = 0;
@@ -75,7 +75,7 @@ bool right_against(const DepthTieRule& rule, int x, int y, int id_a, int id_b) {
 // (rounding moved an edge or a piercing line across the sample centre).
 size_t wrong_differences(const Scene& sa, const Camera& ca, const SampleImage& a, const Scene& sb, const Camera& cb,
                          const SampleImage& b) {
-    const Shader sha(sa, ca, ShadingMode::flat), shb(sb, cb, ShadingMode::flat);
+    const RenderContext sha(sa, ca, ShadingMode::flat), shb(sb, cb, ShadingMode::flat);
     const ProjectedScene pa = project_scene(sha), pb = project_scene(shb);
     const DepthTieRule ra(sa, pa), rb(sb, pb);
     size_t n = 0;

@@ -14,12 +14,12 @@ using namespace avis::test;
 
 namespace {
 SampleImage zb(const Scene& sc, const Camera& cam, int threads = 0, ShadingMode m = ShadingMode::flat) {
-    Shader sh(sc, cam, m);
+    RenderContext sh(sc, cam, m);
     Stats st;
     return render_zbuffer(sh, st, threads);
 }
 SampleImage rc(const Scene& sc, const Camera& cam) {
-    Shader sh(sc, cam, ShadingMode::flat);
+    RenderContext sh(sc, cam, ShadingMode::flat);
     Stats st;
     return render_raycast(sh, st);
 }
@@ -28,7 +28,7 @@ SampleImage rc(const Scene& sc, const Camera& cam) {
 // it can only disagree with the projected scene's truth within rounding of an edge or a
 // piercing line, which no pixel centre of these scenes is.
 size_t untied(const Scene& sc, const Camera& cam, const SampleImage& a, const SampleImage& b) {
-    const Shader sh(sc, cam, ShadingMode::flat);
+    const RenderContext sh(sc, cam, ShadingMode::flat);
     const ProjectedScene proj = project_scene(sh);
     const DepthTieRule rule(sc, proj);
     size_t n = 0;
@@ -118,7 +118,7 @@ TEST_CASE("transparent facets composite I = Kt Ir + (1 - Kt) I_behind, in depth 
     sc.facets.push_back(near);
     sc.facets.push_back(mid);
     const Camera cam = camera(sc, 32, 32, {0, 0, 4});
-    Shader sh(sc, cam, ShadingMode::flat);
+    RenderContext sh(sc, cam, ShadingMode::flat);
     Stats st;
     const SampleImage img = render_zbuffer(sh, st);
     const size_t k = 16 * 32 + 16;
@@ -154,7 +154,7 @@ TEST_CASE("supersampling: box and Bartlett weights, ids at the pixel centre", "[
     Scene sc;
     sc.facets.push_back(triangle(0, {-1, -1, 0}, {1, -1, 0}, {-1, 1, 0}));
     const Camera cam = camera(sc, 24, 24, {0, 0, 3});
-    const SampleRenderer algo = [](const Shader& s, Stats& st) { return render_zbuffer(s, st); };
+    const SampleRenderer algo = [](const RenderContext& s, Stats& st) { return render_zbuffer(s, st); };
     RenderOptions one;
     const Frame f1 = render_samples(sc, cam, one, algo);
     for (int n : {2, 3, 4, 5}) {
@@ -178,7 +178,7 @@ TEST_CASE("supersampling: box and Bartlett weights, ids at the pixel centre", "[
     s3.aa = *AntiAlias::parse("ssaa:3");
     const Frame fb = render_samples(sc, cam, b3, algo), fs = render_samples(sc, cam, s3, algo);
     const Camera c3 = cam.scaled(3);
-    Shader sh(sc, c3, ShadingMode::phong);
+    RenderContext sh(sc, c3, ShadingMode::phong);
     Stats st;
     const SampleImage s = render_zbuffer(sh, st);
     size_t checked = 0;

@@ -26,9 +26,9 @@ void check_both(const Scene& scene, const Camera& cam) {
 }
 
 SampleImage render(const Scene& scene, const Camera& cam, ScanlineMode mode) {
-    Shader shader(scene, cam, ShadingMode::flat);
+    RenderContext ctx(scene, cam, ShadingMode::flat);
     Stats st;
-    return render_scanline(shader, st, mode);
+    return render_scanline(ctx, st, mode);
 }
 
 using degenerate::grid_camera;
@@ -170,9 +170,9 @@ TEST_CASE("an empty scene and a scene entirely outside the view", "[scanline][de
     const Camera cam = grid_camera(empty);
     for (const Scene* s : {&empty, &outside})
         for (ScanlineMode mode : {ScanlineMode::span, ScanlineMode::zbuf}) {
-            Shader shader(*s, cam, ShadingMode::flat);
+            RenderContext ctx(*s, cam, ShadingMode::flat);
             Stats st;
-            const SampleImage img = render_scanline(shader, st, mode);
+            const SampleImage img = render_scanline(ctx, st, mode);
             CHECK(img.width == 64);
             for (int id : img.id) CHECK(id == -1);
             CHECK(st["scanline"]["spans"] == 0);

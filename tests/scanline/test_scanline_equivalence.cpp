@@ -48,11 +48,11 @@ TEST_CASE("scanline equals the z-buffer on a closed mesh, with Phong shading", "
 TEST_CASE("the output does not depend on the thread count", "[scanline]") {
     const Scene scene = random_scene(99, 40, 3);
     const Camera cam = camera_for(scene, 200, 150);
-    Shader shader(scene, cam, ShadingMode::gouraud);
+    RenderContext ctx(scene, cam, ShadingMode::gouraud);
     for (ScanlineMode mode : {ScanlineMode::span, ScanlineMode::zbuf}) {
         Stats a, b;
-        const SampleImage one = render_scanline(shader, a, mode, 1);
-        const SampleImage two = render_scanline(shader, b, mode, 2);
+        const SampleImage one = render_scanline(ctx, a, mode, 1);
+        const SampleImage two = render_scanline(ctx, b, mode, 2);
         size_t covered = 0;
         for (int id : one.id) covered += id >= 0;
         CHECK(covered > 1000);
@@ -76,8 +76,8 @@ TEST_CASE("a facet with 1,000 holes, partly behind a piercing facet", "[scanline
     const Camera cam = camera_for(scene, 400, 320);
     for (ScanlineMode mode : {ScanlineMode::span, ScanlineMode::zbuf}) {
         Stats st;
-        Shader shader(scene, cam, ShadingMode::flat);
-        const SampleImage img = render_scanline(shader, st, mode);
+        RenderContext ctx(scene, cam, ShadingMode::flat);
+        const SampleImage img = render_scanline(ctx, st, mode);
         size_t hole = 0;
         for (int id : img.id) hole += id < 0;
         CHECK(hole > 1000);  // the background shows through the holes
@@ -128,14 +128,14 @@ TEST_CASE("supersampled through core: ssaa and bartlett frames equal the z-buffe
         RenderOptions opt;
         opt.aa = AntiAlias::parse(aa).value();
         opt.shading = ShadingMode::phong;
-        const Frame z = render_samples(scene, cam, opt, [](const Shader& s, Stats& st) { return render_zbuffer(s, st); });
-        const Frame l = render_samples(scene, cam, opt, [](const Shader& s, Stats& st) {
+        const Frame z = render_samples(scene, cam, opt, [](const RenderContext& s, Stats& st) { return render_zbuffer(s, st); });
+        const Frame l = render_samples(scene, cam, opt, [](const RenderContext& s, Stats& st) {
             return render_scanline(s, st, ScanlineMode::zbuf);
         });
         CHECK(z.color.data == l.color.data);
         CHECK(z.alpha.data == l.alpha.data);
         CHECK(z.ids.data == l.ids.data);
-        const Frame c = render_samples(scene, cam, opt, [](const Shader& s, Stats& st) {
+        const Frame c = render_samples(scene, cam, opt, [](const RenderContext& s, Stats& st) {
             return render_scanline(s, st, ScanlineMode::span);
         });
         CHECK(z.alpha.data == c.alpha.data);  // coverage is core fill's, sample for sample

@@ -75,11 +75,11 @@ TEST_CASE("exact sweep on a closed mesh: no conflation, ids as the z-buffer's", 
     using namespace avis::scantest;
     const Scene scene = torus(24, 12, 1.0, 0.4);
     const Camera cam = camera_for(scene, 64, 48);
-    Shader shader(scene, cam, ShadingMode::flat);
+    RenderContext ctx(scene, cam, ShadingMode::flat);
     Stats st;
-    const VisibleMap m = scanline_exact_map(shader, st);
-    const Frame exact = render_exact(m, shader);
-    const SampleImage z = render_zbuffer(shader, st);
+    const VisibleMap m = scanline_exact_map(ctx, st);
+    const Frame exact = render_exact(m, ctx);
+    const SampleImage z = render_zbuffer(ctx, st);
     size_t inside = 0;
     for (int j = 1; j + 1 < cam.height; ++j)
         for (int i = 1; i + 1 < cam.width; ++i) {
@@ -94,7 +94,7 @@ TEST_CASE("exact sweep on a closed mesh: no conflation, ids as the z-buffer's", 
         }
     // Ids at pixel centres: the exact region containing the centre against the z-buffer's sample;
     // they may differ only at an exact depth tie (an edge shared by two facets through the centre).
-    const ProjectedScene proj = project_scene(shader);
+    const ProjectedScene proj = project_scene(ctx);
     const DepthTieRule rule(scene, proj);
     size_t untied = 0;
     for (int k = 0; k < cam.width * cam.height; ++k)
@@ -112,8 +112,8 @@ TEST_CASE("exact sweep on a small projected closed mesh against the oracle", "[s
     // Small: the oracle's arrangement holds every pair's piercing line.
     const Scene scene = torus(4, 3, 1.0, 0.45);
     const Camera cam = camera_for(scene, 9, 7);
-    Shader shader(scene, cam, ShadingMode::flat);
-    const ProjectedScene proj = project_scene(shader);
+    RenderContext ctx(scene, cam, ShadingMode::flat);
+    const ProjectedScene proj = project_scene(ctx);
     std::vector<ScreenFacet> facets;
     for (int f : proj.opaque) facets.push_back(proj.facets[f]);
     check_against_oracle(facets, std::vector<bool>(facets.size(), false), cam.width, cam.height);

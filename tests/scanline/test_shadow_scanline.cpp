@@ -28,14 +28,14 @@ Camera make_cam(const Scene& sc, int w, int h, Vec3 eye, Vec3 target) {
 
 // Scanline masks against classify() on the same winners and depths: must be equal everywhere
 // (both evaluate core fill's depths over the same row blocks). Returns the shadowed samples.
-size_t compare_with_classify(Shader& shader, const ShadowsPtr& shp, ScanlineMode mode) {
-    shader.set_shadows(shp);
+size_t compare_with_classify(RenderContext& ctx, const ShadowsPtr& shp, ScanlineMode mode) {
+    ctx.set_shadows(shp);
     const Shadows& sh = *shp;
     Stats st;
-    const ScanlineSamples s = scanline_samples(shader, st, mode, 2);
+    const ScanlineSamples s = scanline_samples(ctx, st, mode, 2);
     REQUIRE(s.shadow.size() == s.winner.size());
     std::vector<uint32_t> mask;
-    sh.classify(shader, s.proj, s.winner, s.depth, mask, st, 3);
+    sh.classify(ctx, s.proj, s.winner, s.depth, mask, st, 3);
     size_t differ = 0, dark = 0;
     for (size_t k = 0; k < mask.size(); ++k) {
         differ += mask[k] != s.shadow[k];
@@ -53,12 +53,12 @@ TEST_CASE("scanline shadow counter equals the generic counter at every sample", 
     const Vec3 eyes[] = {{0.5, -4, 3.5}, {-3.5, 0.75, 1.5}, {-0.25, -0.25, 0.75}};
     for (const Vec3& eye : eyes) {
         const Camera cam = make_cam(w.scene, 96, 72, eye, {0.25, 0.25, 0.25});
-        Shader shader(w.scene, cam, ShadingMode::flat);
+        RenderContext ctx(w.scene, cam, ShadingMode::flat);
         const ShadowsPtr sh =
             std::make_shared<TestShadows>(cam, hand_polygons(w, cam), std::vector<int>{volumes_containing(w, cam.eye)});
         for (ScanlineMode mode : {ScanlineMode::span, ScanlineMode::zbuf}) {
             INFO("eye " << to_string(eye) << (mode == ScanlineMode::span ? " span" : " zbuf"));
-            CHECK(compare_with_classify(shader, sh, mode) > 50);
+            CHECK(compare_with_classify(ctx, sh, mode) > 50);
         }
     }
 }
@@ -68,25 +68,25 @@ TEST_CASE("scanline shadow counter: same visibility as without shadows, masks ag
     const World w = two_occluders();
     const int W = 64, H = 48;
     const Camera cam = make_cam(w.scene, W, H, {0.5, -4, 3.5}, {0, 0, 0.25});
-    Shader shader(w.scene, cam, ShadingMode::flat);
+    RenderContext ctx(w.scene, cam, ShadingMode::flat);
     Stats st;
-    const ScanlineSamples plain = scanline_samples(shader, st, ScanlineMode::span);
+    const ScanlineSamples plain = scanline_samples(ctx, st, ScanlineMode::span);
     CHECK(plain.shadow.empty());
-    shader.set_shadows(std::make_shared<TestShadows>(cam, hand_polygons(w, cam), std::vector<int>{0}));
-    const ScanlineSamples s = scanline_samples(shader, st, ScanlineMode::span);
+    ctx.set_shadows(std::make_shared<TestShadows>(cam, hand_polygons(w, cam), std::vector<int>{0}));
+    const ScanlineSamples s = scanline_samples(ctx, st, ScanlineMode::span);
     CHECK(s.winner == plain.winner);
     CHECK(s.depth == plain.depth);
     // The ray cast from the visible point at each sample centre: equal except at samples next to
     // a shadow edge (where the pixel's exact split has both lit and shadowed area).
     Stats st2;
-    const VisibleMap split = split_by_shadow_polygons(scanline_exact_map(shader, st2), shader, *shader.shadows(), st2);
+    const VisibleMap split = split_by_shadow_polygons(scanline_exact_map(ctx, st2), ctx, *ctx.shadows(), st2);
     const std::vector<double> area = shadowed_area(split);
     size_t differ = 0, dark = 0;
     for (int j = 0; j < H; ++j)
         for (int i = 0; i < W; ++i) {
             const size_t k = size_t(j) * W + i;
             if (s.winner[k] < 0) continue;
-            const Vec3 x = shader.attr_at(s.winner[k], {i + 0.5, j + 0.5}).world;
+            const Vec3 x = ctx.attr_at(s.winner[k], {i + 0.5, j + 0.5}).world;
             const bool want = occluded(w, x, s.winner[k]);
             dark += want;
             if (want == bool(s.shadow[k] & 1u)) continue;
@@ -99,7 +99,7 @@ TEST_CASE("scanline shadow counter: same visibility as without shadows, masks ag
     CHECK(differ < 10);
     // Shading honours the mask: the scanline's image has the shadow layer of light 0.
     Stats st3;
-    const SampleImage img = render_scanline(shader, st3, ScanlineMode::span);
+    const SampleImage img = render_scanline(ctx, st3, ScanlineMode::span);
     REQUIRE(img.shadow.size() == s.shadow.size());
     for (size_t k = 0; k < s.shadow.size(); ++k) CHECK(img.shadow[k] == ((s.shadow[k] & 1u) ? 1.f : 0.f));
 }
@@ -122,12 +122,12 @@ TEST_CASE("scanline shadow counter equals make_shadows' classify on real volumes
     sc.lights = {a, b};
     for (const Vec3& eye : {Vec3(0.5, -4, 3), Vec3(-3, -2, 1.25)}) {
         const Camera cam = make_cam(sc, 120, 90, eye, {0, 0, 0.25});
-        Shader shader(sc, cam, ShadingMode::flat);
+        RenderContext ctx(sc, cam, ShadingMode::flat);
         Stats stats;
         ShadowOptions opt;
         opt.method = ShadowMethod::volume;
-        auto sh = make_shadows(shader, opt, stats);
+        auto sh = make_shadows(ctx, opt, stats);
         REQUIRE(sh.ok());
-        for (ScanlineMode mode : {ScanlineMode::span, ScanlineMode::zbuf}) CHECK(compare_with_classify(shader, *sh, mode) > 100);
+        for (ScanlineMode mode : {ScanlineMode::span, ScanlineMode::zbuf}) CHECK(compare_with_classify(ctx, *sh, mode) > 100);
     }
 }

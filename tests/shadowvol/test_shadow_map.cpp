@@ -25,12 +25,12 @@ Scene stage() {
     return sc;
 }
 
-// The stage lit by `light`, seen at w x h from (2.5, 3, 4.5) with a flat shader, and its visible
+// The stage lit by `light`, seen at w x h from (2.5, 3, 4.5) with a flat-shaded render context, and its visible
 // samples.
 struct StageView {
     Scene sc;
     Camera cam;
-    Shader sh;
+    RenderContext sh;
     Stats st;
     Visible v;
     StageView(const Light& light, int w, int h)
@@ -50,7 +50,7 @@ struct MapCompare {
 
 // Samples whose oracle answer does not change within `delta` (away from shadow edges), and how many
 // of them the map gets wrong.
-MapCompare map_vs_oracle(const Shader& sh, const Visible& v, const std::vector<uint32_t>& mask, double delta) {
+MapCompare map_vs_oracle(const RenderContext& sh, const Visible& v, const std::vector<uint32_t>& mask, double delta) {
     MapCompare r;
     for_each_visible(sh.camera(), v, [&](size_t k, const Vec3& p, int winner) {
         for (size_t l = 0; l < sh.lights().size(); ++l) {
@@ -71,7 +71,7 @@ TEST_CASE("shadow map: the light's frame is aimed at the barycentre of the view 
     Scene sc = stage();
     sc.lights = {point_light({3, 6, 4})};
     const Camera cam = camera(sc, 64, 48, {3, 3, 6}, {0, 0.5, 0});
-    const Shader sh(sc, cam, ShadingMode::flat);
+    const RenderContext sh(sc, cam, ShadingMode::flat);
     Stats st;
     const ShadowMap map(sh, ShadowOptions{ShadowMethod::map, 1e-3, 256}, st, 1);
     REQUIRE(map.views()[0].size() == 1);

@@ -39,15 +39,15 @@ struct Case {
 // The split of the exact map, compared with the oracle pixel by pixel; returns the shadowed area.
 double check_against_oracle(const World& w, const Case& c, int W, int H) {
     const Camera cam = make_cam(w.scene, W, H, c.eye, c.target, c.ortho);
-    const Shader shader(w.scene, cam, ShadingMode::flat);
+    const RenderContext ctx(w.scene, cam, ShadingMode::flat);
     const std::vector<ShadowPolygon> polys = hand_polygons(w, cam);
     if (!c.ortho) REQUIRE(volumes_containing(w, cam.eye) == c.c0);
     const TestShadows sh(cam, polys, {c.c0});
     Stats stats;
-    const VisibleMap map = scanline_exact_map(shader, stats);
-    const VisibleMap split = split_by_shadow_polygons(map, shader, sh, stats, 2);
+    const VisibleMap map = scanline_exact_map(ctx, stats);
+    const VisibleMap split = split_by_shadow_polygons(map, ctx, sh, stats, 2);
     const std::vector<double> got = shadowed_area(split);
-    const std::vector<double> want = shadowed_area(shader, polys, c.c0);
+    const std::vector<double> want = shadowed_area(ctx, polys, c.c0);
     double total = 0, worst = 0;
     size_t worst_pixel = 0;
     for (size_t p = 0; p < got.size(); ++p) {
@@ -89,12 +89,12 @@ TEST_CASE("exact shadow split: overlapping volumes count 2 and the occluders sha
     World w = two_occluders();
     w.scene.facets[2].rings[0] = {{-0.75, -0.5, 0.5}, {0.5, -0.25, 0.5}, {-0.25, 0.75, 0.5}};
     const Camera cam = make_cam(w.scene, 20, 16, {0.5, -4, 3.5}, {0, 0, 0.25});
-    const Shader shader(w.scene, cam, ShadingMode::flat);
+    const RenderContext ctx(w.scene, cam, ShadingMode::flat);
     const std::vector<ShadowPolygon> polys = hand_polygons(w, cam);
     const TestShadows sh(cam, polys, {0});
     Stats stats;
-    const VisibleMap split = split_by_shadow_polygons(scanline_exact_map(shader, stats), shader, sh, stats);
-    const std::vector<double> got = shadowed_area(split), want = shadowed_area(shader, polys, 0);
+    const VisibleMap split = split_by_shadow_polygons(scanline_exact_map(ctx, stats), ctx, sh, stats);
+    const std::vector<double> got = shadowed_area(split), want = shadowed_area(ctx, polys, 0);
     double worst = 0, on2 = 0;
     for (size_t p = 0; p < got.size(); ++p) worst = std::max(worst, std::fabs(got[p] - want[p]));
     CHECK(worst <= 1e-9);
@@ -110,11 +110,11 @@ TEST_CASE("exact shadow split: overlapping volumes count 2 and the occluders sha
 TEST_CASE("exact shadow split: regions are cut only where the mask changes", "[shadow][split]") {
     const World w = two_occluders();
     const Camera cam = make_cam(w.scene, 32, 24, {0.5, -4, 3.5}, {0, 0, 0.25});
-    const Shader shader(w.scene, cam, ShadingMode::flat);
+    const RenderContext ctx(w.scene, cam, ShadingMode::flat);
     const TestShadows sh(cam, hand_polygons(w, cam), {0});
     Stats stats;
-    const VisibleMap map = scanline_exact_map(shader, stats);
-    const VisibleMap split = split_by_shadow_polygons(map, shader, sh, stats);
+    const VisibleMap map = scanline_exact_map(ctx, stats);
+    const VisibleMap split = split_by_shadow_polygons(map, ctx, sh, stats);
     // Every pixel whose regions were not cut keeps its regions (same count); a cut pixel holds both
     // a lit and a shadowed piece of one facet.
     size_t cut = 0;
@@ -129,7 +129,7 @@ TEST_CASE("exact shadow split: regions are cut only where the mask changes", "[s
     CHECK(stats["shadow_split"]["regions_split"].get<size_t>() > 0);
     // Without polygons nothing changes but the masks (C0 = 1: all shadowed).
     const TestShadows none(cam, {}, {1});
-    const VisibleMap all = split_by_shadow_polygons(map, shader, none, stats);
+    const VisibleMap all = split_by_shadow_polygons(map, ctx, none, stats);
     REQUIRE(all.regions.size() == map.regions.size());
     for (const VisibleRegion& r : all.regions) CHECK(r.shadow == (r.facet >= 0 ? 1u : 0u));
 }
@@ -138,10 +138,10 @@ TEST_CASE("exact shadow split: the supersampled ray-cast mask converges to the e
     const World w = two_occluders();
     const int W = 16, H = 12;
     const Camera cam = make_cam(w.scene, W, H, {0.5, -4, 3.5}, {0, 0, 0.25});
-    const Shader shader(w.scene, cam, ShadingMode::flat);
+    const RenderContext ctx(w.scene, cam, ShadingMode::flat);
     const TestShadows sh(cam, hand_polygons(w, cam), {0});
     Stats stats;
-    const VisibleMap split = split_by_shadow_polygons(scanline_exact_map(shader, stats), shader, sh, stats);
+    const VisibleMap split = split_by_shadow_polygons(scanline_exact_map(ctx, stats), ctx, sh, stats);
     const std::vector<double> exact = shadowed_area(split);
     // n x n samples per pixel: the visible facet from the map, the world point on it, and the
     // segment to the light against every occluder (exact predicates).
@@ -157,7 +157,7 @@ TEST_CASE("exact shadow split: the supersampled ray-cast mask converges to the e
                         for (uint32_t r = split.begin(p); r < split.end(p); ++r) {
                             const VisibleRegion& reg = split.regions[r];
                             if (reg.facet < 0 || !split.contains(p, reg, q)) continue;
-                            dark += occluded(w, shader.attr_at(reg.facet, q).world, reg.facet);
+                            dark += occluded(w, ctx.attr_at(reg.facet, q).world, reg.facet);
                             break;
                         }
                     }
@@ -190,23 +190,23 @@ TEST_CASE("exact shadow split: with make_shadows' volumes, regions agree with th
     l.position = {0.5, 0.25, 3};
     sc.lights = {l};
     const Camera cam = make_cam(sc, 40, 30, {0.5, -4, 3}, {0, 0, 0.25});
-    const Shader shader(sc, cam, ShadingMode::flat);
+    const RenderContext ctx(sc, cam, ShadingMode::flat);
     Stats stats;
     ShadowOptions opt;
     opt.method = ShadowMethod::volume;
-    auto sh = make_shadows(shader, opt, stats);
+    auto sh = make_shadows(ctx, opt, stats);
     REQUIRE(sh.ok());
     // The BSP's exact map (front-to-back coverage): independent of the scanline sweep.
     auto tree = build_bsp(sc);
     REQUIRE(tree.ok());
-    const VisibleMap split = split_by_shadow_polygons(bsp_exact_map(*tree, shader, stats), shader, **sh, stats);
+    const VisibleMap split = split_by_shadow_polygons(bsp_exact_map(*tree, ctx, stats), ctx, **sh, stats);
     CHECK(stats["shadow_split"]["twins_cancelled"].get<size_t>() > 0);
     size_t checked = 0, wrong = 0;
     for (size_t p = 0; p < split.pixel_count(); ++p)
         for (uint32_t r = split.begin(p); r < split.end(p); ++r) {
             const VisibleRegion& reg = split.regions[r];
             if (reg.facet < 0 || split.area(p, reg) < 1e-3) continue;
-            const Vec3 x = shader.attr_at(reg.facet, split.centroid(p, reg)).world;
+            const Vec3 x = ctx.attr_at(reg.facet, split.centroid(p, reg)).world;
             bool dark = false;
             for (size_t f = 0; f < sc.facets.size() && !dark; ++f)
                 if (int(f) != reg.facet)
@@ -260,9 +260,9 @@ TEST_CASE("exact shadow split: polygons covering regions wholly, touching them a
         SECTION(ortho ? "parallel camera from above" : "perspective camera from the side") {
             const Camera cam = ortho ? make_cam(sc, W, H, {0, 0.001, 4}, {0, 0, 0}, true)
                                      : make_cam(sc, W, H, {0.5, -4, 3.5}, {0, 0, 0});
-            const Shader shader(sc, cam, ShadingMode::flat);
+            const RenderContext ctx(sc, cam, ShadingMode::flat);
             Stats stats;
-            const VisibleMap map = scanline_exact_map(shader, stats);
+            const VisibleMap map = scanline_exact_map(ctx, stats);
             for (int c0 : {0, 1}) {
                 const std::vector<ShadowPolygon> polys = {
                     raster_polygon(cam, {{1.5, 1.5}, {9.5, 1.5}, {9.5, 8.5}, {1.5, 8.5}}, -0.5, 1),  // covers pixels
@@ -273,8 +273,8 @@ TEST_CASE("exact shadow split: polygons covering regions wholly, touching them a
                 };
                 const TestShadows sh(cam, polys, {c0});
                 Stats st;
-                const VisibleMap split = split_by_shadow_polygons(map, shader, sh, st, 2);
-                const std::vector<double> got = shadowed_area(split), want = shadowed_area(shader, polys, c0);
+                const VisibleMap split = split_by_shadow_polygons(map, ctx, sh, st, 2);
+                const std::vector<double> got = shadowed_area(split), want = shadowed_area(ctx, polys, c0);
                 double worst = 0;
                 size_t at = 0;
                 for (size_t p = 0; p < got.size(); ++p)
@@ -317,9 +317,9 @@ TEST_CASE("start counts: the raster-box filter of near caps gives the exact sum 
             for (int k = 0; k < 200 && tested == 0; ++k) {
                 const Vec3 eye = c - to_light * 1.25 + side * (0.40 + 0.001 * k);
                 const Camera cam = make_cam(sc, 24, 18, eye, c);
-                const Shader shader(sc, cam, ShadingMode::flat);
+                const RenderContext ctx(sc, cam, ShadingMode::flat);
                 Stats st;
-                const shadow::VolumeShadows vs(shader, st);
+                const shadow::VolumeShadows vs(ctx, st);
                 if (vs.volumes().per_pixel[0].empty()) continue;
                 boxed = st["shadows"]["per_pixel_caps_boxed"].get<size_t>();
                 for (int j = 0; j <= 4 * 18; ++j)

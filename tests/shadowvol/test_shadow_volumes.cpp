@@ -39,9 +39,9 @@ Scene course_scene(bool overlapping) {
     return sc;
 }
 
-// The flat shader of a scene seen by `cam` and its shadow volumes, built with the stats `st`.
+// The flat-shaded render context of a scene seen by `cam` and its shadow volumes, built with the stats `st`.
 struct VolumeRun {
-    Shader sh;
+    RenderContext sh;
     Stats st;
     VolumeShadows vs;
     VolumeRun(const Scene& sc, const Camera& cam) : sh(sc, cam, ShadingMode::flat), vs(sh, st) {}
@@ -228,7 +228,7 @@ TEST_CASE("counter against the ray-cast oracle on random scenes", "[shadow][orac
             sc.lights = {point_light({u(rng), 3, u(rng)}), point_light({2.5, u(rng), 1.5}),
                          directional_light({u(rng), 1, u(rng)})};
             const Camera cam = camera(sc, 48, 40, {0.7, 1.5, 4}, {0, -0.3, 0}, ortho);
-            const Shader sh(sc, cam, ShadingMode::flat);
+            const RenderContext sh(sc, cam, ShadingMode::flat);
             Stats st;
             auto made = make_shadows(sh, ShadowOptions{ShadowMethod::volume}, st);
             REQUIRE(made.ok());
@@ -263,7 +263,7 @@ TEST_CASE("make_shadows: too many lights is an error", "[shadow]") {
     Scene sc = course_scene(false);
     for (int i = 0; i < kMaxShadowLights; ++i) sc.lights.push_back(point_light({0, 10 + i, -10}));
     const Camera cam = camera(sc, 8, 8, {0, 0, 0}, {0, 0, -1});
-    const Shader sh(sc, cam, ShadingMode::flat);
+    const RenderContext sh(sc, cam, ShadingMode::flat);
     Stats st;
     const auto r = make_shadows(sh, ShadowOptions{ShadowMethod::volume}, st);
     REQUIRE_FALSE(r.ok());

@@ -35,12 +35,12 @@ Camera ortho_square(const Scene& s, double h, int w) {
 // Facets listed in `tied` are world-space coplanar: which of them is seen where they overlap is a
 // tie (core/depth_tie.hpp), left to each algorithm's rule, so only their summed area is compared.
 void check_producers(const Scene& scene, const Camera& cam, bool oracle, const std::vector<int>& tied = {}) {
-    const Shader shader(scene, cam, ShadingMode::flat);
+    const RenderContext ctx(scene, cam, ShadingMode::flat);
     Stats st;
     auto tree = build_bsp(scene);
     REQUIRE(tree.ok());
-    const VisibleMap bsp = bsp_exact_map(*tree, shader, st);
-    const VisibleMap scan = scanline_exact_map(shader, st);
+    const VisibleMap bsp = bsp_exact_map(*tree, ctx, st);
+    const VisibleMap scan = scanline_exact_map(ctx, st);
     auto merge = [&](std::map<oracle::AreaKey, double> m) {
         std::map<oracle::AreaKey, double> out;
         for (const auto& [k, v] : m) {
@@ -67,7 +67,7 @@ void check_producers(const Scene& scene, const Camera& cam, bool oracle, const s
     CHECK(bad == 0);
     CHECK(covered > 0);
     if (!oracle || !tied.empty()) return;
-    const ProjectedScene proj = project_scene(shader);
+    const ProjectedScene proj = project_scene(ctx);
     std::vector<ScreenFacet> facets;
     for (int f : proj.opaque) facets.push_back(proj.facets[f]);
     check_map_against_oracle(scan, facets, std::vector<bool>(facets.size(), false), cam.width, cam.height);

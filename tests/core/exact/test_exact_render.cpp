@@ -20,14 +20,14 @@ using namespace avis;
 
 namespace {
 
-// Projects the facets of the shader's scene and adds them in `order` (front to back).
-VisibleMap exact_map(const Shader& shader, const std::vector<int>& order, std::vector<ScreenFacet>* projected = nullptr) {
-    const Camera& cam = shader.camera();
+// Projects the facets of the ctx's scene and adds them in `order` (front to back).
+VisibleMap exact_map(const RenderContext& ctx, const std::vector<int>& order, std::vector<ScreenFacet>* projected = nullptr) {
+    const Camera& cam = ctx.camera();
     CoverageAccumulator acc(cam.width, cam.height);
     for (int f : order) {
         ScreenFacet sf;
-        if (!shader.project(f, sf)) continue;
-        acc.add(sf, shader.material(f).transparent());
+        if (!ctx.project(f, sf)) continue;
+        acc.add(sf, ctx.material(f).transparent());
         if (projected) projected->push_back(sf);
     }
     return acc.finish();
@@ -82,20 +82,20 @@ TEST_CASE("exact colour and alpha are the oracle's areas times the flat colours"
         std::vector<int> order;
         Scene sc = layered_scene(seed, 7, order, seed != 1);
         const Camera cam = test::camera(sc, 12, 10, {0, 0, 5}, {0, 0, 0}, true);
-        Shader shader(sc, cam, ShadingMode::flat);
+        RenderContext ctx(sc, cam, ShadingMode::flat);
         std::vector<ScreenFacet> proj;
-        const VisibleMap m = exact_map(shader, order, &proj);
-        const Frame fr = render_exact(m, shader, 1);
+        const VisibleMap m = exact_map(ctx, order, &proj);
+        const Frame fr = render_exact(m, ctx, 1);
         std::vector<bool> tr;
-        for (const ScreenFacet& f : proj) tr.push_back(shader.material(f.facet).transparent());
+        for (const ScreenFacet& f : proj) tr.push_back(ctx.material(f.facet).transparent());
         const auto pieces = oracle::visible_pieces(proj, tr, cam.width, cam.height);
         std::vector<Vec3> want(size_t(cam.width) * cam.height, Vec3(0));
         std::vector<double> cover(want.size(), 0);
         for (const oracle::Piece& p : pieces) {
-            Vec3 c = p.facet >= 0 ? shader.color(p.facet, Attr{}) : sc.background;
+            Vec3 c = p.facet >= 0 ? ctx.color(p.facet, Attr{}) : sc.background;
             for (size_t l = p.layers.size(); l-- > 0;) {
-                const double kt = shader.material(p.layers[l]).kt;
-                c = kt * shader.color(p.layers[l], Attr{}) + (1 - kt) * c;
+                const double kt = ctx.material(p.layers[l]).kt;
+                c = kt * ctx.color(p.layers[l], Attr{}) + (1 - kt) * c;
             }
             want[p.pixel] += p.area * c;
             cover[p.pixel] += p.area;
@@ -117,11 +117,11 @@ TEST_CASE("exact ids are the facets seen at the pixel centres (z-buffer at 1 spp
     for (bool ortho : {false, true}) {
         Scene sc = test::sphere(9, 1.0);
         const Camera cam = test::camera(sc, 48, 40, {0.4, 0.5, 4}, {0, 0, 0}, ortho);
-        Shader shader(sc, cam, ShadingMode::flat);
-        const VisibleMap m = exact_map(shader, convex_mesh_order(sc, cam));
-        const Frame fr = render_exact(m, shader, 0);
+        RenderContext ctx(sc, cam, ShadingMode::flat);
+        const VisibleMap m = exact_map(ctx, convex_mesh_order(sc, cam));
+        const Frame fr = render_exact(m, ctx, 0);
         Stats st;
-        const SampleImage zb = render_zbuffer(shader, st, 1);
+        const SampleImage zb = render_zbuffer(ctx, st, 1);
         size_t bad = 0;
         for (size_t p = 0; p < zb.id.size(); ++p) bad += int(fr.ids.data[p]) != zb.id[p];
         INFO("ortho " << ortho);
@@ -133,8 +133,8 @@ TEST_CASE("partition of unity inside the silhouette of a closed mesh", "[exact][
     const int m = 12;
     Scene sc = test::sphere(m, 1.0);
     const Camera cam = test::camera(sc, 64, 64, {0, 0, 4}, {0, 0, 0}, true);
-    Shader shader(sc, cam, ShadingMode::flat);
-    const VisibleMap map = exact_map(shader, convex_mesh_order(sc, cam));
+    RenderContext ctx(sc, cam, ShadingMode::flat);
+    const VisibleMap map = exact_map(ctx, convex_mesh_order(sc, cam));
     // The silhouette contains the disk of radius cos(pi/m)^2 (world units) about the centre.
     const Vec3 o = cam.raster(cam.clip(Vec3(0))), e = cam.raster(cam.clip(Vec3(1, 0, 0)));
     const double r = std::fabs(e.x - o.x) * std::pow(std::cos(M_PI / m), 2);
@@ -157,16 +157,16 @@ TEST_CASE("partition of unity inside the silhouette of a closed mesh", "[exact][
 TEST_CASE("supersampling converges to the exact image", "[exact][render]") {
     Scene sc = test::sphere(7, 1.0);
     const Camera cam = test::camera(sc, 40, 32);
-    Shader shader(sc, cam, ShadingMode::flat);
-    const VisibleMap map = exact_map(shader, convex_mesh_order(sc, cam));
-    const Frame ex = render_exact(map, shader, 0);
+    RenderContext ctx(sc, cam, ShadingMode::flat);
+    const VisibleMap map = exact_map(ctx, convex_mesh_order(sc, cam));
+    const Frame ex = render_exact(map, ctx, 0);
     double prev = 1e9;
     for (int n : {1, 2, 4, 8}) {
         RenderOptions opt;
         opt.shading = ShadingMode::flat;
         opt.aa.mode = n == 1 ? AAMode::none : AAMode::ssaa;
         opt.aa.n = n;
-        const Frame ss = render_samples(sc, cam, opt, [](const Shader& s, Stats& st) { return render_zbuffer(s, st, 0); });
+        const Frame ss = render_samples(sc, cam, opt, [](const RenderContext& s, Stats& st) { return render_zbuffer(s, st, 0); });
         double mean = 0, worst = 0;
         for (size_t p = 0; p < ex.alpha.data.size(); ++p) {
             const double d = std::fabs(ss.alpha.data[p] - ex.alpha.data[p]);
@@ -197,10 +197,10 @@ TEST_CASE("transparent facets are composited over the opaque region behind them"
     front.rings = {{{-0.5, -0.7, 0.5}, {0.8, -0.6, 0.5}, {0.1, 0.9, 0.5}}};
     sc.facets = {back, front};
     const Camera cam = test::camera(sc, 32, 32, {0, 0, 5}, {0, 0, 0}, true);
-    Shader shader(sc, cam, ShadingMode::flat);
-    const VisibleMap m = exact_map(shader, {1, 0});
-    const Frame fr = render_exact(m, shader, 1);
-    const Vec3 ct = shader.color(1, Attr{}), co = shader.color(0, Attr{});
+    RenderContext ctx(sc, cam, ShadingMode::flat);
+    const VisibleMap m = exact_map(ctx, {1, 0});
+    const Frame fr = render_exact(m, ctx, 1);
+    const Vec3 ct = ctx.color(1, Attr{}), co = ctx.color(0, Attr{});
     const Vec3 mix = 0.3 * ct + 0.7 * co;
     // Pixels wholly inside the triangle: the mix; wholly outside it but inside the square: opaque.
     std::vector<Vec2> tri;
@@ -237,11 +237,11 @@ TEST_CASE("SVG: one path per visible facet, its pixel pieces merged into one out
         sc.facets.push_back(test::triangle(q, {0, 0, 0}, {std::cos(a), std::sin(a), 0}, {std::cos(b), std::sin(b), 0}));
     }
     const Camera cam = test::camera(sc, 40, 36, {0, 0, 5}, {0, 0, 0}, true);
-    Shader shader(sc, cam, ShadingMode::flat);
+    RenderContext ctx(sc, cam, ShadingMode::flat);
     std::vector<int> order(k);
     for (int q = 0; q < k; ++q) order[q] = q;
-    const VisibleMap m = exact_map(shader, order);
-    const std::string svg = encode_svg(m, shader);
+    const VisibleMap m = exact_map(ctx, order);
+    const std::string svg = encode_svg(m, ctx);
     size_t paths = 0, pos = 0;
     while ((pos = svg.find("<path", pos)) != std::string::npos) {
         ++paths;
@@ -254,7 +254,7 @@ TEST_CASE("SVG: one path per visible facet, its pixel pieces merged into one out
     CHECK(paths == size_t(k));
     CHECK(svg.find("<rect") != std::string::npos);
     const std::string file = "test_exact_render_out.svg";
-    REQUIRE(write_svg(file, m, shader).ok());
+    REQUIRE(write_svg(file, m, ctx).ok());
     std::ifstream in(file);
     std::string back((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     CHECK(back == svg);
@@ -267,11 +267,11 @@ TEST_CASE("Gouraud and Phong: a wholly covered pixel has the colour at its centr
             Scene sc = test::sphere(6, 1.0);
             compute_vertex_normals(sc);
             const Camera cam = test::camera(sc, 40, 40, {0.3, 0.2, 4}, {0, 0, 0}, ortho);
-            Shader shader(sc, cam, mode);
-            const VisibleMap m = exact_map(shader, convex_mesh_order(sc, cam));
-            const Frame fr = render_exact(m, shader, 1);
+            RenderContext ctx(sc, cam, mode);
+            const VisibleMap m = exact_map(ctx, convex_mesh_order(sc, cam));
+            const Frame fr = render_exact(m, ctx, 1);
             Stats st;
-            const SampleImage zb = render_zbuffer(shader, st, 1);
+            const SampleImage zb = render_zbuffer(ctx, st, 1);
             size_t full = 0;
             double worst = 0;
             for (size_t p = 0; p < m.pixel_count(); ++p) {
