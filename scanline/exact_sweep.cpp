@@ -187,14 +187,36 @@ struct Builder {
         return false;
     }
 
+    // One pixel row [j, j+1], in stages: the facets' edges inside it (collect_edges), the
+    // segments where the depth order of two facets changes (add_piercing_segments), the event
+    // heights (add_crossing_events), then the sweep of the sub-strips between consecutive events
+    // (StripSweep).
     void strip(int j, const std::vector<int>& cand) {
-        const double y0 = j, y1 = j + 1;
+        StripInput in;
+        in.y0 = j, in.y1 = j + 1;
+        collect_edges(cand, in);
+        if (in.segs.empty()) return;
+        in.ys = {in.y0, in.y1};
+        add_piercing_segments(in);
+        add_crossing_events(in);
+        StripSweep(*this, in, j).sweep();
+    }
+
+    struct StripInput {
+        double y0 = 0, y1 = 0;
         std::vector<Seg> segs;
         std::vector<double> xlo, xhi;  // per active facet: its x extent in the strip
         std::vector<int> active;
         // Heights inside the strip where the facets covering a gap, or their depth order, may
         // change with no segment ending there: horizontal ring edges and horizontal piercing lines.
         std::vector<double> level;
+        std::vector<double> ys;  // the event heights, y0 and y1 included, sorted
+    };
+
+    // The edges of the candidate facets that cross the strip, and each facet's x extent there.
+    void collect_edges(const std::vector<int>& cand, StripInput& in) const {
+        const double y0 = in.y0, y1 = in.y1;
+        std::vector<Seg>& segs = in.segs;
         for (int f : cand) {
             if (!planes[f].ok) continue;  // all vertices collinear in projection: covers nothing
             double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -203,7 +225,7 @@ struct Builder {
                 for (size_t k = 0; k < r.size(); ++k) {
                     Vec2 a(r[k].p.x, r[k].p.y), b(r[(k + 1) % r.size()].p.x, r[(k + 1) % r.size()].p.y);
                     if (b.y < a.y) std::swap(a, b);
-                    if (a.y == b.y && a.y > y0 && a.y < y1 && a.x != b.x) level.push_back(a.y);
+                    if (a.y == b.y && a.y > y0 && a.y < y1 && a.x != b.x) in.level.push_back(a.y);
                     if (!(a.y < b.y) || b.y <= y0 || a.y >= y1) continue;
                     segs.push_back({a, b, f});
                     any = true;
@@ -211,23 +233,26 @@ struct Builder {
                     hi = std::max({hi, x_at(segs.back(), std::max(a.y, y0)), x_at(segs.back(), std::min(b.y, y1))});
                 }
             if (any) {
-                xlo.push_back(lo), xhi.push_back(hi);
-                active.push_back(f);
+                in.xlo.push_back(lo), in.xhi.push_back(hi);
+                in.active.push_back(f);
             }
         }
-        if (segs.empty()) return;
-        std::vector<double> ys{y0, y1};
-        // Piercing: where the depth order of two facets changes inside their common box. Only
-        // pairs whose x extents in the strip overlap (a sweep over the facets sorted by their
-        // left end), whose depth order is not constant over the common box (its four corners),
-        // and whose depth-plane line crosses the interior of both facets (crosses_interior).
-        std::vector<size_t> by_lo(active.size());
+    }
+
+    // Piercing: where the depth order of two facets changes inside their common box. Only
+    // pairs whose x extents in the strip overlap (a sweep over the facets sorted by their
+    // left end), whose depth order is not constant over the common box (its four corners),
+    // and whose depth-plane line crosses the interior of both facets (crosses_interior).
+    void add_piercing_segments(StripInput& in) {
+        const double y0 = in.y0, y1 = in.y1;
+        const std::vector<double>&xlo = in.xlo, &xhi = in.xhi;
+        std::vector<size_t> by_lo(in.active.size());
         for (size_t k = 0; k < by_lo.size(); ++k) by_lo[k] = k;
         std::sort(by_lo.begin(), by_lo.end(), [&](size_t u, size_t v) { return xlo[u] < xlo[v] || (xlo[u] == xlo[v] && u < v); });
         for (size_t pu = 0; pu < by_lo.size(); ++pu)
             for (size_t qu = pu + 1; qu < by_lo.size() && xlo[by_lo[qu]] < xhi[by_lo[pu]]; ++qu) {
                 const size_t p = std::min(by_lo[pu], by_lo[qu]), q = std::max(by_lo[pu], by_lo[qu]);
-                const int f = active[p], g = active[q];
+                const int f = in.active[p], g = in.active[q];
                 const double bx0 = std::max(xlo[p], xlo[q]), bx1 = std::min(xhi[p], xhi[q]);
                 if (!(bx0 < bx1)) continue;
                 ++pairs;
@@ -239,7 +264,7 @@ struct Builder {
                 if (CGAL::sign(A) == 0) {
                     if (CGAL::sign(B) == 0) continue;  // parallel or coplanar: a constant order
                     const double y = CGAL::to_double(-C / B);
-                    if (y > y0 && y < y1) ys.push_back(y), level.push_back(y);  // a horizontal piercing line
+                    if (y > y0 && y < y1) in.ys.push_back(y), in.level.push_back(y);  // a horizontal piercing line
                     continue;
                 }
                 // The line A x + B y + C = 0 inside the box [bx0, bx1] x [y0, y1], top end first.
@@ -254,10 +279,16 @@ struct Builder {
                 const double ta = CGAL::to_double(ya), tb = CGAL::to_double(yb);
                 if (!(ta < tb)) continue;
                 const double xa = CGAL::to_double(-(B * Q(ta) + C) / A), xb = CGAL::to_double(-(B * Q(tb) + C) / A);
-                segs.push_back({{xa, ta}, {xb, tb}, -1});
+                in.segs.push_back({{xa, ta}, {xb, tb}, -1});
                 ++piercing;
             }
-        // Events: endpoints and crossings inside the strip.
+    }
+
+    // Events: the segments' endpoints and their proper crossings (exact orient2d) inside the strip.
+    void add_crossing_events(StripInput& in) {
+        const double y0 = in.y0, y1 = in.y1;
+        const std::vector<Seg>& segs = in.segs;
+        std::vector<double>& ys = in.ys;
         for (const Seg& s : segs) {
             if (s.a.y > y0 && s.a.y < y1) ys.push_back(s.a.y);
             if (s.b.y > y0 && s.b.y < y1) ys.push_back(s.b.y);
@@ -284,10 +315,18 @@ struct Builder {
         }
         std::sort(ys.begin(), ys.end());
         ys.erase(std::unique(ys.begin(), ys.end()), ys.end());
-        std::sort(level.begin(), level.end());
+        std::sort(in.level.begin(), in.level.end());
         events += ys.size() - 2;
-        // Trapezoids between consecutive events; one between the same two segments with the same
-        // facets in view continues across an event instead of being cut there.
+    }
+
+    // The sweep of one strip's sub-strips. Trapezoids lie between consecutive events; one between
+    // the same two segments with the same facets in view continues across an event instead of
+    // being cut there.
+    struct StripSweep {
+        Builder& b;
+        const StripInput& in;
+        const std::vector<Seg>& segs;
+        const int j;
         struct Open {
             size_t s, t;
             double ya;
@@ -295,20 +334,11 @@ struct Builder {
             std::vector<int> lay;
         };
         std::vector<Open> open, next;
-        std::vector<int> open_left(segs.size(), -1);  // the open trapezoid whose left side is segment k
-        auto close = [&](const Open& o, double yb) {
-            const Seg &s = segs[o.s], &t = segs[o.t];
-            const double xmin = std::min(x_at(s, o.ya), x_at(s, yb)), xmax = std::max(x_at(t, o.ya), x_at(t, yb));
-            const int i0 = std::max(0, int(std::floor(xmin))), i1 = std::min(W - 1, int(std::floor(xmax)));
-            ++trapezoids;
-            for (int i = i0; i <= i1; ++i) emit_column(s, t, o.ya, yb, i, j, o.best, o.lay);
-        };
-        std::vector<size_t> by_top(segs.size());
-        for (size_t k = 0; k < by_top.size(); ++k) by_top[k] = k;
-        std::sort(by_top.begin(), by_top.end(), [&](size_t u, size_t v) { return segs[u].a.y < segs[v].a.y; });
+        std::vector<int> open_left;  // the open trapezoid whose left side is segment k
+        std::vector<size_t> by_top;
         size_t top = 0;
         std::vector<std::pair<double, size_t>> keyed, fresh, merged;
-        std::vector<size_t> live;
+        std::vector<size_t> live, prev;
         // Per segment, the gap on its right in the last sub-strip: the facets covering it and
         // (decided) the one seen and the transparent ones in front.
         struct Gap {
@@ -316,18 +346,46 @@ struct Builder {
             int best = -1;
             std::vector<int> cover, lay;
         };
-        std::vector<Gap> gaps(segs.size());
-        std::vector<size_t> prev;
+        std::vector<Gap> gaps;
         std::vector<int> toggled;
-        const std::vector<int> no_cover;
+        const std::vector<int> no_cover{};
+        // The run of merged neighbours in the current sub-strip.
         std::vector<int> run_lay;
         bool run = false;
         size_t run_s = 0, run_t = 0;
         int run_best = -1;
-        double ya = y0;
+        double ya;
+
+        StripSweep(Builder& builder, const StripInput& input, int row)
+            : b(builder), in(input), segs(input.segs), j(row), open_left(segs.size(), -1), by_top(segs.size()),
+              gaps(segs.size()), ya(input.y0) {
+            for (size_t k = 0; k < by_top.size(); ++k) by_top[k] = k;
+            std::sort(by_top.begin(), by_top.end(), [&](size_t u, size_t v) { return segs[u].a.y < segs[v].a.y; });
+        }
+
+        void sweep() {
+            for (size_t e = 0; e + 1 < in.ys.size(); ++e) {
+                ya = in.ys[e];
+                const double yb = in.ys[e + 1], ym = 0.5 * (ya + yb);
+                order_live(yb, ym);
+                const auto [same_l, same_r] = unchanged_stretch(e);
+                decide_gaps(same_l, same_r, ym);
+                advance_open();
+            }
+            for (const Open& o : open) close(o, in.y1);
+        }
+
+        void close(const Open& o, double yb) {
+            const Seg &s = segs[o.s], &t = segs[o.t];
+            const double xmin = std::min(x_at(s, o.ya), x_at(s, yb)), xmax = std::max(x_at(t, o.ya), x_at(t, yb));
+            const int i0 = std::max(0, int(std::floor(xmin))), i1 = std::min(b.W - 1, int(std::floor(xmax)));
+            ++b.trapezoids;
+            for (int i = i0; i <= i1; ++i) b.emit_column(s, t, o.ya, yb, i, j, o.best, o.lay);
+        }
+
         // The run of merged neighbours becomes a trapezoid of this sub-strip: the continuation of
         // the open one between the same segments with the same facets in view, or a new one.
-        auto flush = [&] {
+        void flush() {
             if (!run) return;
             run = false;
             const int o = open_left[run_s];
@@ -337,16 +395,15 @@ struct Builder {
             } else {
                 next.push_back({run_s, run_t, ya, run_best, run_lay});
             }
-        };
-        for (size_t e = 0; e + 1 < ys.size(); ++e) {
-            ya = ys[e];
-            const double yb = ys[e + 1], ym = 0.5 * (ya + yb);
-            // The segments across [ya, yb] (every endpoint is an event: a segment that has begun
-            // either ended at or before ya or lasts past yb), by x at mid-height; coincident
-            // segments (an edge shared by two facets) by index, so that the order, and with it the
-            // trapezoids, stay the same from one event to the next. The order is kept from one
-            // sub-strip to the next: only the segments crossing at the event swap (insertion sort
-            // of the survivors, the new ones sorted and merged in), as a full sort would give.
+        }
+
+        // The segments across [ya, yb] (every endpoint is an event: a segment that has begun
+        // either ended at or before ya or lasts past yb), by x at mid-height; coincident
+        // segments (an edge shared by two facets) by index, so that the order, and with it the
+        // trapezoids, stay the same from one event to the next. The order is kept from one
+        // sub-strip to the next: only the segments crossing at the event swap (insertion sort
+        // of the survivors, the new ones sorted and merged in), as a full sort would give.
+        void order_live(double yb, double ym) {
             fresh.clear();
             for (; top < by_top.size() && segs[by_top[top]].a.y <= ya; ++top)
                 if (segs[by_top[top]].b.y >= yb) fresh.push_back({x_at(segs[by_top[top]], ym), by_top[top]});
@@ -369,16 +426,18 @@ struct Builder {
             prev.swap(live);
             live.clear();
             for (const auto& kv : keyed) live.push_back(kv.second);
-            // Gaps left to right. The event changes one stretch of the list (segments ending,
-            // starting, or swapping there): outside it the gaps lie between the same two
-            // segments with the same segments to their left as in the previous sub-strip (on the
-            // right, up to pairs of one facet's segments ending or starting together, which leave
-            // every parity as it was), so they keep their facets, and their depth order (no
-            // piercing segment passes between the two; across a height of `level` every gap is
-            // decided again). Only the gaps of the stretch are decided again, each one's facets
-            // from the gap on its left and the parity of the segment between.
+        }
+
+        // Gaps left to right. The event changes one stretch of the list (segments ending,
+        // starting, or swapping there): outside it the gaps lie between the same two
+        // segments with the same segments to their left as in the previous sub-strip (on the
+        // right, up to pairs of one facet's segments ending or starting together, which leave
+        // every parity as it was), so they keep their facets, and their depth order (no
+        // piercing segment passes between the two; across a height of `level` every gap is
+        // decided again). Returns the lengths of the unchanged prefix and suffix of the list.
+        std::pair<size_t, size_t> unchanged_stretch(size_t e) {
             size_t same_l = 0, same_r = 0;
-            if (e > 0 && !std::binary_search(level.begin(), level.end(), ya)) {
+            if (e > 0 && !std::binary_search(in.level.begin(), in.level.end(), ya)) {
                 const size_t m = std::min(prev.size(), live.size());
                 while (same_l < m && prev[same_l] == live[same_l]) ++same_l;
                 while (same_r < m - same_l && prev[prev.size() - 1 - same_r] == live[live.size() - 1 - same_r]) ++same_r;
@@ -391,6 +450,13 @@ struct Builder {
                 for (size_t q = 0; q < toggled.size() && same_r > 0; q += 2)
                     if (q + 1 == toggled.size() || toggled[q] != toggled[q + 1]) same_r = 0;  // a parity changes on the right
             }
+            return {same_l, same_r};
+        }
+
+        // Only the gaps of the changed stretch are decided again, each one's facets from the gap
+        // on its left and the parity of the segment between; neighbours with the same facets in
+        // view merge into one trapezoid.
+        void decide_gaps(size_t same_l, size_t same_r, double ym) {
             // Gap k lies between live[k] and live[k + 1]: kept when both are in the same prefix or suffix.
             const size_t dirty_end = live.size() - same_r;  // gaps k >= dirty_end are kept
             const std::vector<int>* left_cover = &no_cover;
@@ -417,32 +483,8 @@ struct Builder {
                     if (run && run_t == live[k]) run_t = live[k + 1];  // a zero-width gap joins the run
                     continue;
                 }
-                if (!g.decided) {
-                    ++decisions;
-                    const double xm = 0.5 * (xl + xr);
-                    // The nearest opaque facet, and the transparent ones in front, front to back.
-                    int best = -1;
-                    for (int f : g.cover)
-                        if (!transparent[f] && (best < 0 || nearer(f, best, xm, ym))) best = f;
-                    g.lay.clear();
-                    for (int f : g.cover)
-                        if (transparent[f] && (best < 0 || nearer(f, best, xm, ym))) g.lay.push_back(f);
-                    std::sort(g.lay.begin(), g.lay.end(), [&](int u, int v) { return nearer(u, v, xm, ym); });
-                    g.best = best;
-                    // Kept for the sub-strips below only when the point of decision is strictly
-                    // between the two segments and strictly inside every facet covering the gap
-                    // (exact tests): in a sliver it may lie outside. (bones.off at 64x48: the
-                    // decision at the one-ulp apex of a gap, where a mesh edge shared by facets 65
-                    // and 72 meets it, fell on the far side of that edge, and facet 65 was kept in
-                    // front for the sub-strips below: 3e-4 px^2 where facet 72 is.)
-                    const Vec2 pm(xm, ym);
-                    g.decided = exact::orient2d(s.a, s.b, pm) * exact::orient2d(t.a, t.b, pm) < 0 &&
-                                std::all_of(g.cover.begin(), g.cover.end(),
-                                            [&](int f) { return strictly_inside(facets[f], pm); });
-                } else {
-                    ++reused;
-                }
-                // Neighbours with the same facets in view merge into one trapezoid.
+                if (!g.decided) decide(g, s, t, 0.5 * (xl + xr), ym);
+                else ++b.reused;
                 if (run && run_t == live[k] && run_best == g.best && run_lay == g.lay) {
                     run_t = live[k + 1];
                     continue;
@@ -451,6 +493,34 @@ struct Builder {
                 run = true, run_s = live[k], run_t = live[k + 1], run_best = g.best, run_lay = g.lay;
             }
             flush();
+        }
+
+        // The nearest opaque facet of gap g (between segments s and t) at (xm, ym), and the
+        // transparent ones in front, front to back.
+        void decide(Gap& g, const Seg& s, const Seg& t, double xm, double ym) {
+            ++b.decisions;
+            int best = -1;
+            for (int f : g.cover)
+                if (!b.transparent[f] && (best < 0 || b.nearer(f, best, xm, ym))) best = f;
+            g.lay.clear();
+            for (int f : g.cover)
+                if (b.transparent[f] && (best < 0 || b.nearer(f, best, xm, ym))) g.lay.push_back(f);
+            std::sort(g.lay.begin(), g.lay.end(), [&](int u, int v) { return b.nearer(u, v, xm, ym); });
+            g.best = best;
+            // Kept for the sub-strips below only when the point of decision is strictly
+            // between the two segments and strictly inside every facet covering the gap
+            // (exact tests): in a sliver it may lie outside. (bones.off at 64x48: the
+            // decision at the one-ulp apex of a gap, where a mesh edge shared by facets 65
+            // and 72 meets it, fell on the far side of that edge, and facet 65 was kept in
+            // front for the sub-strips below: 3e-4 px^2 where facet 72 is.)
+            const Vec2 pm(xm, ym);
+            g.decided = exact::orient2d(s.a, s.b, pm) * exact::orient2d(t.a, t.b, pm) < 0 &&
+                        std::all_of(g.cover.begin(), g.cover.end(),
+                                    [&](int f) { return strictly_inside(b.facets[f], pm); });
+        }
+
+        // Closes the open trapezoids not continued in this sub-strip; the new ones are open.
+        void advance_open() {
             for (const Open& o : open)
                 if (o.s != SIZE_MAX) close(o, ya);
             for (const Open& o : open)
@@ -460,8 +530,7 @@ struct Builder {
             next.clear();
             for (size_t k = 0; k < open.size(); ++k) open_left[open[k].s] = int(k);
         }
-        for (const Open& o : open) close(o, y1);
-    }
+    };
 };
 
 }  // namespace
@@ -502,14 +571,10 @@ VisibleMap scanline_visible_map(const std::vector<ScreenFacet>& facets, const st
     m.points = std::move(b.pts);
     m.layers = std::move(b.layers);
     if (stats) {
-        Stats& s = (*stats)["scanline_exact"];
-        s["trapezoids"] = b.trapezoids;
-        s["piercing_segments"] = b.piercing;
-        s["events"] = b.events;
-        s["facet_pairs_tested"] = b.pairs;
-        s["gaps_decided"] = b.decisions;
-        s["gaps_reused"] = b.reused;
-        s["regions"] = m.regions.size();
+        (*stats)["scanline_exact"] = {{"trapezoids", b.trapezoids},     {"piercing_segments", b.piercing},
+                                      {"events", b.events},             {"facet_pairs_tested", b.pairs},
+                                      {"gaps_decided", b.decisions},    {"gaps_reused", b.reused},
+                                      {"regions", m.regions.size()}};
     }
     return m;
 }
