@@ -2,6 +2,7 @@
 #include "core/backface.hpp"
 
 #include "core/predicates.hpp"
+#include "core/signed_volume.hpp"
 
 #include <CGAL/FPU.h>
 #include <CGAL/Interval_nt.h>
@@ -90,24 +91,11 @@ bool closed_and_consistent(const Scene& scene, size_t first, size_t count) {
 
 // Sign of the signed volume of the object's facets (fans of each ring from its first vertex,
 // relative to `ref`), certified by interval arithmetic; 0 when undecided.
-int volume_sign(const Scene& scene, size_t first, size_t count, const Vec3& ref) {
-    using IA = CGAL::Interval_nt<false>;
-    CGAL::Protect_FPU_rounding<true> guard;
-    IA sum(0);
+int object_volume_sign(const Scene& scene, size_t first, size_t count, const Vec3& ref) {
+    std::vector<std::span<const Vec3>> polygons;
     for (size_t f = first; f < first + count; ++f)
-        for (const Ring3& r : scene.facets[f].rings) {
-            const IA ax = IA(r[0].x) - ref.x, ay = IA(r[0].y) - ref.y, az = IA(r[0].z) - ref.z;
-            for (size_t i = 1; i + 1 < r.size(); ++i) {
-                const Vec3& b = r[i];
-                const Vec3& d = r[i + 1];
-                const IA bx = IA(b.x) - ref.x, by = IA(b.y) - ref.y, bz = IA(b.z) - ref.z;
-                const IA dx = IA(d.x) - ref.x, dy = IA(d.y) - ref.y, dz = IA(d.z) - ref.z;
-                sum += ax * (by * dz - bz * dy) - ay * (bx * dz - bz * dx) + az * (bx * dy - by * dx);
-            }
-        }
-    if (sum.inf() > 0) return 1;
-    if (sum.sup() < 0) return -1;
-    return 0;
+        for (const Ring3& r : scene.facets[f].rings) polygons.emplace_back(r);
+    return volume_sign(polygons, ref);
 }
 
 bool lexless(const Vec3& a, const Vec3& b) {
@@ -166,7 +154,7 @@ ClosedObjects find_closed_objects(const Scene& scene) {
         for (size_t f = first; f < first + count; ++f)
             for (const Ring3& r : scene.facets[f].rings)
                 for (const Vec3& p : r) it.lo = glm::min(it.lo, p), it.hi = glm::max(it.hi, p);
-        if (volume_sign(scene, first, count, 0.5 * (it.lo + it.hi)) <= 0) {
+        if (object_volume_sign(scene, first, count, 0.5 * (it.lo + it.hi)) <= 0) {
             ++out.inward;
             continue;
         }

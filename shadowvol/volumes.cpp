@@ -5,10 +5,8 @@
 
 #include "core/exact/convex_pieces.hpp"
 #include "core/predicates.hpp"
+#include "core/signed_volume.hpp"
 #include "core/triangulate.hpp"
-
-#include <CGAL/FPU.h>
-#include <CGAL/Interval_nt.h>
 
 #include <algorithm>
 #include <array>
@@ -50,24 +48,10 @@ int plane_side(const Cap& c, const HPoint& x) {
 
 // The signed volume of a closed object's pieces, by interval arithmetic: +1 outward, -1 inward,
 // 0 undecided (or zero).
-int volume_sign(const std::vector<Cap>& caps, const Vec3& ref) {
-    using IA = CGAL::Interval_nt<false>;
-    CGAL::Protect_FPU_rounding<true> guard;
-    IA sum(0);
-    for (const Cap& c : caps) {
-        const Vec3& a = c.v[0];
-        for (size_t i = 1; i + 1 < c.v.size(); ++i) {
-            const Vec3& b = c.v[i];
-            const Vec3& d = c.v[i + 1];
-            const IA ax = IA(a.x) - ref.x, ay = IA(a.y) - ref.y, az = IA(a.z) - ref.z;
-            const IA bx = IA(b.x) - ref.x, by = IA(b.y) - ref.y, bz = IA(b.z) - ref.z;
-            const IA dx = IA(d.x) - ref.x, dy = IA(d.y) - ref.y, dz = IA(d.z) - ref.z;
-            sum += ax * (by * dz - bz * dy) - ay * (bx * dz - bz * dx) + az * (bx * dy - by * dx);
-        }
-    }
-    if (sum.inf() > 0) return 1;
-    if (sum.sup() < 0) return -1;
-    return 0;
+int caps_volume_sign(const std::vector<Cap>& caps, const Vec3& ref) {
+    std::vector<std::span<const Vec3>> polygons;
+    for (const Cap& c : caps) polygons.emplace_back(c.v);
+    return volume_sign(polygons, ref);
 }
 
 // Half-edges of an object's pieces, matched into edges: true when every directed edge (a, b)
@@ -445,7 +429,7 @@ ShadowVolumes build_shadow_volumes(const Scene& scene, const std::vector<Light>&
             Bounds ob;
             for (const Cap& c : caps)
                 for (const Vec3& p : c.v) ob.add(p);
-            const int vs = volume_sign(caps, ob.center());
+            const int vs = caps_volume_sign(caps, ob.center());
             if (vs < 0) {  // inward: reverse every piece (and the twins follow)
                 for (Cap& c : caps) std::reverse(c.v.begin(), c.v.end());
                 closed = match_edges(caps, twin);
