@@ -24,17 +24,8 @@ DOC=${DOC:-docs/BENCHMARKS.md}
 packages=(build-essential cmake pkg-config libcgal-dev libgmp-dev libmpfr-dev libboost-dev libopenmesh-dev
           libglm-dev catch2 libtbb-dev libcli11-dev nlohmann-json3-dev libpng-dev libcgal-demo
           libembree-dev libosmesa6-dev python3 time)
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "benchmarks: installing ${missing[*]}"
-  export DEBIAN_FRONTEND=noninteractive
-  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
-  $SUDO apt-get update -qq
-  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
+source scripts/install_missing.sh
+install_missing "${packages[@]}"
 if [ ! -f "$DATA/bunny00.off" ]; then
   root=$(dirname "$(dirname "$DATA")")  # DATA is <root>/data/meshes
   mkdir -p "$root"
