@@ -66,9 +66,7 @@ struct CommonArgs {
 
 // The JSON every benchmark opens with: its name, the machine and build, threads, repeat, command.
 inline nlohmann::ordered_json header(const char* benchmark, const CommonArgs& args, int argc, char** argv) {
-    nlohmann::ordered_json out;
-    out["benchmark"] = benchmark;
-    out["machine"] = machine();
+    nlohmann::ordered_json out = run_header(benchmark);
     out["threads"] = args.threads;
     out["repeat"] = args.repeat;
     std::string c;

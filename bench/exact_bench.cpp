@@ -188,9 +188,7 @@ int main(int argc, char** argv) {
             if (t["total"].get<double>() < best_culled_total) best_culled_total = t["total"].get<double>(), best_culled = t;
         }
     }
-    nlohmann::ordered_json out;
-    out["benchmark"] = "exact";
-    out["machine"] = bench::machine();
+    nlohmann::ordered_json out = bench::run_header("exact");
     out["mesh"] = path;
     out["facets"] = scene->facets.size();
     out["size"] = {W, H};

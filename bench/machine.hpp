@@ -57,4 +57,12 @@ namespace avis::bench {
 
 inline nlohmann::ordered_json machine() { return machine_info(); }
 
+// The first two keys of every benchmark's JSON: its name and the machine block.
+inline nlohmann::ordered_json run_header(const char* benchmark) {
+    nlohmann::ordered_json out;
+    out["benchmark"] = benchmark;
+    out["machine"] = machine();
+    return out;
+}
+
 }  // namespace avis::bench

@@ -248,9 +248,7 @@ int main(int argc, char** argv) {
     for (const Row& r : rows)
         if (r.renderer == "llvmpipe" && r.mode != "1 spp") compare("exact (bsp)", "llvmpipe", r.mode);
 
-    nlohmann::ordered_json out;
-    out["benchmark"] = "peers";
-    out["machine"] = bench::machine();
+    nlohmann::ordered_json out = bench::run_header("peers");
     out["peers"] = peer_info;
     out["mesh"] = path;
     out["facets"] = scene->facets.size();

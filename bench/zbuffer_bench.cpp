@@ -61,9 +61,7 @@ int main(int argc, char** argv) {
             best["render_total"] = total;
         }
     }
-    nlohmann::ordered_json out;
-    out["benchmark"] = "zbuffer";
-    out["machine"] = bench::machine();
+    nlohmann::ordered_json out = bench::run_header("zbuffer");
     out["threads"] = threads;
     out["mesh"] = path;
     out["facets"] = scene->facets.size();

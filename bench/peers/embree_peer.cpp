@@ -15,6 +15,14 @@
 namespace avis::peers {
 
 namespace {
+// An intersection context for the coherent rays of one block of rows.
+RTCIntersectContext coherent_context() {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    return ctx;
+}
+
 double since(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
@@ -105,9 +113,7 @@ EmbreePeer::Trace EmbreePeer::trace(const Camera& cam, int n) const {
     const double inv_n2 = 1.0 / (double(n) * n);
     auto t0 = std::chrono::steady_clock::now();
     run([&](const tbb::blocked_range<int>& range) {
-        RTCIntersectContext ctx;
-        rtcInitIntersectContext(&ctx);
-        ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+        RTCIntersectContext ctx = coherent_context();
         for (int y = range.begin(); y < range.end(); ++y)
             for (int x = 0; x < W; ++x) {
                 int hits = 0;
@@ -124,9 +130,7 @@ EmbreePeer::Trace EmbreePeer::trace(const Camera& cam, int n) const {
     out.coverage_seconds = since(t0);
     t0 = std::chrono::steady_clock::now();
     run([&](const tbb::blocked_range<int>& range) {
-        RTCIntersectContext ctx;
-        rtcInitIntersectContext(&ctx);
-        ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+        RTCIntersectContext ctx = coherent_context();
         for (int y = range.begin(); y < range.end(); ++y)
             for (int x = 0; x < W; ++x) {
                 RTCRayHit rh;

@@ -41,32 +41,31 @@ TriangleSoup triangulate_scene(const Scene& scene) {
     return soup;
 }
 
-double ids_agreement(const PeerImage& peer, const Image& ids) {
-    if (peer.id.empty() || peer.id.size() != ids.data.size()) return std::nan("");
+namespace {
+
+// The fraction of equal entries of a and b (NaN when their sizes differ or they are empty).
+template <class A, class B>
+double equal_fraction(const A& a, const B& b) {
+    if (a.empty() || a.size() != b.size()) return std::nan("");
     size_t same = 0;
-    for (size_t k = 0; k < peer.id.size(); ++k) same += peer.id[k] == int(ids.data[k]);
-    return double(same) / double(peer.id.size());
+    for (size_t k = 0; k < a.size(); ++k) same += double(a[k]) == double(b[k]);
+    return double(same) / double(a.size());
 }
 
-double alpha_mean_abs_diff(const PeerImage& peer, const Image& alpha) {
-    if (peer.alpha.empty() || peer.alpha.size() != alpha.data.size()) return std::nan("");
+// The mean of |a - b| (NaN when their sizes differ or they are empty).
+template <class A, class B>
+double mean_abs_diff(const A& a, const B& b) {
+    if (a.empty() || a.size() != b.size()) return std::nan("");
     double s = 0;
-    for (size_t k = 0; k < peer.alpha.size(); ++k) s += std::abs(double(peer.alpha[k]) - alpha.data[k]);
-    return s / double(peer.alpha.size());
+    for (size_t k = 0; k < a.size(); ++k) s += std::abs(double(a[k]) - double(b[k]));
+    return s / double(a.size());
 }
 
-double ids_agreement(const Image& a, const Image& b) {
-    if (a.data.empty() || a.data.size() != b.data.size()) return std::nan("");
-    size_t same = 0;
-    for (size_t k = 0; k < a.data.size(); ++k) same += a.data[k] == b.data[k];
-    return double(same) / double(a.data.size());
-}
+}  // namespace
 
-double alpha_mean_abs_diff(const Image& a, const Image& b) {
-    if (a.data.empty() || a.data.size() != b.data.size()) return std::nan("");
-    double s = 0;
-    for (size_t k = 0; k < a.data.size(); ++k) s += std::abs(double(a.data[k]) - b.data[k]);
-    return s / double(a.data.size());
-}
+double ids_agreement(const PeerImage& peer, const Image& ids) { return equal_fraction(peer.id, ids.data); }
+double alpha_mean_abs_diff(const PeerImage& peer, const Image& alpha) { return mean_abs_diff(peer.alpha, alpha.data); }
+double ids_agreement(const Image& a, const Image& b) { return equal_fraction(a.data, b.data); }
+double alpha_mean_abs_diff(const Image& a, const Image& b) { return mean_abs_diff(a.data, b.data); }
 
 }  // namespace avis::peers
