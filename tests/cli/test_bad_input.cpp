@@ -42,8 +42,10 @@ std::string random_bytes(size_t n, unsigned seed) {
     return s;
 }
 
-// The first bytes of a PNG file (signature and IHDR chunk), as a binary file renamed.
-const std::string kPngStart("\x89PNG\r\n\x1a\n\0\0\0\rIHDR\0\0\0\x10\0\0\0\x10\x08\x06\0\0\0", 33);
+// The first bytes of a PNG file (signature, then the IHDR chunk's length, type and 13 data bytes:
+// 29 bytes), as a binary file renamed.
+const char kPngBytes[] = "\x89PNG\r\n\x1a\n\0\0\0\rIHDR\0\0\0\x10\0\0\0\x10\x08\x06\0\0\0";
+const std::string kPngStart(kPngBytes, sizeof(kPngBytes) - 1);
 
 }  // namespace
 
