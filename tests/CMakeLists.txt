@@ -24,6 +24,12 @@ foreach(src ${AVIS_TESTS})
   target_compile_definitions(${name} PRIVATE AVIS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                              AVIS_BINARY="$<TARGET_FILE:avis>")
   catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES TIMEOUT 300)
+  # Catch2 v2's discovery takes an executable that dies before main (a sanitizer report in a
+  # static initializer, exit code 1) for one with a single test and then registers none: this
+  # test fails instead when the executable cannot list its test cases cleanly.
+  add_test(NAME ${name}:lists_its_test_cases COMMAND ${name} --list-test-names-only)
+  set_tests_properties(${name}:lists_its_test_cases PROPERTIES PASS_REGULAR_EXPRESSION "[A-Za-z]"
+                       FAIL_REGULAR_EXPRESSION "Sanitizer|runtime error|ERROR" TIMEOUT 60)
 endforeach()
 
 # Everything ctest runs, as one target: every test executable and the avis binary the CLI tests
