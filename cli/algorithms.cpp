@@ -37,6 +37,8 @@ Status check_algorithm(const std::string& name, const AlgoOptions& opt, bool exa
     }
     if (exact && name != "bsp" && name != "scanline")
         return Error{"", 0, "--aa exact: --algo " + name + " has no exact producer (use --algo bsp or --algo scanline)"};
+    if (opt.cull_back_faces && !(exact && name == "bsp"))
+        return Error{"", 0, "--cull-back-faces: only the exact BSP producer culls (--aa exact --algo bsp)"};
     return Ok{};
 }
 

@@ -122,4 +122,11 @@ TEST_CASE("exact coverage (--aa exact) with both exact producers, SVG output, an
     check_fails("render " + mesh.string() + " -o " + (tmpdir() / "e4.svg").string(), "e4.svg", tmpdir() / "e4.svg");
     check_fails("render " + mesh.string() + " --algo bsp --bsp-heuristic nope -o " + (tmpdir() / "e5.png").string(),
                 "--bsp-heuristic", tmpdir() / "e5.png");
+    // Back-face culling belongs to the exact BSP producer: elsewhere the flag would be ignored.
+    check_fails("render " + mesh.string() + " --cull-back-faces -o " + (tmpdir() / "e6.png").string(),
+                "--cull-back-faces", tmpdir() / "e6.png");
+    check_fails("render " + mesh.string() + " --aa exact --algo scanline --cull-back-faces -o " +
+                    (tmpdir() / "e7.png").string(),
+                "--cull-back-faces", tmpdir() / "e7.png");
+    REQUIRE(run_avis(base + " --cull-back-faces -o " + (tmpdir() / "e8.png").string()).code == 0);
 }
