@@ -70,6 +70,15 @@ constexpr double kEps = 0x1p-53;
 
 }  // namespace
 
+int det_sign(const Vec3& u0, const Vec3& u1, const Vec3& v0, const Vec3& v1, const Vec3& w0, const Vec3& w1) {
+    {
+        CGAL::Protect_FPU_rounding<true> guard;
+        const int s = sgn(det3(sub(pt<IA>(u1), pt<IA>(u0)), sub(pt<IA>(v1), pt<IA>(v0)), sub(pt<IA>(w1), pt<IA>(w0))));
+        if (s != 2) return s;
+    }
+    return sgn(det3(sub(pt<EX>(u1), pt<EX>(u0)), sub(pt<EX>(v1), pt<EX>(v0)), sub(pt<EX>(w1), pt<EX>(w0))));
+}
+
 bool collinear_points(const Vec3& a, const Vec3& b, const Vec3& c) {
     {
         CGAL::Protect_FPU_rounding<true> guard;

@@ -80,6 +80,13 @@ inline int filtered_side(const PlaneFilter& f, const Vec3& a, const Vec3& c, con
 
 // True when three points are collinear (exact); such triples cannot define a plane.
 bool collinear_points(const Vec3& a, const Vec3& b, const Vec3& c);
+// Sign of det(u1 - u0, v1 - v0, w1 - w0), exact (the differences are not rounded).
+int det_sign(const Vec3& u0, const Vec3& u1, const Vec3& v0, const Vec3& v1, const Vec3& w0, const Vec3& w1);
+// Sign of ((b - a) x (c - a)) . d, exact: the side of the point at infinity in direction d with
+// respect to the oriented plane through a, b, c (a parallel view's eye).
+inline int direction_side(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+    return det_sign(a, b, a, c, Vec3(0), d);
+}
 // The filter data of the plane through a, b, c.
 PlaneFilter plane_filter(const Vec3& a, const Vec3& b, const Vec3& c);
 

@@ -9,6 +9,7 @@
 #include "core/zbuffer.hpp"
 #include "scanline/scanline.hpp"
 #include "bsp/bsp.hpp"
+#include "bsp/tiles.hpp"
 #include "shadowvol/shadowvol.hpp"
 
 namespace avis::cli {
@@ -17,28 +18,53 @@ std::vector<std::string> algorithm_names() {
     std::vector<std::string> names{"zbuffer", "raycast"};
     names.insert(names.end(), {"scanline", "scanline-zbuf"});
     names.push_back("bsp");
+    names.push_back("tiles");
     return names;
 }
 
-// The BSP producer is the fastest exact one: bunny00 at 1024x1024, BSP build and view 14.6 s against
-// the scanline sweep's 56 s (one run, on a loaded 2-core machine).
-std::string default_algorithm(bool exact) { return exact ? "bsp" : "zbuffer"; }
+// Exact coverage by tiles is the fastest exact producer and needs no view-independent work:
+// bunny00 at 200x150, `avis check --algos bsp,tiles`: BSP build and view 1.43 s, tiles 0.52 s
+// (one run on a loaded 2-core machine).
+std::string default_algorithm(bool exact) { return exact ? "tiles" : "zbuffer"; }
 
-Status check_algorithm(const std::string& name, const AlgoOptions& opt, bool exact) {
+namespace {
+
+Status check_known(const std::string& name) {
     const std::vector<std::string> names = algorithm_names();
     if (std::find(names.begin(), names.end(), name) == names.end()) {
         std::string known;
         for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
         return Error{"", 0, "--algo '" + name + "': unknown algorithm (known: " + known + ")"};
     }
+    return Ok{};
+}
+
+// The closed objects whose back faces an exact producer may cull (view-independent), with
+// --cull-back-faces; else null.
+std::shared_ptr<ClosedObjects> closed_objects(const Scene& scene, const AlgoOptions& opt, Stats& stats) {
+    if (!opt.cull_back_faces) return nullptr;
+    PhaseTimer pt(stats, "closed_objects");
+    auto closed = std::make_shared<ClosedObjects>(find_closed_objects(scene));
+    stats["closed_objects"] = {{"objects", closed->objects}, {"closed", closed->items.size()},
+                               {"open", closed->open}, {"inward", closed->inward},
+                               {"transparent", closed->transparent}};
+    return closed;
+}
+
+}  // namespace
+
+Status check_algorithm(const std::string& name, const AlgoOptions& opt, bool exact) {
+    if (Status s = check_known(name); !s) return s;
     if (!opt.bsp_heuristic.empty()) {
         auto o = BspOptions::parse(opt.bsp_heuristic);
         if (!o) return Error{"", 0, "--bsp-heuristic: " + o.error().what()};
     }
-    if (exact && name != "bsp" && name != "scanline")
-        return Error{"", 0, "--aa exact: --algo " + name + " has no exact producer (use --algo bsp or --algo scanline)"};
-    if (opt.cull_back_faces && !(exact && name == "bsp"))
-        return Error{"", 0, "--cull-back-faces: only the exact BSP producer culls (--aa exact --algo bsp)"};
+    if (exact && name != "bsp" && name != "scanline" && name != "tiles")
+        return Error{"", 0, "--aa exact: --algo " + name + " has no exact producer (use --algo tiles, bsp or scanline)"};
+    if (!exact && name == "tiles")
+        return Error{"", 0, "--algo tiles: exact coverage by tiles is an exact producer only (use it with --aa exact)"};
+    if (opt.cull_back_faces && !(exact && (name == "bsp" || name == "tiles")))
+        return Error{"", 0, "--cull-back-faces: only the exact BSP and tiles producers cull (--aa exact --algo bsp|tiles)"};
     return Ok{};
 }
 
@@ -46,7 +72,7 @@ Result<std::vector<std::string>> parse_algorithm_list(const std::string& list) {
     if (list.empty()) return algorithm_names();
     std::vector<std::string> algos = split_list(list);
     for (const std::string& n : algos) {
-        const Status s = check_algorithm(n, AlgoOptions{}, false);
+        const Status s = check_known(n);
         if (!s) return s.error();
     }
     return algos;
@@ -76,21 +102,25 @@ Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene
         if (!tree) return tree.error();
         auto t = std::make_shared<BspTree>(std::move(*tree));
         add_bsp_stats(*t, stats);
-        // The closed objects whose back faces the exact producer may cull (view-independent).
-        std::shared_ptr<ClosedObjects> closed;
-        if (opt.cull_back_faces) {
-            PhaseTimer pt(stats, "closed_objects");
-            closed = std::make_shared<ClosedObjects>(find_closed_objects(scene));
-            stats["closed_objects"] = {{"objects", closed->objects}, {"closed", closed->items.size()},
-                                       {"open", closed->open}, {"inward", closed->inward},
-                                       {"transparent", closed->transparent}};
-        }
+        const std::shared_ptr<ClosedObjects> closed = closed_objects(scene, opt, stats);
         return PreparedAlgorithm{name, [t, threads](const RenderContext& s, Stats& st) { return render_bsp(*t, s, st, threads); }, t,
                                  [t, closed](const RenderContext& s, Stats& st) { return bsp_exact_map(*t, s, st, closed.get()); }};
     }
-    std::string known;
-    for (const std::string& n : algorithm_names()) known += (known.empty() ? "" : ", ") + n;
-    return Error{"", 0, "--algo '" + name + "': unknown algorithm (known: " + known + ")"};
+    if (name == "tiles") {
+        TilesOptions to;
+        if (!opt.bsp_heuristic.empty()) {
+            auto o = BspOptions::parse(opt.bsp_heuristic);
+            if (!o) return Error{"", 0, "--bsp-heuristic: " + o.error().what()};
+            to.bsp = *o;
+        }
+        to.bsp.seed = opt.seed;
+        to.threads = threads;
+        const std::shared_ptr<ClosedObjects> closed = closed_objects(scene, opt, stats);
+        return PreparedAlgorithm{name, nullptr, nullptr,
+                                 [to, closed](const RenderContext& s, Stats& st) { return tiles_exact_map(s, st, to, closed.get()); }};
+    }
+    if (Status s = check_known(name); !s) return s.error();
+    return Error{"", 0, "--algo '" + name + "': no such algorithm"};
 }
 
 Result<ShadowOptions> parse_shadow_options(const std::string& method, double bias, int map_size) {

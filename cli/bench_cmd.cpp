@@ -242,6 +242,7 @@ int cmd_bench(const BenchArgs& a) {
                     for (const auto& [shadow_name, shadows] : shadow_modes) {
                         if (si > 0 && aa.mode != AAMode::none) continue;
                         if (aa.mode == AAMode::exact && !prepared->exact) continue;  // no exact producer
+                        if (aa.mode != AAMode::exact && !prepared->render) continue;  // an exact producer only
                         RenderOptions ro = base;
                         ro.aa = aa;
                         ro.shadows = shadows;

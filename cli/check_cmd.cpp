@@ -1,5 +1,6 @@
 // `avis check INPUT`: renders the input at the pinned camera with every sample
-// algorithm at one sample per pixel, compares the ids with the z-buffer's (the reference) sample
+// algorithm at one sample per pixel (an exact producer without a sample renderer, tiles: its
+// VisibleMap at the pixel centres), compares the ids with the z-buffer's (the reference) sample
 // by sample, and sorts each disagreement into an exact depth tie or a real disagreement by the
 // exact rule of core/depth_tie.hpp. Then compares the exact producers' VisibleMaps (--aa exact):
 // per pixel, the visible area of every facet (and of every transparent layer) must agree within
@@ -40,6 +41,7 @@ struct AlgoResult {
     std::string name;
     double seconds = 0;
     std::string error;  // the algorithm could not run (prepare failed)
+    bool exact_only = false;  // no sample renderer: its samples are its exact map's pixel centres
     size_t ties = 0, real = 0;
     std::vector<Disagreement> list;  // the first kListed
     size_t shadow_differing = 0;     // samples with the z-buffer's id whose shadow mask differs
@@ -74,6 +76,20 @@ PixelAreas pixel_areas(const VisibleMap& m) {
         std::sort(v.begin(), v.end());
     }
     return out;
+}
+
+// The ids (and light-0 shadow) of a VisibleMap at the pixel centres, as a sample renderer gives
+// them: the nearest facet, transparent or not (render_exact's --ids rule).
+SampleImage center_samples(const VisibleMap& m, bool shadows) {
+    SampleImage img(m.width, m.height, Vec3(0));
+    if (shadows) img.shadow.assign(m.pixel_count(), 0.f);
+    for (size_t p = 0; p < m.pixel_count(); ++p)
+        if (const VisibleRegion* r = m.at_center(p)) {
+            img.id[p] = r->layer_count ? m.layers[r->layer_first].id : r->id;
+            img.cover[p] = 1.f;
+            if (shadows && r->facet >= 0 && (r->shadow & 1u)) img.shadow[p] = 1.f;
+        }
+    return img;
 }
 
 struct CoverageDiff {
@@ -148,13 +164,20 @@ int cmd_check(const CheckArgs& a) {
             res.error = prepared.error().what();
             return std::nullopt;
         }
-        SampleImage img = prepared->render(ctx, st);
+        std::optional<SampleImage> img;
+        if (prepared->render) img = prepared->render(ctx, st);
+        res.exact_only = !prepared->render;
         res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        if (prepared->exact && !a.no_exact) {
+        if (prepared->exact && (!a.no_exact || !prepared->render)) {
             const auto e0 = std::chrono::steady_clock::now();
             const VisibleMap map = exact_view(prepared->exact, ctx, {false, a.threads}, st).map;
             const double es = std::chrono::duration<double>(std::chrono::steady_clock::now() - e0).count();
-            exact_maps.push_back({name, es, pixel_areas(map)});
+            if (!a.no_exact) exact_maps.push_back({name, es, pixel_areas(map)});
+            // An exact producer only: its samples are the map's pixel centres.
+            if (!prepared->render) {
+                res.seconds = es;
+                img = center_samples(map, ctx.shadows() != nullptr);
+            }
         }
         return img;
     };
@@ -296,6 +319,7 @@ int cmd_check(const CheckArgs& a) {
             if (!r.error.empty()) {
                 e["error"] = r.error;
             } else {
+                if (r.exact_only) e["samples"] = "exact map at pixel centres";
                 e["seconds"] = r.seconds;
                 e["differing"] = r.ties + r.real;
                 e["ties"] = r.ties;

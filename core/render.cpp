@@ -50,27 +50,30 @@ Progress& progress() {
     return p;
 }
 
-void parallel_rows(int height, int threads, const std::function<void(int, int)>& body) {
-    const int blocks = (height + kRowBlock - 1) / kRowBlock;
-    Progress& pr = progress();
-    pr.total += blocks;
-    auto block = [&](int b) {
-        body(b * kRowBlock, std::min(height, (b + 1) * kRowBlock));
-        pr.done.fetch_add(1, std::memory_order_relaxed);
-    };
+void parallel_for_each(size_t count, int threads, const std::function<void(size_t)>& body) {
     auto run = [&] {
-        tbb::parallel_for(tbb::blocked_range<int>(0, blocks, 1), [&](const tbb::blocked_range<int>& r) {
-            for (int b = r.begin(); b < r.end(); ++b) block(b);
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, count, 1), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t k = r.begin(); k < r.end(); ++k) body(k);
         });
     };
     if (threads == 1) {
-        for (int b = 0; b < blocks; ++b) block(b);
+        for (size_t k = 0; k < count; ++k) body(k);
     } else if (threads > 1) {
         tbb::task_arena arena(threads);
         arena.execute(run);
     } else {
         run();
     }
+}
+
+void parallel_rows(int height, int threads, const std::function<void(int, int)>& body) {
+    const int blocks = (height + kRowBlock - 1) / kRowBlock;
+    Progress& pr = progress();
+    pr.total += blocks;
+    parallel_for_each(size_t(blocks), threads, [&](size_t b) {
+        body(int(b) * kRowBlock, std::min(height, (int(b) + 1) * kRowBlock));
+        pr.done.fetch_add(1, std::memory_order_relaxed);
+    });
 }
 
 Frame render_samples(const Scene& scene, const Camera& cam, const RenderOptions& opt, const SampleRenderer& algo) {

@@ -73,5 +73,8 @@ Frame render_samples(const Scene& scene, const Camera& cam, const RenderOptions&
 // do not depend on the thread count, so neither does the output.
 void parallel_rows(int height, int threads, const std::function<void(int, int)>& body);
 constexpr int kRowBlock = 16;
+// Runs `body(k)` for every k in [0, count), in parallel on `threads` threads (0: every core, 1:
+// in order on the caller's thread). The caller makes each body's output independent of the others.
+void parallel_for_each(size_t count, int threads, const std::function<void(size_t)>& body);
 
 }  // namespace avis

@@ -115,4 +115,26 @@ inline void check_map_against_oracle(const VisibleMap& m, const std::vector<Scre
     }
 }
 
+// Two maps with the same regions (facet, id, layers, vertices bit for bit) in every pixel.
+inline void check_same_map(const VisibleMap& a, const VisibleMap& b) {
+    REQUIRE(a.pixel_count() == b.pixel_count());
+    size_t bad = 0;
+    for (size_t p = 0; p < a.pixel_count(); ++p) {
+        bool same = a.end(p) - a.begin(p) == b.end(p) - b.begin(p);
+        for (uint32_t k = 0; same && k < a.end(p) - a.begin(p); ++k) {
+            const VisibleRegion& r = a.regions[a.begin(p) + k];
+            const VisibleRegion& s = b.regions[b.begin(p) + k];
+            same = r.facet == s.facet && r.id == s.id && r.count == s.count && r.layer_count == s.layer_count;
+            for (uint32_t q = 0; same && q < r.count; ++q) same = a.points[r.first + q] == b.points[s.first + q];
+            for (uint32_t q = 0; same && q < r.layer_count; ++q)
+                same = a.layers[r.layer_first + q].facet == b.layers[s.layer_first + q].facet;
+        }
+        if (!same && ++bad <= 3) {
+            INFO("pixel " << p % size_t(a.width) << "," << p / size_t(a.width));
+            CHECK(same);
+        }
+    }
+    CHECK(bad == 0);
+}
+
 }  // namespace avis::exacttest

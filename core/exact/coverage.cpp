@@ -1,6 +1,8 @@
 // Catmull 1978, per pixel, front to back (see coverage.hpp).
 #include "core/exact/coverage.hpp"
 
+#include "core/huge_pages.hpp"
+
 #include "core/exact/convex_pieces.hpp"
 #include "core/exact/halfplane.hpp"
 #include "core/predicates.hpp"
@@ -9,9 +11,6 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
 
 namespace avis {
 
@@ -40,27 +39,6 @@ using halfplane::tag_y;
 using halfplane::kAllIn;
 using halfplane::kAllOut;
 
-// Asks the kernel to back the whole 2 MiB pages inside [p, p + bytes) with transparent huge pages
-// when they are first written (Linux, THP in madvise mode). A hint only: the results are the same
-// without it. The accumulator's buffers (about 75 MB at 1024^2 on bunny00) are written once each,
-// and first-touch page faults were a third of the exact view's time on the shared development VM
-// (32 us per 4 KiB page).
-void advise_huge(const void* p, size_t bytes) {
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    const uintptr_t huge = uintptr_t(2) << 20;
-    const uintptr_t a = (uintptr_t(p) + huge - 1) & ~(huge - 1), b = (uintptr_t(p) + bytes) & ~(huge - 1);
-    if (b > a) madvise(reinterpret_cast<void*>(a), b - a, MADV_HUGEPAGE);
-#else
-    (void)p, (void)bytes;
-#endif
-}
-
-template <class T>
-void reserve_huge(std::vector<T>& v, size_t n) {
-    v.reserve(n);
-    advise_huge(v.data(), v.capacity() * sizeof(T));
-}
-
 double area_local(const Vtx* v, size_t n, const Vec2& o) {
     double a = 0;
     for (size_t k = 0; k < n; ++k) {
@@ -73,18 +51,32 @@ double area_local(const Vtx* v, size_t n, const Vec2& o) {
 }  // namespace
 
 CoverageAccumulator::CoverageAccumulator(int width, int height)
-    : width_(std::max(0, width)), height_(std::max(0, height)) {
-    tiles_x_ = (width_ + kCoverageTile - 1) / kCoverageTile;
-    tiles_y_ = (height_ + kCoverageTile - 1) / kCoverageTile;
+    : raster_w_(std::max(0, width)), raster_h_(std::max(0, height)), width_(raster_w_), height_(raster_h_) {
     // Rounding of constructed points is about one ulp of the largest raster coordinate; a free piece
     // of a few ulp times the pixel size is a leftover of rounding, not of geometry.
-    const double big = std::max(1.0, double(std::max(width_, height_)));
+    const double big = std::max(1.0, double(std::max(raster_w_, raster_h_)));
     sliver_ = std::max(1e-15, 4.0 * (std::nextafter(big, 2 * big) - big));
     reserve_huge(state_, size_t(width_) * height_);
     reset();
 }
 
+void CoverageAccumulator::set_window(int x0, int y0, int w, int h) {
+    x0_ = std::clamp(x0, 0, raster_w_);
+    y0_ = std::clamp(y0, 0, raster_h_);
+    width_ = std::clamp(w, 0, raster_w_ - x0_);
+    height_ = std::clamp(h, 0, raster_h_ - y0_);
+    reset();
+}
+
+void CoverageAccumulator::set_clip(int x0, int y0, int x1, int y1) {
+    cx0_ = std::clamp(x0, x0_, x0_ + width_), cx1_ = std::clamp(x1, cx0_, x0_ + width_);
+    cy0_ = std::clamp(y0, y0_, y0_ + height_), cy1_ = std::clamp(y1, cy0_, y0_ + height_);
+}
+
 void CoverageAccumulator::reset() {
+    cx0_ = x0_, cy0_ = y0_, cx1_ = x0_ + width_, cy1_ = y0_ + height_;
+    tiles_x_ = (width_ + kCoverageTile - 1) / kCoverageTile;
+    tiles_y_ = (height_ + kCoverageTile - 1) / kCoverageTile;
     seq_ = cur_seq_ = 0;
     any_transparent_ = false;
     open_pixels_ = size_t(width_) * height_;
@@ -106,8 +98,11 @@ void CoverageAccumulator::reset() {
 
 bool CoverageAccumulator::occluded(double x0, double y0, double x1, double y1) const {
     if (!(x0 <= x1 && y0 <= y1)) return true;  // empty (or NaN) box: nothing to see
-    const int i0 = std::max(0, int(std::floor(std::max(x0, -1.0)))), i1 = std::min(width_ - 1, int(std::floor(std::min(x1, 1e9))));
-    const int j0 = std::max(0, int(std::floor(std::max(y0, -1.0)))), j1 = std::min(height_ - 1, int(std::floor(std::min(y1, 1e9))));
+    // Window-local pixel ranges (the raster box clamped far outside before the conversion to int).
+    const int i0 = std::max(0, int(std::floor(std::max(x0 - x0_, -1.0))));
+    const int i1 = std::min(width_ - 1, int(std::floor(std::min(x1 - x0_, 1e9))));
+    const int j0 = std::max(0, int(std::floor(std::max(y0 - y0_, -1.0))));
+    const int j1 = std::min(height_ - 1, int(std::floor(std::min(y1 - y0_, 1e9))));
     if (i0 > i1 || j0 > j1) return true;
     for (int ty = j0 / kCoverageTile; ty <= j1 / kCoverageTile; ++ty)
         for (int tx = i0 / kCoverageTile; tx <= i1 / kCoverageTile; ++tx) {
@@ -172,6 +167,13 @@ void CoverageAccumulator::add_convex(const Vec2* v, size_t n, int facet, int id,
     add_piece(v, n, facet, id, transparent);
 }
 
+void CoverageAccumulator::add_convex_pieces(const Vec2* pts, const uint32_t* start, size_t count, int facet, int id,
+                                            bool transparent) {
+    ++stats_.polygons;
+    cur_seq_ = seq_++;
+    for (size_t k = 0; k < count; ++k) add_piece(pts + start[k], start[k + 1] - start[k], facet, id, transparent);
+}
+
 void CoverageAccumulator::add_piece(const Vec2* v0, size_t n0, int facet, int id, bool transparent) {
     thread_local Ring2 v;
     v.assign(v0, v0 + n0);
@@ -186,7 +188,7 @@ void CoverageAccumulator::add_piece(const Vec2* v0, size_t n0, int facet, int id
         xmin = std::min(xmin, p.x), xmax = std::max(xmax, p.x);
         ymin = std::min(ymin, p.y), ymax = std::max(ymax, p.y);
     }
-    if (!(xmax > 0 && ymax > 0 && xmin < width_ && ymin < height_)) return;
+    if (!(xmax > cx0_ && ymax > cy0_ && xmin < cx1_ && ymin < cy1_)) return;
     if (occluded(xmin, ymin, xmax, ymax)) {
         ++stats_.culled;
         return;
@@ -194,8 +196,8 @@ void CoverageAccumulator::add_piece(const Vec2* v0, size_t n0, int facet, int id
     const uint32_t line0 = uint32_t(lines_.size());
     for (size_t k = 0; k < n; ++k) lines_.push_back(canonical(v[k], v[(k + 1) % n]));
 
-    const int j0 = std::max(0, int(std::floor(ymin)));
-    const int j1 = std::min(height_ - 1, int(std::ceil(ymax)) - 1);
+    const int j0 = std::max(cy0_, int(std::floor(ymin)));
+    const int j1 = std::min(cy1_ - 1, int(std::ceil(ymax)) - 1);
     for (int j = j0; j <= j1; ++j) {
         // The polygon's x extent inside the strip [j, j+1] (rounded: widened, it only culls).
         double lo = INFINITY, hi = -INFINITY;
@@ -217,12 +219,12 @@ void CoverageAccumulator::add_piece(const Vec2* v0, size_t n0, int facet, int id
         }
         if (!(lo <= hi)) continue;
         const double margin = 1e-9 * (1.0 + std::max(std::fabs(lo), std::fabs(hi)));
-        const int i0 = std::max(0, int(std::floor(std::max(lo - margin, -1.0))));
-        const int i1 = std::min(width_ - 1, int(std::ceil(std::min(hi + margin, double(width_) + 1))) - 1);
-        const size_t trow = size_t(j / kCoverageTile) * tiles_x_;
+        const int i0 = std::max(cx0_, int(std::floor(std::max(lo - margin, cx0_ - 1.0))));
+        const int i1 = std::min(cx1_ - 1, int(std::ceil(std::min(hi + margin, double(cx1_) + 1))) - 1);
+        const size_t trow = size_t((j - y0_) / kCoverageTile) * tiles_x_;
         for (int i = i0; i <= i1; ++i) {
-            if (tile_open_[trow + i / kCoverageTile] == 0) {
-                i = (i / kCoverageTile) * kCoverageTile + kCoverageTile - 1;
+            if (tile_open_[trow + (i - x0_) / kCoverageTile] == 0) {
+                i = x0_ + ((i - x0_) / kCoverageTile) * kCoverageTile + kCoverageTile - 1;
                 continue;
             }
             visit_pixel(i, j, v.data(), n, line0, facet, id, transparent);
@@ -232,7 +234,7 @@ void CoverageAccumulator::add_piece(const Vec2* v0, size_t n0, int facet, int id
 
 void CoverageAccumulator::visit_pixel(int i, int j, const Vec2* v, size_t n, uint32_t line0, int facet, int id,
                                       bool transparent) {
-    const size_t pixel = size_t(j) * width_ + i;
+    const size_t pixel = size_t(j - y0_) * width_ + (i - x0_);
     const uint32_t st = state_[pixel];
     if (st == 1) return;
     ++stats_.pixel_visits;
@@ -398,7 +400,7 @@ VisibleMap CoverageAccumulator::finish() {
     std::vector<VisibleLayer> layers;
     auto ring_of = [&](size_t pixel, const Raw& r, Ring2& ring) {
         if (r.count == 0) {
-            const Vec2 o(double(pixel % width_), double(pixel / width_));
+            const Vec2 o(double(x0_ + pixel % width_), double(y0_ + pixel / width_));
             ring = {o, o + Vec2(1, 0), o + Vec2(1, 1), o + Vec2(0, 1)};
         } else {
             ring.assign(map.points.begin() + r.first, map.points.begin() + r.first + r.count);
@@ -410,7 +412,7 @@ VisibleMap CoverageAccumulator::finish() {
         reg.facet = facet;
         reg.id = id;
         if (ring) {
-            const Vec2 o(double(pixel % width_), double(pixel / width_));
+            const Vec2 o(double(x0_ + pixel % width_), double(y0_ + pixel / width_));
             if (!(ring_area_local(ring->data(), ring->size(), o) > 0)) return;
             reg.first = uint32_t(map.points.size());
             reg.count = uint32_t(ring->size());

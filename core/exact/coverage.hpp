@@ -43,8 +43,20 @@ struct CoverageStats {
 
 class CoverageAccumulator {
 public:
-    // A raster of width x height pixels (pixel (i, j) = [i, i+1] x [j, j+1]).
+    // A raster of width x height pixels (pixel (i, j) = [i, i+1] x [j, j+1]), all of it the window.
     CoverageAccumulator(int width, int height);
+
+    // Restricts the accumulator to the window of pixels [x0, x0 + w) x [y0, y0 + h) of its raster
+    // (clamped to it) and empties it. Coordinates stay raster coordinates; what falls outside the
+    // window is ignored and counts as closed. finish() then returns a w x h map whose pixel p is
+    // raster pixel (x0 + p % w, y0 + p / w), its region vertices in raster coordinates. The rounding
+    // rules (sliver_area()) are the raster's, so a window computes what the whole raster would for
+    // its pixels from the same polygons in the same order.
+    void set_window(int x0, int y0, int w, int h);
+    // Only the pixels of [x0, x1) x [y0, y1) inside the window receive the polygons added from now
+    // on (set_window clips to the whole window): a window's pixels may be fed in different orders,
+    // each part of it in its own.
+    void set_clip(int x0, int y0, int x1, int y1);
 
     // Adds `f` (raster-space rings, rings[0] outer, others holes, even-odd; any orientation,
     // concave allowed) behind everything added so far. Only p.x, p.y of the vertices are used.
@@ -52,6 +64,9 @@ public:
     void add(const ScreenFacet& f, bool transparent);
     // The same for one convex polygon (either orientation; collinear and repeated vertices allowed).
     void add_convex(const Vec2* v, size_t n, int facet, int id, bool transparent);
+    // The same for disjoint convex pieces of one facet, piece k = pts[start[k], start[k + 1]),
+    // k < count: one place in the front-to-back order, as add() gives a decomposed polygon.
+    void add_convex_pieces(const Vec2* pts, const uint32_t* start, size_t count, int facet, int id, bool transparent);
 
     // True when every pixel meeting the raster box [x0, x1] x [y0, y1] is closed (the box may
     // extend past the raster; the part outside counts as closed). Conservative: may say false.
@@ -96,7 +111,9 @@ private:
     void reset();
     VisibleMap finish_opaque();
 
-    int width_, height_;
+    int raster_w_, raster_h_;
+    int x0_ = 0, y0_ = 0, width_, height_;  // the window
+    int cx0_ = 0, cy0_ = 0, cx1_ = 0, cy1_ = 0;  // the clip rectangle inside it
     int tiles_x_, tiles_y_;
     double sliver_;
     size_t open_pixels_;

@@ -4,6 +4,7 @@
 // their planes meet. Random triangles in a cube pierce and overlap cyclically.
 #include "bsp/bsp.hpp"
 #include "core/exact/coverage.hpp"
+#include "exact_testing.hpp"
 #include "oracle.hpp"
 #include "support.hpp"
 
@@ -12,6 +13,7 @@
 #include <map>
 
 using namespace avis;
+using avis::exacttest::check_same_map;
 
 namespace {
 
@@ -77,28 +79,6 @@ TEST_CASE("BSP front to back + coverage accumulator agree with the exact oracle"
 }
 
 namespace {
-
-// Two maps with the same regions (facet, id, layers, vertices bit for bit) in every pixel.
-void check_same_map(const VisibleMap& a, const VisibleMap& b) {
-    REQUIRE(a.pixel_count() == b.pixel_count());
-    size_t bad = 0;
-    for (size_t p = 0; p < a.pixel_count(); ++p) {
-        bool same = a.end(p) - a.begin(p) == b.end(p) - b.begin(p);
-        for (uint32_t k = 0; same && k < a.end(p) - a.begin(p); ++k) {
-            const VisibleRegion& r = a.regions[a.begin(p) + k];
-            const VisibleRegion& s = b.regions[b.begin(p) + k];
-            same = r.facet == s.facet && r.id == s.id && r.count == s.count && r.layer_count == s.layer_count;
-            for (uint32_t q = 0; same && q < r.count; ++q) same = a.points[r.first + q] == b.points[s.first + q];
-            for (uint32_t q = 0; same && q < r.layer_count; ++q)
-                same = a.layers[r.layer_first + q].facet == b.layers[s.layer_first + q].facet;
-        }
-        if (!same && ++bad <= 3) {
-            INFO("pixel " << p % size_t(a.width) << "," << p / size_t(a.width));
-            CHECK(same);
-        }
-    }
-    CHECK(bad == 0);
-}
 
 // A 1 x 1 quad at z (two triangles, ids id, id + 1).
 void add_quad(Scene& sc, int id, double x0, double y0, double s, double z, int material = 0) {

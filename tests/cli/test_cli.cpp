@@ -111,10 +111,23 @@ TEST_CASE("exact coverage (--aa exact) with both exact producers, SVG output, an
     }
     CHECK(maxdiff < 1e-6);  // float output of values that agree to 1e-9
     CHECK(sum > 10);
-    // Without --algo, --aa exact uses the default exact producer (the BSP's): the same coverage.
+    // Exact coverage by tiles gives the same coverage, and is the default exact producer.
+    const fs::path a3 = tmpdir() / "e_tiles.pfm";
+    REQUIRE(run_avis(base + " --algo tiles -o " + (tmpdir() / "e9.png").string() + " --alpha " + a3.string()).code == 0);
+    const std::string p3 = slurp(a3);
+    REQUIRE(p3.size() == p1.size());
+    for (size_t k = header; k + 4 <= p1.size(); k += 4) {
+        float x, y;
+        std::memcpy(&x, p1.data() + k, 4);
+        std::memcpy(&y, p3.data() + k, 4);
+        REQUIRE(std::abs(x - y) < 1e-6);
+    }
     const fs::path a0 = tmpdir() / "e_default.pfm";
     REQUIRE(run_avis(base + " -o " + (tmpdir() / "e0.png").string() + " --alpha " + a0.string()).code == 0);
-    CHECK(slurp(a0) == p1);
+    CHECK(slurp(a0) == p3);
+    // Tiles are an exact producer only.
+    check_fails("render " + mesh.string() + " --algo tiles -o " + (tmpdir() / "e10.png").string(), "--algo tiles",
+                tmpdir() / "e10.png");
     REQUIRE(run_avis(base + " --algo bsp -o " + svg.string()).code == 0);
     CHECK(slurp(svg).find("<path") != std::string::npos);
     check_fails("render " + mesh.string() + " --aa exact --algo zbuffer -o " + (tmpdir() / "e3.png").string(), "--aa exact",
@@ -122,11 +135,12 @@ TEST_CASE("exact coverage (--aa exact) with both exact producers, SVG output, an
     check_fails("render " + mesh.string() + " -o " + (tmpdir() / "e4.svg").string(), "e4.svg", tmpdir() / "e4.svg");
     check_fails("render " + mesh.string() + " --algo bsp --bsp-heuristic nope -o " + (tmpdir() / "e5.png").string(),
                 "--bsp-heuristic", tmpdir() / "e5.png");
-    // Back-face culling belongs to the exact BSP producer: elsewhere the flag would be ignored.
+    // Back-face culling belongs to the exact BSP and tiles producers: elsewhere the flag would be ignored.
     check_fails("render " + mesh.string() + " --cull-back-faces -o " + (tmpdir() / "e6.png").string(),
                 "--cull-back-faces", tmpdir() / "e6.png");
     check_fails("render " + mesh.string() + " --aa exact --algo scanline --cull-back-faces -o " +
                     (tmpdir() / "e7.png").string(),
                 "--cull-back-faces", tmpdir() / "e7.png");
     REQUIRE(run_avis(base + " --cull-back-faces -o " + (tmpdir() / "e8.png").string()).code == 0);
+    REQUIRE(run_avis(base + " --algo bsp --cull-back-faces -o " + (tmpdir() / "e11.png").string()).code == 0);
 }

@@ -114,7 +114,7 @@ TEST_CASE("exact shadow mask: its total is the closed-form visible shadow area",
     // Screen scale on the floor plane (10 units from the eye): pixels per world unit.
     const double s = kSize / (2 * 10 * std::tan(kFov * M_PI / 360.0));
     const double want = (3.0 * 3.0 - std::pow(20.0 / 9.0, 2)) * s * s;
-    for (const char* algo : {"bsp", "scanline"}) {
+    for (const char* algo : {"bsp", "scanline", "tiles"}) {
         INFO(algo);
         const fs::path mask = tmpdir() / (std::string("emask_") + algo + ".pfm");
         const Run r = run_avis("render " + scene.string() + " " + kCamera + " --algo " + algo +

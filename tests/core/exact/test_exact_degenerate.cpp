@@ -1,9 +1,10 @@
-// Both exact producers (--aa exact: the BSP front to back through the coverage accumulator, and the
-// scanline sweep) on degenerate scenes: zero-area facets, repeated and collinear
+// The exact producers (--aa exact: the BSP front to back through the coverage accumulator, the
+// same accumulator by tiles with their own orders, and the scanline sweep) on degenerate scenes: zero-area facets, repeated and collinear
 // vertices, duplicated and coplanar facets, T-junctions, cyclic overlaps, facets crossing the eye
 // plane, huge and tiny coordinates. Their visible areas per pixel and facet must agree within
 // 1e-9 px^2, and on the small ones equal the exact rational oracle's (tests/oracle.hpp).
 #include "bsp/bsp.hpp"
+#include "bsp/tiles.hpp"
 #include "degenerate_scenes.hpp"
 #include "exact_testing.hpp"
 #include "scanline/scanline.hpp"
@@ -31,7 +32,8 @@ Camera ortho_square(const Scene& s, double h, int w) {
     return make_camera(spec, s.bounds()).value();
 }
 
-// Both producers on `scene` seen by `cam`; with `oracle`, the scanline map against the oracle too.
+// The producers on `scene` seen by `cam` (tiles of 8 pixels: window boundaries in every scene);
+// with `oracle`, the scanline map against the oracle too.
 // Facets listed in `tied` are world-space coplanar: which of them is seen where they overlap is a
 // tie (core/depth_tie.hpp), left to each algorithm's rule, so only their summed area is compared.
 void check_producers(const Scene& scene, const Camera& cam, bool oracle, const std::vector<int>& tied = {}) {
@@ -50,22 +52,28 @@ void check_producers(const Scene& scene, const Camera& cam, bool oracle, const s
         }
         return out;
     };
-    const auto a = merge(map_by_key(bsp)), b = merge(map_by_key(scan));
-    std::map<oracle::AreaKey, std::pair<double, double>> all;
-    for (const auto& [k, v] : a) all[k].first = v;
-    for (const auto& [k, v] : b) all[k].second = v;
-    size_t bad = 0;
-    double covered = 0;
-    for (const auto& [k, v] : all) {
-        covered += v.first;
-        if (std::fabs(v.first - v.second) <= 1e-9) continue;
-        if (++bad > 5) break;
-        INFO("pixel " << k.first % cam.width << "," << k.first / cam.width << " facet " << k.second[0] << " bsp "
-                      << v.first << " scanline " << v.second);
-        CHECK(std::fabs(v.first - v.second) <= 1e-9);
+    TilesOptions to;
+    to.tile = 8;
+    const VisibleMap til = tiles_exact_map(ctx, st, to);
+    const auto a = merge(map_by_key(bsp));
+    for (const auto& [name, map] : {std::pair<const char*, const VisibleMap*>{"scanline", &scan}, {"tiles", &til}}) {
+        const auto b = merge(map_by_key(*map));
+        std::map<oracle::AreaKey, std::pair<double, double>> all;
+        for (const auto& [k, v] : a) all[k].first = v;
+        for (const auto& [k, v] : b) all[k].second = v;
+        size_t bad = 0;
+        double covered = 0;
+        for (const auto& [k, v] : all) {
+            covered += v.first;
+            if (std::fabs(v.first - v.second) <= 1e-9) continue;
+            if (++bad > 5) break;
+            INFO("pixel " << k.first % cam.width << "," << k.first / cam.width << " facet " << k.second[0] << " bsp "
+                          << v.first << " " << name << " " << v.second);
+            CHECK(std::fabs(v.first - v.second) <= 1e-9);
+        }
+        CHECK(bad == 0);
+        CHECK(covered > 0);
     }
-    CHECK(bad == 0);
-    CHECK(covered > 0);
     if (!oracle || !tied.empty()) return;
     const ProjectedScene proj = project_scene(ctx);
     std::vector<ScreenFacet> facets;
