@@ -1,4 +1,4 @@
-// exact_bench MESH|--gen KIND:N [WxH] [--order depth|bsp] [--cull|--cull-both] [--shading flat|gouraud|phong]
+// exact_bench MESH|--gen KIND:N [WxH] [--order depth|bsp|tiles] [--cull|--cull-both] [--shading flat|gouraud|phong]
 //             [--repeat N (0: no run)] [--threads N] [--write-off PATH]:
 // times exact area coverage (core/exact/coverage.hpp, Catmull 1978 per pixel) on MESH at the fitted
 // camera and prints JSON: projection, front-to-back order, accumulation, VisibleMap assembly, the
@@ -6,7 +6,9 @@
 // their nearest vertex (a correct front-to-back order only for scenes without overlapping depth
 // ranges: a timing proxy); `--order bsp` is `avis render --algo bsp --aa exact`'s producer,
 // bsp_exact_map (the BSP's front-to-back walk with subtree culling, projection and accumulation in
-// "visibility", then "finish"; the tree is built once, outside best_time). `--gen KIND:N` renders a
+// "visibility", then "finish"; the tree is built once, outside best_time); `--order tiles` is
+// `--algo tiles`'s producer, tiles_exact_map (bsp/tiles.hpp: "project", "bin", "visibility" with
+// its "merge"; --threads applies to it and to the resolve). `--gen KIND:N` renders a
 // generated scene (core/generators.hpp, e.g. bumpy:1000000, a closed bumpy sphere of 1M facets)
 // instead of a file, `--write-off` writes the scene loaded or generated (for other programs), and
 // `--cull` lets bsp_exact_map skip the back faces of closed objects (core/backface.hpp; the closed
@@ -22,6 +24,7 @@
 #include "core/io/io.hpp"
 #include "core/samples.hpp"
 #include "bsp/bsp.hpp"
+#include "bsp/tiles.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -41,7 +44,7 @@ double since(std::chrono::steady_clock::time_point t) {
 
 int main(int argc, char** argv) {
     if (argc < 2) {
-        std::fprintf(stderr, "usage: exact_bench MESH|--gen KIND:N [WxH] [--order depth|bsp] [--cull|--cull-both] "
+        std::fprintf(stderr, "usage: exact_bench MESH|--gen KIND:N [WxH] [--order depth|bsp|tiles] [--cull|--cull-both] "
                              "[--shading flat|gouraud|phong] [--repeat N] [--threads N] [--write-off PATH]\n");
         return 2;
     }
@@ -151,6 +154,18 @@ int main(int argc, char** argv) {
             tp = std::chrono::steady_clock::now();
             map = acc.finish();
             t["finish"] = since(tp);
+        }
+        else if (order == "tiles") {
+            Stats st;
+            TilesOptions to;
+            to.threads = threads;
+            map = tiles_exact_map(ctx, st, to, use_cull ? &closed : nullptr);
+            for (const char* k : {"project", "bin", "visibility", "merge", "back_faces"})
+                if (st["time"].contains(k)) t[k] = st["time"][k];
+            for (const char* k : {"window_facets", "pairs_tested_exactly", "constraints", "windows_split_dense",
+                                  "windows_subdivided", "windows_local_bsp", "back_faces_culled"})
+                if (st.contains(k)) t[k] = st[k];
+            s = st["coverage"];
         }
         else {
             Stats st;

@@ -2,7 +2,8 @@
 //             [--repeat N] [--threads N]:
 // avis against its peers (bench/peers) on one scene and camera, flat shading, and prints JSON:
 // - avis: the exact coverage (`--algo bsp --aa exact`: the BSP built once, then the view:
-//   bsp_exact_map + render_exact), the z-buffer at 1 spp and at ssaa:n for every n of --ns;
+//   bsp_exact_map + render_exact; `--algo tiles --aa exact`, the default: tiles_exact_map +
+//   render_exact, no preprocessing), the z-buffer at 1 spp and at ssaa:n for every n of --ns;
 // - Embree 3: the BVH build once, then per n (1 and --ns) the n x n coverage rays and the centre ids;
 // - llvmpipe (OSMesa, GL 3.3 core): the VBO upload once, then the 1-spp colour + id frame and the MSAA
 //   coverage frame at the largest sample count it offers (at most 16), over warm frames.
@@ -18,6 +19,7 @@
 #include "peers/peers.hpp"
 
 #include "bsp/bsp.hpp"
+#include "bsp/tiles.hpp"
 #include "core/exact/exact_render.hpp"
 #include "core/generators.hpp"
 #include "core/io/io.hpp"
@@ -122,7 +124,7 @@ int main(int argc, char** argv) {
     std::vector<Row> rows;
 
     // avis: the exact coverage through the BSP (the tree once), then the z-buffer at 1 spp and ssaa:n.
-    Frame exact, zb1;
+    Frame exact, zb1, tiles_frame;
     {
         const auto tb = std::chrono::steady_clock::now();
         auto tree = build_bsp(*scene);
@@ -144,6 +146,24 @@ int main(int argc, char** argv) {
             const double wall = since(t0), cpu = peers::cpu_now() - c0;
             if (wall < r.seconds) r.seconds = wall, r.cpu_seconds = cpu;
             if (k == 0) exact = std::move(fr), r.extra["regions"] = map.regions.size();
+        }
+        rows.push_back(r);
+    }
+    {
+        Row r{"avis", "exact (tiles)"};
+        r.seconds = 1e300;
+        for (int k = 0; k < repeat; ++k) {
+            const auto t0 = std::chrono::steady_clock::now();
+            const double c0 = peers::cpu_now();
+            RenderContext ctx(*scene, *cam, ShadingMode::flat);
+            Stats st;
+            TilesOptions to;
+            to.threads = threads;
+            VisibleMap map = tiles_exact_map(ctx, st, to);
+            Frame fr = render_exact(map, ctx, threads);
+            const double wall = since(t0), cpu = peers::cpu_now() - c0;
+            if (wall < r.seconds) r.seconds = wall, r.cpu_seconds = cpu;
+            if (k == 0) r.extra["regions"] = map.regions.size(), tiles_frame = std::move(fr);
         }
         rows.push_back(r);
     }
@@ -172,6 +192,8 @@ int main(int argc, char** argv) {
     }
     rows[0].ids = peers::ids_agreement(exact.ids, zb1.ids);
     rows[0].alpha = 0;
+    rows[1].ids = peers::ids_agreement(tiles_frame.ids, zb1.ids);  // the tiles row
+    rows[1].alpha = peers::alpha_mean_abs_diff(tiles_frame.alpha, exact.alpha);
 
     nlohmann::ordered_json peer_info;
     std::vector<std::string> notes;
@@ -242,11 +264,12 @@ int main(int argc, char** argv) {
                                {"cpu_ratio", a->cpu_seconds / p->cpu_seconds},
                                {renderer == "embree" ? "ratio_to_embree" : "ratio_to_llvmpipe", a->seconds / p->seconds}});
     };
-    for (int n : ns) compare("exact (bsp)", "embree", std::to_string(n) + "x" + std::to_string(n));
+    for (const char* exact_mode : {"exact (tiles)", "exact (bsp)"})
+        for (int n : ns) compare(exact_mode, "embree", std::to_string(n) + "x" + std::to_string(n));
     compare("zbuffer none", "llvmpipe", "1 spp");
     for (int n : ns) compare("zbuffer ssaa:" + std::to_string(n), "embree", std::to_string(n) + "x" + std::to_string(n));
     for (const Row& r : rows)
-        if (r.renderer == "llvmpipe" && r.mode != "1 spp") compare("exact (bsp)", "llvmpipe", r.mode);
+        if (r.renderer == "llvmpipe" && r.mode != "1 spp") compare("exact (tiles)", "llvmpipe", r.mode);
 
     nlohmann::ordered_json out = bench::run_header("peers");
     out["peers"] = peer_info;

@@ -12,7 +12,8 @@ Vec3 facet_color(const RenderContext& ctx, int facet, const Vec2& at, uint32_t s
 
 Vec3 region_color(const VisibleMap& map, size_t pixel, const VisibleRegion& r, const RenderContext& ctx) {
     const Scene& scene = ctx.scene();
-    const Vec2 c = map.centroid(pixel, r);
+    // Flat shading needs no point of the region (one colour per facet and shadow mask).
+    const Vec2 c = ctx.mode() == ShadingMode::flat ? Vec2(0) : map.centroid(pixel, r);
     Vec3 col = r.facet >= 0 ? facet_color(ctx, r.facet, c, r.shadow) : scene.background;
     // Back to front over the layers: I = Kt Ir + (1 - Kt) I_behind.
     for (uint32_t l = r.layer_count; l-- > 0;) {
