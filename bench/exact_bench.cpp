@@ -218,6 +218,7 @@ int main(int argc, char** argv) {
     }
     if (!cull || both) out["best_time"] = best;
     if (cull) out[both ? "best_time_culled" : "best_time"] = best_culled;
+    out["peak_rss_mib"] = bench::peak_rss_mib();  // the whole process: scene, tree or tiles, maps
     std::cout << out.dump(2) << "\n";
     return 0;
 }

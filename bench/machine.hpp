@@ -9,6 +9,7 @@
 #include <tbb/version.h>
 
 #include <ctime>
+#include <sys/resource.h>
 #include <fstream>
 #include <string>
 #include <thread>
@@ -56,6 +57,13 @@ inline nlohmann::ordered_json machine_info() {
 namespace avis::bench {
 
 inline nlohmann::ordered_json machine() { return machine_info(); }
+
+// The process's peak resident set so far, in MiB (getrusage: ru_maxrss is in KiB on Linux).
+inline double peak_rss_mib() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return double(u.ru_maxrss) / 1024.0;
+}
 
 // The first two keys of every benchmark's JSON: its name and the machine block.
 inline nlohmann::ordered_json run_header(const char* benchmark) {

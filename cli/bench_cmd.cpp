@@ -1,9 +1,10 @@
 // `avis bench`: the matrix algorithms x antialiasing modes x scenes x image sizes, timed
 // in one run so that ratios between algorithms are taken on the same machine at the same moment.
 // Scenes: libcgal-demo's meshes (--data DIR, else /tmp/cgaldata/data/meshes when present) and the
-// generated scenes of core/generators.hpp at rising sizes. Writes bench.json (with the machine,
-// build and versions of core/machine.hpp), bench.csv and three SVG plots: time against facets,
-// time against pixels, and error against time per antialiasing mode (error: mean absolute
+// generated scenes of core/generators.hpp at rising sizes (or the --scenes given: KIND:N or mesh
+// files). Writes bench.json (with the machine, build and versions of core/machine.hpp, and the
+// log-log slopes of the first two plots per algorithm), bench.csv and three SVG plots: time against
+// facets, time against pixels, and error against time per antialiasing mode (error: mean absolute
 // difference of the linear colour and of the alpha from a reference frame, the z-buffer at
 // ssaa:8, at the first image size). Shadows are one more dimension (--shadows, default none and
 // volume): a scene without lights gets one point light beside the camera (35 degrees about the up
@@ -124,9 +125,24 @@ int cmd_bench(const BenchArgs& a) {
     fs::create_directories(a.out, ec);
     if (ec || !fs::is_directory(a.out)) return fail("--out '" + a.out + "': cannot create the directory", 2);
 
-    // Scenes: generated, then meshes.
+    // Scenes: --scenes, else generated, then meshes.
     std::vector<BenchScene> scenes;
-    {
+    for (const std::string& sc : split_list(a.scenes)) {
+        const size_t colon = sc.find(':');
+        if (colon != std::string::npos && !fs::exists(sc)) {
+            char* end = nullptr;
+            const long n = std::strtol(sc.c_str() + colon + 1, &end, 10);
+            gen::Generated g = n > 0 && n <= 100'000'000 && *end == 0 ? gen::generate(sc.substr(0, colon), int(n), a.seed)
+                                                                       : gen::Generated{};
+            if (g.name.empty()) return fail("--scenes '" + sc + "': unknown generator or size (KIND:N, e.g. bumpy:100000)", 2);
+            scenes.push_back({g.name, "generated", std::move(g.scene)});
+            continue;
+        }
+        auto s = load_input(sc);
+        if (!s) return fail(s.error().what());
+        scenes.push_back({fs::path(sc).stem().string(), sc, std::move(*s)});
+    }
+    if (a.scenes.empty()) {
         std::vector<std::pair<std::string, std::vector<int>>> gens =
             a.quick ? std::vector<std::pair<std::string, std::vector<int>>>{{"soup", {100, 1000}}, {"quads", {8, 24}},
                                                                             {"holes", {16, 128}}, {"terrain", {16, 48}},
@@ -145,7 +161,7 @@ int cmd_bench(const BenchArgs& a) {
             }
     }
     std::string data = a.data;
-    if (data.empty() && fs::is_directory("/tmp/cgaldata/data/meshes")) data = "/tmp/cgaldata/data/meshes";
+    if (data.empty() && a.scenes.empty() && fs::is_directory("/tmp/cgaldata/data/meshes")) data = "/tmp/cgaldata/data/meshes";
     if (!data.empty()) {
         if (!fs::is_directory(data)) return fail("--data '" + data + "': no such directory", 2);
         std::vector<fs::path> files;
@@ -174,7 +190,7 @@ int cmd_bench(const BenchArgs& a) {
     }
 
     // The matrix. Per scene and size: a reference frame at the first size, each algorithm prepared
-    // once, then every aa mode (all modes at the first size, none at the others).
+    // once, then every aa mode (all modes at the first size, the first mode at the others).
     std::vector<Row> rows;
     RenderOptions base;
     base.shading = ShadingMode::phong;
@@ -231,7 +247,8 @@ int cmd_bench(const BenchArgs& a) {
                 const CameraSpec spec = fit_camera(bounds, sizes[si].first, sizes[si].second, 40, false);
                 auto cam = make_camera(spec, bounds);
                 if (!cam) continue;
-                if (si == 0 && !ref) {
+                const bool all_exact = std::all_of(aas.begin(), aas.end(), [](const AntiAlias& x) { return x.mode == AAMode::exact; });
+                if (si == 0 && !ref && !all_exact) {  // (exact modes are compared with nothing)
                     RenderOptions ro = base;
                     ro.aa = AntiAlias{AAMode::ssaa, 8};
                     Stats rs;
@@ -240,7 +257,7 @@ int cmd_bench(const BenchArgs& a) {
                 }
                 for (const AntiAlias& aa : aas)
                     for (const auto& [shadow_name, shadows] : shadow_modes) {
-                        if (si > 0 && aa.mode != AAMode::none) continue;
+                        if (si > 0 && aa.str() != aas.front().str()) continue;  // the first mode at every size
                         if (aa.mode == AAMode::exact && !prepared->exact) continue;  // no exact producer
                         if (aa.mode != AAMode::exact && !prepared->render) continue;  // an exact producer only
                         RenderOptions ro = base;
@@ -375,6 +392,21 @@ int cmd_bench(const BenchArgs& a) {
         for (const Row& r : rows)
             if (r.aa == aa.str() && r.err_color && r.shadows == "none") s.points.push_back({r.render_s, *r.err_color});
         by_error.push_back(s);
+    }
+    // Log-log least-squares slopes of the two plots, per algorithm (time ~ facets^s, time ~ pixels^s).
+    auto slope = [](const std::vector<std::pair<double, double>>& pts) -> Stats {
+        double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+        for (auto [x, y] : pts)
+            if (x > 0 && y > 0) n += 1, sx += std::log(x), sy += std::log(y), sxx += std::log(x) * std::log(x), sxy += std::log(x) * std::log(y);
+        const double d = n * sxx - sx * sx;
+        return n >= 2 && d > 0 ? Stats((n * sxy - sx * sy) / d) : Stats();
+    };
+    j["slopes"] = Stats::object();
+    for (size_t k = 0; k < algos.size(); ++k) {
+        std::vector<std::pair<double, double>> f, p;
+        for (const auto& q : by_facets[k].points) f.push_back({q.first, q.second});
+        for (const auto& q : by_pixels[k].points) p.push_back({q.first, q.second});
+        j["slopes"][algos[k]] = {{"aa", first_aa}, {"time_vs_facets", slope(f)}, {"time_vs_pixels", slope(p)}};
     }
     const std::string size0 = std::to_string(sizes[0].first) + "x" + std::to_string(sizes[0].second);
     const std::vector<std::pair<std::string, std::string>> files = {

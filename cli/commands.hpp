@@ -48,6 +48,7 @@ struct BenchArgs {
     std::string out = "bench-out";
     std::string algos, aa, sizes;  // comma-separated; empty: all algorithms, the default modes/sizes
     std::string shadows;           // comma-separated none|volume|map; empty: none,volume (when built)
+    std::string scenes;            // comma-separated KIND:N (generated) or mesh files; empty: the defaults
     bool quick = false;
     bool quiet = false;
     bool peers = false;  // Embree and llvmpipe beside avis (a build with bench/peers)

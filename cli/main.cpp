@@ -76,6 +76,8 @@ int main(int argc, char** argv) {
     bench->add_option("--shadows", bn.shadows, "Comma-separated shadow methods none|volume|map (default: none,volume)");
     bench->add_option("--aa", bn.aa, "Comma-separated aa modes, exact included (default: none,ssaa:2,ssaa:4,bartlett:3,bartlett:5)");
     bench->add_option("--sizes", bn.sizes, "Comma-separated image sizes WxH (default: 320x240,640x480,1280x960)");
+    bench->add_option("--scenes", bn.scenes,
+                      "Comma-separated scenes instead of the defaults: KIND:N generated (e.g. bumpy:1000000) or mesh files");
     bench->add_option("--max-facets", bn.max_facets, "Skip meshes with more facets")->capture_default_str();
     bench->add_option("--threads", bn.threads, "Worker threads (0: all cores)")->capture_default_str();
     bench->add_option("--seed", bn.seed, "Seed of the generated scenes")->capture_default_str();

@@ -34,7 +34,7 @@ if [ ! -f "$DATA/bunny00.off" ]; then
 fi
 
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DAVIS_BENCH_PEERS=ON -DAVIS_TESTS=OFF >/dev/null
-cmake --build "$BUILD_DIR" -j"$(nproc)" --target avis peers_bench shadow_bench bsp_bench
+cmake --build "$BUILD_DIR" -j"$(nproc)" --target avis peers_bench shadow_bench bsp_bench exact_bench
 B=$BUILD_DIR
 mkdir -p "$OUT"
 rm -f "$OUT"/*.json "$OUT"/*.csv "$OUT"/commands.tsv
@@ -53,9 +53,12 @@ CAMERA=(--eye 1.2,0.5,1.6 --target 0,0,0 --up 0,1,0 --fov 40)
 if [ "$QUICK" = 1 ]; then
   REPEAT=1; FRAMES=3; LEVELS="3 5"; SIZES=320x240,640x480; BENCH_FLAGS=(--quick); SHADOW_FLAGS=(--quick); BSP_FLAGS=(--quick --max-soup 10000)
   PEER_MESHES="fandisk bunny00"
+  SCALE_SCENES=bumpy:10000,bumpy:31623,bumpy:100000; SCALE_SIZES=512x512,1024x1024,2048x2048; SCALE_1M=bumpy:100000
 else
   REPEAT=3; FRAMES=10; LEVELS="2 3 4 5"; SIZES=640x480,1280x960; BENCH_FLAGS=(); SHADOW_FLAGS=(--repeat 2 --size 512); BSP_FLAGS=()
   PEER_MESHES="fandisk bunny00 armadillo ChineseDragon-10kv elephant knot1"
+  SCALE_SCENES=bumpy:10000,bumpy:31623,bumpy:100000,bumpy:316228,bumpy:1000000
+  SCALE_SIZES=512x512,1024x1024,2048x2048,4096x4096; SCALE_1M=bumpy:1000000
 fi
 
 # 1. The exact coverage, the z-buffer and their peers on bunny00 at 1024^2 from one camera.
@@ -77,6 +80,16 @@ run bench_peers.txt "$B/cli/avis" bench --peers "${BENCH_FLAGS[@]}" --data "$OUT
 run shadows.json "$B/bench/shadow_bench" --meshes "$DATA" "${SHADOW_FLAGS[@]}" --threads "$THREADS" --csv "$OUT/shadows.csv"
 # 5. The BSP build per heuristic.
 run bsp.json "$B/bench/bsp_bench" --meshes "$DATA" "${BSP_FLAGS[@]}"
+# 6. Exact coverage at scale (the default producer, tiles): time against facets on closed bumpy
+#    spheres at 1024^2, against pixels on bunny00, and the largest sphere alone (peak memory, back
+#    faces culled or not) on 1 and 2 threads.
+run scale_facets.txt "$B/cli/avis" bench --algos tiles --aa exact --shadows none --scenes "$SCALE_SCENES" \
+    --sizes 1024x1024 --threads "$THREADS" --out "$OUT/scale_facets" --quiet
+run scale_pixels.txt "$B/cli/avis" bench --algos tiles --aa exact --shadows none --scenes "$DATA/bunny00.off" \
+    --sizes "$SCALE_SIZES" --threads "$THREADS" --out "$OUT/scale_pixels" --quiet
+for t in 1 2; do
+  run "exact_large_t$t.json" "$B/bench/exact_bench" --gen "$SCALE_1M" 1024x1024 --order tiles --cull-both --repeat 1 --threads "$t"
+done
 
 python3 - "$OUT" "$BUILD_DIR" "$DOC" "$QUICK" <<'EOF'
 import csv, json, os, re, sys
@@ -149,8 +162,9 @@ md = ["# Benchmarks\n",
       "(and resolve) and `glFinish`, the best of warm frames after an untimed one; the VBO upload is its "
       "*build*. *ids agreement*: fraction of pixel centres with the same facet id as avis's z-buffer at "
       "1 spp (background included). *alpha diff*: mean |alpha difference| per pixel against avis's exact "
-      "coverage (`--aa exact`). avis's *exact* time is the view (`bsp_exact_map` + `render_exact`) with the "
-      "BSP tree built once (its *build*).\n"]
+      "coverage (`--aa exact`). avis's *exact (tiles)* time is the view (`tiles_exact_map` + `render_exact`: "
+      "no preprocessing), *exact (bsp)* the view (`bsp_exact_map` + `render_exact`) with the BSP tree built "
+      "once (its *build*).\n"]
 
 def peers_section(j, name, title):
     p = j.get("peers", {})
@@ -305,6 +319,46 @@ if bj:
     if sc:
         md.append("Random triangle soups (%s): build time grows as n^%s, fragments as n^%s.\n\n" % (
             sc.get("heuristic"), fmt(sc.get("time_exponent")), fmt(sc.get("fragments_exponent"))))
+
+# Exact coverage at scale.
+sf, sp = load("scale_facets/bench.json"), load("scale_pixels/bench.json")
+if sf or sp:
+    md.append("## Exact coverage at scale (tiles)\n")
+    md.append("`--aa exact` with its default producer, exact coverage by tiles (no preprocessing: the time is "
+              "everything after loading), Phong shading, fitted camera, no shadows; the slopes are least-squares "
+              "fits of log time against log facets / pixels. Plots: [time against facets](img/scale_facets.svg), "
+              "[time against pixels](img/scale_pixels.svg).\n")
+    for name, j, what in (("scale_facets.txt", sf, "facets"), ("scale_pixels.txt", sp, "pixels")):
+        if not j: continue
+        md.append(about(name, j["machine"]) + "\n")
+        t = [[r["scene"], r["facets"], "%dx%d" % (r["width"], r["height"]), fmt(r["render_s"]), fmt(r.get("cpu_s"))]
+             for r in j["rows"] if r["algorithm"] == "tiles"]
+        md.append(table(["scene", "facets", "size", "seconds", "CPU s"], t) + "\n")
+        sl = j.get("slopes", {}).get("tiles", {})
+        md.append("Log-log slope of time against %s: **%s**.\n\n" % (what, fmt(sl.get("time_vs_" + what))))
+        src = os.path.join(out, name.replace(".txt", ""), "time_vs_%s.svg" % what)
+        if os.path.exists(src):
+            os.makedirs(os.path.join(os.path.dirname(doc), "img"), exist_ok=True)
+            open(os.path.join(os.path.dirname(doc), "img", "scale_%s.svg" % what), "w").write(open(src).read())
+    t = []
+    for n in (1, 2):
+        j = load("exact_large_t%d.json" % n)
+        if not j: continue
+        for key, cull in (("best_time", "no"), ("best_time_culled", "yes")):
+            b = j.get(key)
+            if not b: continue
+            t.append([j["mesh"], j["facets"], n, cull, fmt(b.get("project")), fmt(b.get("visibility")), fmt(b.get("merge")),
+                      fmt(b.get("resolve")), fmt(b.get("total")), fmt(b.get("cpu"))])
+        peak = fmt(j.get("peak_rss_mib"))
+    if t:
+        j = load("exact_large_t1.json")
+        md.append("### The largest sphere alone, 1024^2, flat\n")
+        md.append(about("exact_large_t1.json", j["machine"] if j else None) + "\n")
+        md.append("`exact_bench --order tiles --cull-both`: each run once without and once with exact back-face culling "
+                  "(`--cull-back-faces`); the same on 2 threads in a second process (`--threads 2`). Peak RSS of the "
+                  "2-thread process (scene generated in memory, both runs): %s MiB.\n\n" % peak)
+        md.append(table(["scene", "facets", "threads", "back faces culled", "project", "visibility", "merge",
+                         "resolve", "total (s)", "CPU s"], t) + "\n")
 
 history = ""
 if os.path.exists(doc):
