@@ -65,11 +65,12 @@ if(AVIS_BENCH_PEERS)
   endif()
 endif()
 
-# Each folder is one library target; cli -> {bsp, scanline, shadowvol} -> core.
+# Each folder is one library target; cli -> {bsp, scanline, shadowvol, warnock} -> core.
 add_subdirectory(core)
 add_subdirectory(bsp)
 add_subdirectory(scanline)
 add_subdirectory(shadowvol)
+add_subdirectory(warnock)
 if(AVIS_PEERS_BUILT)
   add_subdirectory(bench/peers)
 endif()

@@ -10,6 +10,7 @@
 #include "scanline/scanline.hpp"
 #include "bsp/bsp.hpp"
 #include "shadowvol/shadowvol.hpp"
+#include "warnock/warnock.hpp"
 
 namespace avis::cli {
 
@@ -17,6 +18,7 @@ std::vector<std::string> algorithm_names() {
     std::vector<std::string> names{"zbuffer", "raycast"};
     names.insert(names.end(), {"scanline", "scanline-zbuf"});
     names.push_back("bsp");
+    names.push_back("warnock");
     return names;
 }
 
@@ -88,6 +90,8 @@ Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene
         return PreparedAlgorithm{name, [t, threads](const RenderContext& s, Stats& st) { return render_bsp(*t, s, st, threads); }, t,
                                  [t, closed](const RenderContext& s, Stats& st) { return bsp_exact_map(*t, s, st, closed.get()); }};
     }
+    if (name == "warnock")
+        return PreparedAlgorithm{name, [threads](const RenderContext& s, Stats& st) { return render_warnock(s, st, threads); }, nullptr, {}};
     std::string known;
     for (const std::string& n : algorithm_names()) known += (known.empty() ? "" : ", ") + n;
     return Error{"", 0, "--algo '" + name + "': unknown algorithm (known: " + known + ")"};

@@ -7,7 +7,7 @@ target_link_libraries(avis_catch_main PUBLIC Catch2::Catch2)
 
 add_library(avis_test_support STATIC occlusion_oracle.cpp oracle.cpp)
 target_include_directories(avis_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(avis_test_support PUBLIC avis_bsp avis_scanline avis_shadowvol avis_core)
+target_link_libraries(avis_test_support PUBLIC avis_bsp avis_scanline avis_shadowvol avis_warnock avis_core)
 
 file(GLOB_RECURSE AVIS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 # tests/bench/: the benchmark peers, only in a build that has them (-DAVIS_BENCH_PEERS=ON).

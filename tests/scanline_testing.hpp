@@ -107,15 +107,16 @@ inline bool zbuffer_depth(const ProjectedScene& proj, int f, int W, int i, int j
     return hit;
 }
 
-// Renders with the z-buffer and with the scanline in `mode` and compares sample by sample; a
-// disagreement is forgiven only at an exact depth tie (DepthTieRule on the projected scene both
-// algorithms render).
-inline Comparison compare(const Scene& scene, const Camera& cam, ScanlineMode mode,
-                          ShadingMode shading = ShadingMode::flat, int threads = 0) {
-    RenderContext ctx(scene, cam, shading);
+// Renders with the z-buffer and with `algo` and compares sample by sample; a disagreement is
+// forgiven only at an exact depth tie (DepthTieRule on the projected scene both algorithms
+// render). `name` names the algorithm in the first mismatch's description.
+inline Comparison compare_with_zbuffer(const RenderContext& ctx, const SampleRenderer& algo, const char* name,
+                                       int threads = 0) {
+    const Scene& scene = ctx.scene();
+    const Camera& cam = ctx.camera();
     Stats st;
     const SampleImage z = render_zbuffer(ctx, st, threads);
-    const SampleImage s = render_scanline(ctx, st, mode, threads);
+    const SampleImage s = algo(ctx, st);
     const ProjectedScene proj = project_scene(ctx);
     const DepthTieRule rule(scene, proj);
     std::vector<int> index_of_id(size_t(scene.max_id() + 1), -1);
@@ -138,12 +139,21 @@ inline Comparison compare(const Scene& scene, const Camera& cam, ScanlineMode mo
             if (s.id[k] >= 0) zbuffer_depth(proj, index_of_id[s.id[k]], cam.width, i, j, zb);
             std::ostringstream o;
             o.precision(17);
-            o << "sample (" << i << ", " << j << "): zbuffer id " << z.id[k] << " z " << za << ", scanline id "
+            o << "sample (" << i << ", " << j << "): zbuffer id " << z.id[k] << " z " << za << ", " << name << " id "
               << s.id[k] << " z " << zb << " (exact rule, a = zbuffer: " << truth.str() << ")";
             c.first = o.str();
         }
     }
     return c;
+}
+
+// The z-buffer against the scanline in `mode`.
+inline Comparison compare(const Scene& scene, const Camera& cam, ScanlineMode mode,
+                          ShadingMode shading = ShadingMode::flat, int threads = 0) {
+    const RenderContext ctx(scene, cam, shading);
+    return compare_with_zbuffer(
+        ctx, [mode, threads](const RenderContext& c, Stats& st) { return render_scanline(c, st, mode, threads); }, "scanline",
+        threads);
 }
 
 }  // namespace avis::scantest
