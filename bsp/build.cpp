@@ -2,12 +2,10 @@
 // BSP", Créer_BSP): choose a partition polygon, cut the others by its plane into a front and a back
 // list, keep the coplanar ones at the node, and repeat on both lists. Recursion is replaced by an
 // explicit stack of tasks. Cutting follows the plane-based representation (Bernstein & Fussell
-// 2009): a fragment is its supporting plane plus, per edge, the carrier of the edge (an input
-// segment's line, or the line where a partition plane meets the supporting plane); a cut adds the
-// partition plane as a carrier and creates vertices only from carriers and planes, never from
-// other constructed vertices.
+// 2009) of bsp/internal/cutter.hpp, shared with the depth sort.
 #include "bsp/bsp.hpp"
 
+#include "bsp/internal/cutter.hpp"
 #include "bsp/kernel.hpp"
 #include "bsp/prepare.hpp"
 
@@ -29,39 +27,21 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-struct VertexKey {
-    int32_t kind, a, b, c;
-    bool operator==(const VertexKey&) const = default;
-};
-struct VertexKeyHash {
-    size_t operator()(const VertexKey& k) const {
-        uint64_t h = (uint64_t(uint32_t(k.a)) << 32 | uint32_t(k.b)) * 0x9E3779B97F4A7C15ull;
-        h ^= (uint64_t(uint32_t(k.c)) << 2 | uint32_t(k.kind)) * 0xBF58476D1CE4E5B9ull + (h >> 29);
-        return size_t(h ^ (h >> 32));
-    }
-};
-
 class Builder {
 public:
-    Builder(BspTree& t, const BspOptions& opt) : t_(t), k_(t), opt_(opt), rng_(opt.seed) {}
+    Builder(BspTree& t, const BspOptions& opt)
+        : t_(t), c_(t.points, t.planes, t.filters, t.vertices, t.vfilters), opt_(opt), rng_(opt.seed) {}
 
-    void add_piece(const bsp::Piece& p) {
-        Frag f{p.facet, p.plane, uint32_t(fv_.size()), uint32_t(p.ring.size()), uint32_t(p.ring.size())};
-        for (size_t i = 0; i < p.ring.size(); ++i) {
-            fv_.push_back(uint32_t(p.ring[i]));  // input points are vertices with the same index
-            fc_.push_back(line(p.ring[i], p.ring[(i + 1) % p.ring.size()]));
-        }
-        frags_.push_back(f);
-    }
+    void add_piece(const bsp::Piece& p) { c_.add_piece(p); }
 
     Status build() {
-        if (frags_.empty()) return Ok{};
+        if (c_.frags.empty()) return Ok{};
         struct Task {
             int node;
             std::vector<uint32_t> list;
         };
         std::vector<Task> stack;
-        std::vector<uint32_t> all(frags_.size());
+        std::vector<uint32_t> all(c_.frags.size());
         for (uint32_t i = 0; i < all.size(); ++i) all[i] = i;
         t_.nodes.push_back(BspNode{});
         stack.push_back({0, std::move(all)});
@@ -70,26 +50,26 @@ public:
             Task task = std::move(stack.back());
             stack.pop_back();
             const uint32_t chosen = task.list[choose(task.list)];
-            const int32_t P = frags_[chosen].plane;
+            const int32_t P = c_.frags[chosen].plane;
             front.clear(), back.clear(), same.clear(), opposite.clear();
-            ++stamp_;
+            c_.next_stamp();
             for (uint32_t f : task.list) {
-                if (f == chosen || frags_[f].plane == P) {
+                if (f == chosen || c_.frags[f].plane == P) {
                     same.push_back(f);
                     continue;
                 }
                 int pos = 0, neg = 0;
-                const Frag& F = frags_[f];
+                const Frag& F = c_.frags[f];
                 for (uint32_t i = 0; i < F.count; ++i) {
-                    const int s = side(fv_[F.first + i], P);
+                    const int s = c_.side(c_.fv[F.first + i], P);
                     pos += s > 0;
                     neg += s < 0;
                 }
-                if (!pos && !neg) (k_.orientation(F.plane, P) > 0 ? same : opposite).push_back(f);
+                if (!pos && !neg) (c_.kernel().orientation(F.plane, P) > 0 ? same : opposite).push_back(f);
                 else if (!neg) front.push_back(f);
                 else if (!pos) back.push_back(f);
                 else {
-                    auto [a, b] = split(f, P);
+                    auto [a, b] = c_.split(f, P);
                     front.push_back(a);
                     back.push_back(b);
                     ++t_.stats.splits;
@@ -119,93 +99,12 @@ public:
     }
 
 private:
-    struct Frag {
-        int facet;
-        int32_t plane;
-        uint32_t first, count;
-        uint32_t lines = 0;  // edges carried by input segments; 0: every edge is on an ancestor plane
-    };
-
-    int32_t line(int32_t a, int32_t b) {
-        const uint64_t key = uint64_t(uint32_t(std::min(a, b))) << 32 | uint32_t(std::max(a, b));
-        auto [it, fresh] = line_ids_.try_emplace(key, int32_t(lines_.size()));
-        if (fresh) lines_.push_back({a, b});
-        return -1 - it->second;  // carriers: >= 0 a plane, < 0 a line
-    }
-
-    // The side of vertex v, cached per node (vertices are shared by neighbouring fragments); the
-    // static filter inline, the kernel's exact predicates behind it.
-    int side(uint32_t v, int32_t P) {
-        if (v >= cache_.size()) cache_.resize(t_.vertices.size() + t_.vertices.size() / 2, 0);
-        uint32_t& c = cache_[v];
-        if ((c >> 2) == stamp_) return int(c & 3) - 1;
-        const bsp::VertexFilter& vf = t_.vfilters[v];
-        int s = bsp::filtered_side(t_.filters[P], t_.points[t_.planes[P].a], vf.c, vf.r);
-        if (s == 2) s = k_.side(v, P);
-        c = stamp_ << 2 | uint32_t(s + 1);
-        return s;
-    }
-
-    // The vertex where the edge with carrier c of a fragment on plane S meets plane P.
-    uint32_t cut_vertex(int32_t c, int32_t S, int32_t P) {
-        Vertex v;
-        VertexKey key;
-        if (c < 0) {
-            const auto& l = lines_[-1 - c];
-            v = {Vertex::edge, l[0], l[1], P};
-            key = {Vertex::edge, std::min(l[0], l[1]), std::max(l[0], l[1]), P};
-        } else {
-            v = {Vertex::triple, S, c, P};
-            key = {Vertex::triple, S, std::min(c, P), std::max(c, P)};
-        }
-        auto [it, fresh] = vertex_ids_.try_emplace(key, uint32_t(t_.vertices.size()));
-        if (fresh) {
-            t_.vertices.push_back(v);
-            t_.vfilters.push_back(k_.box(v));
-        }
-        return it->second;
-    }
-
-    // Sutherland-Hodgman on a convex fragment with exact signs; returns (front, back).
-    std::pair<uint32_t, uint32_t> split(uint32_t f, int32_t P) {
-        const Frag F = frags_[f];
-        const uint32_t n = F.count;
-        V_.assign(fv_.begin() + F.first, fv_.begin() + F.first + n);
-        C_.assign(fc_.begin() + F.first, fc_.begin() + F.first + n);
-        S_.resize(n);
-        for (uint32_t i = 0; i < n; ++i) S_[i] = side(V_[i], P);
-        Frag out[2] = {{F.facet, F.plane, 0, 0}, {F.facet, F.plane, 0, 0}};
-        std::vector<uint32_t> rv[2];
-        std::vector<int32_t> rc[2];
-        for (uint32_t i = 0; i < n; ++i) {
-            const uint32_t j = (i + 1) % n;
-            const int si = S_[i], sj = S_[j];
-            if (si >= 0) rv[0].push_back(V_[i]), rc[0].push_back(si == 0 && sj < 0 ? P : C_[i]);
-            if (si <= 0) rv[1].push_back(V_[i]), rc[1].push_back(si == 0 && sj > 0 ? P : C_[i]);
-            if (si * sj < 0) {
-                const uint32_t x = cut_vertex(C_[i], F.plane, P);
-                const int exit = si > 0 ? 0 : 1;  // the side that leaves through x along P
-                rv[exit].push_back(x), rc[exit].push_back(P);
-                rv[1 - exit].push_back(x), rc[1 - exit].push_back(C_[i]);
-            }
-        }
-        uint32_t ids[2];
-        for (int s = 0; s < 2; ++s) {
-            out[s].first = uint32_t(fv_.size());
-            out[s].count = uint32_t(rv[s].size());
-            out[s].lines = uint32_t(std::count_if(rc[s].begin(), rc[s].end(), [](int32_t c) { return c < 0; }));
-            fv_.insert(fv_.end(), rv[s].begin(), rv[s].end());
-            fc_.insert(fc_.end(), rc[s].begin(), rc[s].end());
-            ids[s] = uint32_t(frags_.size());
-            frags_.push_back(out[s]);
-        }
-        return {ids[0], ids[1]};
-    }
+    using Frag = bsp::Cutter::Frag;
 
     void emit(uint32_t f, int node) {
-        const Frag& F = frags_[f];
+        const Frag& F = c_.frags[f];
         t_.fragments.push_back({F.facet, F.plane, uint32_t(t_.ring.size()), F.count, node});
-        t_.ring.insert(t_.ring.end(), fv_.begin() + F.first, fv_.begin() + F.first + F.count);
+        t_.ring.insert(t_.ring.end(), c_.fv.begin() + F.first, c_.fv.begin() + F.first + F.count);
     }
 
     struct Score {
@@ -231,14 +130,14 @@ private:
         Score s;
         long front = 0, back = 0;
         for (uint32_t f : frags) {
-            const Frag& F = frags_[f];
+            const Frag& F = c_.frags[f];
             if (F.plane == P) continue;
             int pos = 0, neg = 0;
             for (uint32_t i = 0; i < F.count && !(pos && neg); ++i) {
-                const uint32_t v = fv_[F.first + i];
+                const uint32_t v = c_.fv[F.first + i];
                 const bsp::VertexFilter& vf = t_.vfilters[v];
                 int x = bsp::filtered_side(pf, pa, vf.c, vf.r);
-                if (x == 2) x = k_.side(v, P);
+                if (x == 2) x = c_.kernel().side(v, P);
                 pos += x > 0;
                 neg += x < 0;
             }
@@ -269,7 +168,7 @@ private:
         // A free split (Paterson & Yao 1990): a fragment bounded by ancestor planes only is the
         // whole cross-section of its cell, so its plane cuts no fragment that does not pierce it.
         for (size_t i = 0; i < n; ++i)
-            if (frags_[list[i]].lines == 0) return i;
+            if (c_.frags[list[i]].lines == 0) return i;
         const bool by_splits = opt_.heuristic == H::minsplit;
         const size_t k = std::min<size_t>(std::max(opt_.k, 1), n);
         std::vector<size_t> cand(k);
@@ -281,27 +180,17 @@ private:
             const double bound = c == cand[0] ? std::numeric_limits<double>::infinity()
                                  : by_splits      ? double(best_s.splits)
                                                   : double(best_s.splits) + opt_.weight * double(best_s.imbalance);
-            const Score s = score(frags_[list[c]].plane, on, bound);
+            const Score s = score(c_.frags[list[c]].plane, on, bound);
             if (c == cand[0] || better(s, best_s, by_splits)) best = c, best_s = s;
         }
         return best;
     }
 
     BspTree& t_;
-    Kernel k_;
+    bsp::Cutter c_;
     BspOptions opt_;
     std::mt19937_64 rng_;
-    std::vector<Frag> frags_;
-    std::vector<uint32_t> fv_;  // fragments' vertices
-    std::vector<int32_t> fc_;   // carrier of the edge from each vertex to the next
-    std::vector<std::array<int32_t, 2>> lines_;
-    std::unordered_map<uint64_t, int32_t> line_ids_;
-    std::unordered_map<VertexKey, uint32_t, VertexKeyHash> vertex_ids_;
-    std::vector<uint32_t> cache_;  // per vertex: node stamp << 2 | (side + 1)
-    uint32_t stamp_ = 0;
-    std::vector<uint32_t> V_, sample_;
-    std::vector<int32_t> C_;
-    std::vector<int> S_;
+    std::vector<uint32_t> sample_;
 };
 
 // Lexicographic order of points.

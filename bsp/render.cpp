@@ -8,6 +8,7 @@
 #include "core/project.hpp"
 #include "core/samples.hpp"
 #include "core/shadow.hpp"
+#include "bsp/internal/painter.hpp"
 
 #include <chrono>
 
@@ -31,15 +32,45 @@ SampleImage render_bsp(const BspTree& tree, const RenderContext& ctx, Stats& sta
             const BspFragment& f = tree.fragments[order[i]];
             const std::vector<ClipRing> rings = ctx.clip_rings(f.facet, {fragment_ring(tree, f)});
             if (!project_facet(cam, rings, f.facet, scene.facets[f.facet].id, screen[i])) continue;
-            double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-            for (const ScreenRing& r : screen[i].rings)
-                for (const ScreenVertex& v : r) lo = std::min(lo, v.p.y), hi = std::max(hi, v.p.y);
-            y0[i] = std::max(0, int(std::floor(lo)));
-            y1[i] = std::min(cam.height, int(std::ceil(hi)) + 1);
+            bsp::row_range(screen[i], cam.height, y0[i], y1[i]);
         }
     });
     const double t_project = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
+    t0 = std::chrono::steady_clock::now();
+    bsp::paint_in_order(ctx, screen, y0, y1, img, stats, threads);
+    const double t_fill = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    auto add = [&](const char* phase, double s) {
+        auto& t = stats["time"][phase];
+        t = (t.is_number() ? t.get<double>() : 0.0) + s;
+    };
+    add("bsp_traversal", t_traverse);
+    add("bsp_projection", t_project);
+    add("bsp_fill", t_fill);
+    auto& drawn = stats["bsp"]["fragments_drawn"];
+    drawn = (drawn.is_number() ? drawn.get<size_t>() : size_t(0)) + order.size();
+    return img;
+}
+
+namespace bsp {
+
+void row_range(const ScreenFacet& sf, int height, int& y0, int& y1) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const ScreenRing& r : sf.rings)
+        for (const ScreenVertex& v : r) lo = std::min(lo, v.p.y), hi = std::max(hi, v.p.y);
+    if (!(lo <= hi)) {
+        y0 = y1 = 0;
+        return;
+    }
+    y0 = std::max(0, int(std::floor(lo)));
+    y1 = std::min(height, int(std::ceil(hi)) + 1);
+}
+
+void paint_in_order(const RenderContext& ctx, const std::vector<ScreenFacet>& screen, const std::vector<int>& y0,
+                    const std::vector<int>& y1, SampleImage& img, Stats& stats, int threads) {
+    const Scene& scene = ctx.scene();
+    const Camera& cam = ctx.camera();
     // Shadows need the visible point of every sample before anything is shaded: a first
     // painter's pass over the opaque fragments records, per sample, the last one drawn (the
     // visible one) and its depth; the shadows classify them; the shading pass below then shades
@@ -52,7 +83,7 @@ SampleImage render_bsp(const BspTree& tree, const RenderContext& ctx, Stats& sta
         winner.assign(N, -1);
         std::vector<double> depth(N, std::numeric_limits<double>::infinity());
         parallel_rows(cam.height, threads, [&](int r0, int r1) {
-            for (size_t i = 0; i < order.size(); ++i) {
+            for (size_t i = 0; i < screen.size(); ++i) {
                 if (y1[i] <= r0 || y0[i] >= r1 || screen[i].rings.empty()) continue;
                 const ScreenFacet& sf = screen[i];
                 if (scene.materials[scene.facets[sf.facet].material].kt < 1) continue;
@@ -71,9 +102,8 @@ SampleImage render_bsp(const BspTree& tree, const RenderContext& ctx, Stats& sta
 
     // Fill back to front, row block by row block: each sample sees the same sequence of writes
     // whatever the number of threads.
-    t0 = std::chrono::steady_clock::now();
     parallel_rows(cam.height, threads, [&](int r0, int r1) {
-        for (size_t i = 0; i < order.size(); ++i) {
+        for (size_t i = 0; i < screen.size(); ++i) {
             if (y1[i] <= r0 || y0[i] >= r1 || screen[i].rings.empty()) continue;
             const ScreenFacet& sf = screen[i];
             const Facet& facet = scene.facets[sf.facet];
@@ -87,18 +117,8 @@ SampleImage render_bsp(const BspTree& tree, const RenderContext& ctx, Stats& sta
             });
         }
     });
-    const double t_fill = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-    auto add = [&](const char* phase, double s) {
-        auto& t = stats["time"][phase];
-        t = (t.is_number() ? t.get<double>() : 0.0) + s;
-    };
-    add("bsp_traversal", t_traverse);
-    add("bsp_projection", t_project);
-    add("bsp_fill", t_fill);
-    auto& drawn = stats["bsp"]["fragments_drawn"];
-    drawn = (drawn.is_number() ? drawn.get<size_t>() : size_t(0)) + order.size();
-    return img;
 }
+
+}  // namespace bsp
 
 }  // namespace avis

@@ -1,0 +1,79 @@
+// The exact cut of plane-based convex fragments (bsp/internal/cutter.hpp).
+#include "bsp/internal/cutter.hpp"
+
+#include <algorithm>
+
+namespace avis::bsp {
+
+uint32_t Cutter::add_piece(const Piece& p) {
+    Frag f{p.facet, p.plane, uint32_t(fv.size()), uint32_t(p.ring.size()), uint32_t(p.ring.size())};
+    for (size_t i = 0; i < p.ring.size(); ++i) {
+        fv.push_back(uint32_t(p.ring[i]));  // input points are vertices with the same index
+        fc.push_back(line(p.ring[i], p.ring[(i + 1) % p.ring.size()]));
+    }
+    frags.push_back(f);
+    return uint32_t(frags.size() - 1);
+}
+
+int32_t Cutter::line(int32_t a, int32_t b) {
+    const uint64_t key = uint64_t(uint32_t(std::min(a, b))) << 32 | uint32_t(std::max(a, b));
+    auto [it, fresh] = line_ids_.try_emplace(key, int32_t(lines_.size()));
+    if (fresh) lines_.push_back({a, b});
+    return -1 - it->second;  // carriers: >= 0 a plane, < 0 a line
+}
+
+uint32_t Cutter::cut_vertex(int32_t c, int32_t S, int32_t P) {
+    Vertex v;
+    VertexKey key;
+    if (c < 0) {
+        const auto& l = lines_[-1 - c];
+        v = {Vertex::edge, l[0], l[1], P};
+        key = {Vertex::edge, std::min(l[0], l[1]), std::max(l[0], l[1]), P};
+    } else {
+        v = {Vertex::triple, S, c, P};
+        key = {Vertex::triple, S, std::min(c, P), std::max(c, P)};
+    }
+    auto [it, fresh] = vertex_ids_.try_emplace(key, uint32_t(vertices_.size()));
+    if (fresh) {
+        vertices_.push_back(v);
+        vfilters_.push_back(k_.box(v));
+    }
+    return it->second;
+}
+
+std::pair<uint32_t, uint32_t> Cutter::split(uint32_t f, int32_t P) {
+    const Frag F = frags[f];
+    const uint32_t n = F.count;
+    V_.assign(fv.begin() + F.first, fv.begin() + F.first + n);
+    C_.assign(fc.begin() + F.first, fc.begin() + F.first + n);
+    S_.resize(n);
+    for (uint32_t i = 0; i < n; ++i) S_[i] = side(V_[i], P);
+    Frag out[2] = {{F.facet, F.plane, 0, 0}, {F.facet, F.plane, 0, 0}};
+    std::vector<uint32_t> rv[2];
+    std::vector<int32_t> rc[2];
+    for (uint32_t i = 0; i < n; ++i) {
+        const uint32_t j = (i + 1) % n;
+        const int si = S_[i], sj = S_[j];
+        if (si >= 0) rv[0].push_back(V_[i]), rc[0].push_back(si == 0 && sj < 0 ? P : C_[i]);
+        if (si <= 0) rv[1].push_back(V_[i]), rc[1].push_back(si == 0 && sj > 0 ? P : C_[i]);
+        if (si * sj < 0) {
+            const uint32_t x = cut_vertex(C_[i], F.plane, P);
+            const int exit = si > 0 ? 0 : 1;  // the side that leaves through x along P
+            rv[exit].push_back(x), rc[exit].push_back(P);
+            rv[1 - exit].push_back(x), rc[1 - exit].push_back(C_[i]);
+        }
+    }
+    uint32_t ids[2];
+    for (int s = 0; s < 2; ++s) {
+        out[s].first = uint32_t(fv.size());
+        out[s].count = uint32_t(rv[s].size());
+        out[s].lines = uint32_t(std::count_if(rc[s].begin(), rc[s].end(), [](int32_t c) { return c < 0; }));
+        fv.insert(fv.end(), rv[s].begin(), rv[s].end());
+        fc.insert(fc.end(), rc[s].begin(), rc[s].end());
+        ids[s] = uint32_t(frags.size());
+        frags.push_back(out[s]);
+    }
+    return {ids[0], ids[1]};
+}
+
+}  // namespace avis::bsp
