@@ -9,6 +9,7 @@
 #include "core/zbuffer.hpp"
 #include "scanline/scanline.hpp"
 #include "bsp/bsp.hpp"
+#include "bsp/depthsort.hpp"
 #include "shadowvol/shadowvol.hpp"
 #include "warnock/warnock.hpp"
 
@@ -19,6 +20,7 @@ std::vector<std::string> algorithm_names() {
     names.insert(names.end(), {"scanline", "scanline-zbuf"});
     names.push_back("bsp");
     names.push_back("warnock");
+    names.push_back("depthsort");
     return names;
 }
 
@@ -89,6 +91,12 @@ Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene
         }
         return PreparedAlgorithm{name, [t, threads](const RenderContext& s, Stats& st) { return render_bsp(*t, s, st, threads); }, t,
                                  [t, closed](const RenderContext& s, Stats& st) { return bsp_exact_map(*t, s, st, closed.get()); }};
+    }
+    if (name == "depthsort") {
+        auto in = prepare_depthsort(scene);
+        if (!in) return in.error();
+        auto d = std::make_shared<DepthSortInput>(std::move(*in));
+        return PreparedAlgorithm{name, [d, threads](const RenderContext& s, Stats& st) { return render_depthsort(*d, s, st, threads); }, d, {}};
     }
     if (name == "warnock")
         return PreparedAlgorithm{name, [threads](const RenderContext& s, Stats& st) { return render_warnock(s, st, threads); }, nullptr, {}};

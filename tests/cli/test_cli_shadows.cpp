@@ -84,7 +84,7 @@ TEST_CASE("shadow flags are checked before any work", "[cli][shadows]") {
 
 TEST_CASE("shadow mask of every algorithm matches the analytic shadow at pixel centres", "[cli][shadows]") {
     const fs::path scene = scene_file();
-    for (const char* algo : {"zbuffer", "raycast", "scanline", "scanline-zbuf", "bsp", "warnock"}) {
+    for (const char* algo : {"zbuffer", "raycast", "scanline", "scanline-zbuf", "bsp", "warnock", "depthsort"}) {
         INFO(algo);
         const fs::path mask = tmpdir() / (std::string("mask_") + algo + ".pfm");
         const fs::path ids = tmpdir() / (std::string("ids_") + algo + ".pfm");
