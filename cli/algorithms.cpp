@@ -39,8 +39,8 @@ Status check_algorithm(const std::string& name, const AlgoOptions& opt, bool exa
         auto o = BspOptions::parse(opt.bsp_heuristic);
         if (!o) return Error{"", 0, "--bsp-heuristic: " + o.error().what()};
     }
-    if (exact && name != "bsp" && name != "scanline")
-        return Error{"", 0, "--aa exact: --algo " + name + " has no exact producer (use --algo bsp or --algo scanline)"};
+    if (exact && name != "bsp" && name != "scanline" && name != "warnock")
+        return Error{"", 0, "--aa exact: --algo " + name + " has no exact producer (use --algo bsp, scanline or warnock)"};
     if (opt.cull_back_faces && !(exact && name == "bsp"))
         return Error{"", 0, "--cull-back-faces: only the exact BSP producer culls (--aa exact --algo bsp)"};
     return Ok{};
@@ -99,7 +99,8 @@ Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene
         return PreparedAlgorithm{name, [d, threads](const RenderContext& s, Stats& st) { return render_depthsort(*d, s, st, threads); }, d, {}};
     }
     if (name == "warnock")
-        return PreparedAlgorithm{name, [threads](const RenderContext& s, Stats& st) { return render_warnock(s, st, threads); }, nullptr, {}};
+        return PreparedAlgorithm{name, [threads](const RenderContext& s, Stats& st) { return render_warnock(s, st, threads); }, nullptr,
+                                 [](const RenderContext& s, Stats& st) { return warnock_exact_map(s, st); }};
     std::string known;
     for (const std::string& n : algorithm_names()) known += (known.empty() ? "" : ", ") + n;
     return Error{"", 0, "--algo '" + name + "': unknown algorithm (known: " + known + ")"};

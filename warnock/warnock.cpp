@@ -5,8 +5,8 @@
 #include "core/depth_tie.hpp"
 #include "core/fill.hpp"
 #include "core/predicates.hpp"
+#include "warnock/internal/depth.hpp"
 
-#include <CGAL/Interval_nt.h>
 #include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 
@@ -84,21 +84,7 @@ bool fill_sample(const ScreenFacet& f, int width, int i, int j, double& z) {
 namespace {
 
 using warnock::Category;
-using IA = CGAL::Interval_nt<false>;  // needs the rounding mode set upward (Protect_FPU_rounding)
-
-// A facet's depth plane: the three raster vertices of core/project's depth_triple (the tie rule's
-// plane), absent when the facet has no area.
-struct DepthPlane {
-    bool ok = false;
-    Vec3 p0, p1, p2;
-};
-
-IA plane_depth(const DepthPlane& P, const Vec2& s) {
-    const IA ax = IA(P.p1.x) - P.p0.x, ay = IA(P.p1.y) - P.p0.y, az = IA(P.p1.z) - P.p0.z;
-    const IA bx = IA(P.p2.x) - P.p0.x, by = IA(P.p2.y) - P.p0.y, bz = IA(P.p2.z) - P.p0.z;
-    const IA nx = ay * bz - az * by, ny = az * bx - ax * bz, nz = ax * by - ay * bx;
-    return IA(P.p0.z) - (nx * (IA(s.x) - P.p0.x) + ny * (IA(s.y) - P.p0.y)) / nz;
-}
+using warnock::DepthPlane;
 
 struct Counts {
     std::array<long long, 64> by_depth{};
@@ -126,8 +112,7 @@ public:
                     b[0] = std::min(b[0], v.p.x), b[1] = std::min(b[1], v.p.y), b[2] = std::max(b[2], v.p.x),
                     b[3] = std::max(b[3], v.p.y);
             std::copy(b, b + 4, box_[f].begin());
-            DepthPlane& P = plane_[f];
-            P.ok = depth_triple(proj.facets[f], P.p0, P.p1, P.p2);
+            plane_[f] = DepthPlane(proj.facets[f]);
         }
     }
 
@@ -163,8 +148,7 @@ public:
             double best = std::numeric_limits<double>::infinity();
             for (int g : around) {
                 if (!plane_[g].ok) continue;
-                CGAL::Protect_FPU_rounding<true> guard;
-                const double z = CGAL::to_double(plane_depth(plane_[g], mid));
+                const double z = warnock::approx_depth(plane_[g], mid);
                 if (f < 0 || z < best) f = g, best = z;
             }
             if (f >= 0) {
@@ -205,16 +189,7 @@ private:
     // -1: f nearer at s, +1: g nearer, 0: equal; the tie rule's planes, exact.
     int order(int f, int g, const Vec2& s, Counts& c) const {
         ++c.depth_tests;
-        {
-            CGAL::Protect_FPU_rounding<true> guard;
-            const IA d = plane_depth(plane_[f], s) - plane_depth(plane_[g], s);
-            if (d.inf() > 0) return 1;
-            if (d.sup() < 0) return -1;
-        }
-        ++c.exact_depth;
-        int o = 0;
-        DepthTieRule::compare_depth(proj_.facets[f], proj_.facets[g], s, o);
-        return o;
+        return warnock::depth_order(plane_[f], plane_[g], proj_.facets[f], proj_.facets[g], s, c.exact_depth);
     }
 
     // True when g is nowhere in front of f at the window's samples: f's plane is nearer at the

@@ -18,6 +18,7 @@
 
 #include "core/render.hpp"
 #include "core/samples.hpp"
+#include "core/exact/visible_map.hpp"
 
 namespace avis {
 
@@ -43,5 +44,13 @@ bool fill_sample(const ScreenFacet& f, int width, int i, int j, double& z);
 // Writes stats["warnock"]: windows by depth and by outcome, facet-window tests by category,
 // windows per pixel. The output does not depend on `threads` (0: all cores).
 SampleImage render_warnock(const RenderContext& ctx, Stats& stats, int threads = 0);
+
+// The exact variant (--aa exact --algo warnock, warnock/exact.cpp): windows subdivided with the
+// same exact categories against their closed rectangles, simple windows emitted whole (pixels of a
+// surrounding facet in front of all, the window cut by the one facet meeting it), and every pixel
+// that is not simple resolved as a polygon by clipping it with the front facet's convex pieces and
+// cutting it where two depth planes cross. The VisibleMap of the ctx's scene at its raster, with
+// transparent layers; stats["warnock_exact"]: windows, outcomes, regions, cuts.
+VisibleMap warnock_exact_map(const RenderContext& ctx, Stats& stats);
 
 }  // namespace avis
