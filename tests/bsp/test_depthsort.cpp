@@ -147,7 +147,8 @@ TEST_CASE("depth sort: transparent facets composite in depth order", "[depthsort
     // Ids (the nearest facet, transparent or not) as the z-buffer's; colours are composited in
     // the sorted order, which may differ from the z-buffer's per-sample order only at ties.
     const DepthSortInput in = prepare_depthsort(s).value();
-    const RenderContext ctx(s, camera_for(s, 140, 100), ShadingMode::phong);
+    const Camera cam = camera_for(s, 140, 100);
+    const RenderContext ctx(s, cam, ShadingMode::phong);
     const Comparison c = compare_with_zbuffer(
         ctx, [&](const RenderContext& x, Stats& st) { return render_depthsort(in, x, st); }, "depthsort");
     INFO(c.first);
