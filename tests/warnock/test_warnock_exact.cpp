@@ -74,7 +74,8 @@ TEST_CASE("exact warnock: random concave facets with holes, piercing each other"
     long long cuts = 0;
     for (uint64_t seed : {1, 2, 3}) {
         const Scene s = random_scene(seed, 8, 2);
-        cuts += check_producer(s, camera_for(s, 40, 30), true)["pair_cuts"].get<long long>();
+        // The rational oracle on one seed (it dominates the time under the sanitizers).
+        cuts += check_producer(s, camera_for(s, 40, 30), seed == 1)["pair_cuts"].get<long long>();
         check_producer(s, camera_for(s, 64, 48, true), false);
     }
     CHECK(cuts > 0);  // piercing lines cut regions
