@@ -77,6 +77,21 @@ run bench_peers.txt "$B/cli/avis" bench --peers "${BENCH_FLAGS[@]}" --data "$OUT
 run shadows.json "$B/bench/shadow_bench" --meshes "$DATA" "${SHADOW_FLAGS[@]}" --threads "$THREADS" --csv "$OUT/shadows.csv"
 # 5. The BSP build per heuristic.
 run bsp.json "$B/bench/bsp_bench" --meshes "$DATA" "${BSP_FLAGS[@]}"
+# 6. The course's other two families, depth sort (priority) and Warnock (subdivision), per mesh at
+#    one size, with their counters (--stats): windows per pixel, splits per piece; exact Warnock
+#    beside the exact BSP.
+FAMILY_SIZE=512x512
+[ "$QUICK" = 1 ] && FAMILY_SIZE=320x240
+for m in $PEER_MESHES; do
+  for a in zbuffer warnock depthsort; do
+    run "family_${m}_${a}.txt" "$B/cli/avis" render "$DATA/$m.off" --size "$FAMILY_SIZE" --algo "$a" --threads "$THREADS" \
+        --stats "$OUT/family_${m}_${a}.json" -o "$OUT/family.png" --quiet
+  done
+  for a in bsp warnock; do
+    run "family_${m}_exact_${a}.txt" "$B/cli/avis" render "$DATA/$m.off" --size "$FAMILY_SIZE" --aa exact --algo "$a" \
+        --threads "$THREADS" --stats "$OUT/family_${m}_exact_${a}.json" -o "$OUT/family.png" --quiet
+  done
+done
 
 python3 - "$OUT" "$BUILD_DIR" "$DOC" "$QUICK" <<'EOF'
 import csv, json, os, re, sys
@@ -305,6 +320,30 @@ if bj:
     if sc:
         md.append("Random triangle soups (%s): build time grows as n^%s, fragments as n^%s.\n\n" % (
             sc.get("heuristic"), fmt(sc.get("time_exponent")), fmt(sc.get("fragments_exponent"))))
+
+# Depth sort and Warnock.
+fam = sorted({n[len("family_"):].rsplit("_", 1)[0] for n in commands if n.startswith("family_") and "_exact_" not in n})
+if fam:
+    md.append("## Depth sort and Warnock\n")
+    first = next(iter(n for n in commands if n.startswith("family_")))
+    md.append(about(first, first_machine) + "\n")
+    md.append("`avis render MESH --algo A` (and `--aa exact --algo A`) at %s, fitted camera, Phong, no shadows, "
+              "one process per run (commands: `%s/commands.tsv`). Seconds: the whole render (`time.total` of "
+              "`--stats`, loading included); windows / px: `warnock.windows_per_pixel`; splits / piece: "
+              "`depthsort.splits_per_piece` (with swaps and cycles found).\n\n" % ("320x240" if quick else "512x512", out))
+    t = []
+    for m in fam:
+        def js(a):
+            return load("family_%s_%s.json" % (m, a)) or {}
+        z, w, d, eb, ew = js("zbuffer"), js("warnock"), js("depthsort"), js("exact_bsp"), js("exact_warnock")
+        tot = lambda j: j.get("time", {}).get("total")
+        ds = d.get("render", {}).get("depthsort", {})
+        t.append([m, z.get("scene", {}).get("facets", ""), fmt(tot(z)), fmt(tot(w)),
+                  fmt(w.get("render", {}).get("warnock", {}).get("windows_per_pixel")), fmt(tot(d)),
+                  fmt(ds.get("splits_per_piece")), ds.get("swaps", ""), ds.get("cycles", ""), fmt(tot(eb)), fmt(tot(ew)),
+                  fmt(ew.get("render", {}).get("warnock_exact", {}).get("windows_per_pixel"))])
+    md.append(table(["mesh", "facets", "zbuffer (s)", "warnock (s)", "windows / px", "depthsort (s)", "splits / piece",
+                     "swaps", "cycles", "exact bsp (s)", "exact warnock (s)", "exact windows / px"], t) + "\n")
 
 history = ""
 if os.path.exists(doc):
