@@ -100,7 +100,7 @@ Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene
     }
     if (name == "warnock")
         return PreparedAlgorithm{name, [threads](const RenderContext& s, Stats& st) { return render_warnock(s, st, threads); }, nullptr,
-                                 [](const RenderContext& s, Stats& st) { return warnock_exact_map(s, st); }};
+                                 [threads](const RenderContext& s, Stats& st) { return warnock_exact_map(s, st, threads); }};
     std::string known;
     for (const std::string& n : algorithm_names()) known += (known.empty() ? "" : ", ") + n;
     return Error{"", 0, "--algo '" + name + "': unknown algorithm (known: " + known + ")"};

@@ -25,6 +25,9 @@
 #include "core/predicates.hpp"
 #include "warnock/internal/depth.hpp"
 
+#include <tbb/parallel_invoke.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -44,6 +47,11 @@ using warnock::DepthPlane;
 struct ExactCounts {
     long long windows = 0, empty = 0, one_facet = 0, surrounding_in_front = 0, pixels = 0;
     long long regions = 0, pair_cuts = 0, candidate_changes = 0, guard = 0, exact_depth = 0;
+    void add(const ExactCounts& o) {
+        windows += o.windows, empty += o.empty, one_facet += o.one_facet, surrounding_in_front += o.surrounding_in_front;
+        pixels += o.pixels, regions += o.regions, pair_cuts += o.pair_cuts, candidate_changes += o.candidate_changes;
+        guard += o.guard, exact_depth += o.exact_depth;
+    }
 };
 
 struct PieceRef {
@@ -51,14 +59,14 @@ struct PieceRef {
     bool operator==(const PieceRef&) const = default;
 };
 
-class ExactWarnock {
-public:
-    ExactWarnock(const RenderContext& ctx, const ProjectedScene& proj, VisibleMapBuilder& out, ExactCounts& c)
-        : ctx_(ctx), proj_(proj), out_(out), c_(c), box_(proj.facets.size()), plane_(proj.facets.size()),
-          pieces_(proj.facets.size()), transparent_(proj.facets.size(), false) {
+// What every window task reads: per facet in view, its box, depth plane and convex pieces.
+struct Shared {
+    Shared(const RenderContext& ctx, const ProjectedScene& proj)
+        : ctx(ctx), proj(proj), box_(proj.facets.size()), plane_(proj.facets.size()), pieces_(proj.facets.size()),
+          transparent_(proj.facets.size(), false) {
         for (const std::vector<int>* l : {&proj.opaque, &proj.transparent})
             for (int f : *l) {
-                all_.push_back(f);
+                all.push_back(f);
                 transparent_[f] = l == &proj.transparent;
                 const ScreenFacet& sf = proj.facets[f];
                 std::array<double, 4>& b = box_[f];
@@ -77,8 +85,65 @@ public:
                 plane_[f] = DepthPlane(sf);
                 if (plane_[f].ok) convex_pieces(rings, pieces_[f]);  // a facet without area covers nothing
             }
-        std::sort(all_.begin(), all_.end());
+        std::sort(all.begin(), all.end());
     }
+    const RenderContext& ctx;
+    const ProjectedScene& proj;
+    std::vector<int> all;
+    std::vector<std::array<double, 4>> box_;
+    std::vector<DepthPlane> plane_;
+    std::vector<std::vector<Ring2>> pieces_;
+    std::vector<bool> transparent_;
+};
+
+// The regions a window task found, in the order found; replayed into the VisibleMapBuilder in
+// window order, so the map does not depend on the thread count.
+struct Out {
+    struct Rec {
+        int kind;  // 0 whole pixel, 1 convex region anywhere, 2 piece of pixel (i, j)
+        int i, j, facet, id;
+        uint32_t first, count, layer_first, layer_count;
+    };
+    std::vector<Rec> recs;
+    std::vector<Vec2> pts;
+    std::vector<VisibleLayer> layers;
+
+    void full(int i, int j, int facet, int id) { recs.push_back({0, i, j, facet, id, 0, 0, 0, 0}); }
+    void region(int kind, int i, int j, const std::vector<Vec2>& p, int facet, int id,
+                const std::vector<VisibleLayer>& l = {}) {
+        recs.push_back({kind, i, j, facet, id, uint32_t(pts.size()), uint32_t(p.size()), uint32_t(layers.size()),
+                        uint32_t(l.size())});
+        pts.insert(pts.end(), p.begin(), p.end());
+        layers.insert(layers.end(), l.begin(), l.end());
+    }
+    void append(const Out& o) {
+        for (Rec r : o.recs) {
+            r.first += uint32_t(pts.size());
+            r.layer_first += uint32_t(layers.size());
+            recs.push_back(r);
+        }
+        pts.insert(pts.end(), o.pts.begin(), o.pts.end());
+        layers.insert(layers.end(), o.layers.begin(), o.layers.end());
+    }
+    void replay(VisibleMapBuilder& b) const {
+        for (const Rec& r : recs) {
+            if (r.kind == 0) b.add_full_pixel(r.i, r.j, r.facet, r.id);
+            else if (r.kind == 1) b.add_convex_region(pts.data() + r.first, r.count, r.facet, r.id);
+            else
+                b.add_piece(r.i, r.j, pts.data() + r.first, r.count, r.facet, r.id,
+                            std::vector<VisibleLayer>(layers.begin() + r.layer_first,
+                                                      layers.begin() + r.layer_first + r.layer_count));
+        }
+    }
+};
+
+class ExactWarnock {
+public:
+    ExactWarnock(const Shared& sh, Out& out, ExactCounts& c)
+        : sh_(sh), ctx_(sh.ctx), proj_(sh.proj), out_(out), c_(c), all_(sh.all), box_(sh.box_), plane_(sh.plane_),
+          pieces_(sh.pieces_), transparent_(sh.transparent_) {}
+
+    bool parallel = true;
 
     void run() { window(0, 0, ctx_.camera().width, ctx_.camera().height, all_); }
 
@@ -126,8 +191,25 @@ private:
         }
         const int xm = X1 - X0 > 1 ? (X0 + X1) / 2 : X1, ym = Y1 - Y0 > 1 ? (Y0 + Y1) / 2 : Y1;
         const int quads[4][4] = {{X0, Y0, xm, ym}, {xm, Y0, X1, ym}, {X0, ym, xm, Y1}, {xm, ym, X1, Y1}};
-        for (const auto& w : quads)
-            if (w[0] < w[2] && w[1] < w[3]) window(w[0], w[1], w[2], w[3], list);
+        if (!(parallel && size_t(X1 - X0) * size_t(Y1 - Y0) >= 4096)) {
+            for (const auto& w : quads)
+                if (w[0] < w[2] && w[1] < w[3]) window(w[0], w[1], w[2], w[3], list);
+            return;
+        }
+        // Large windows: the quarters in parallel, each into its own output, appended in order.
+        Out outs[4];
+        ExactCounts counts[4];
+        auto child = [&](int q) {
+            const int* w = quads[q];
+            if (!(w[0] < w[2] && w[1] < w[3])) return;
+            ExactWarnock sub(sh_, outs[q], counts[q]);
+            sub.window(w[0], w[1], w[2], w[3], list);
+        };
+        tbb::parallel_invoke([&] { child(0); }, [&] { child(1); }, [&] { child(2); }, [&] { child(3); });
+        for (int q = 0; q < 4; ++q) {
+            out_.append(outs[q]);
+            c_.add(counts[q]);
+        }
     }
 
     int order(int f, int g, const Vec2& s) {
@@ -149,7 +231,7 @@ private:
 
     void full(int f, int X0, int Y0, int X1, int Y1) {
         for (int j = Y0; j < Y1; ++j)
-            for (int i = X0; i < X1; ++i) out_.add_full_pixel(i, j, f, proj_.facets[f].id);
+            for (int i = X0; i < X1; ++i) out_.full(i, j, f, proj_.facets[f].id);
     }
 
     // A ring for the closed rectangle, counter-clockwise (orient2d > 0 inside), edges on the grid.
@@ -184,7 +266,7 @@ private:
             if (empty) continue;
             std::vector<Vec2> pts;
             for (const Vtx& v : cur) pts.push_back(v.p);
-            out_.add_convex_region(pts.data(), pts.size(), f, proj_.facets[f].id);
+            out_.region(1, 0, 0, pts, f, proj_.facets[f].id);
         }
     }
 
@@ -239,7 +321,7 @@ private:
         std::vector<Vec2> pts;
         for (const Vtx& v : R) pts.push_back(v.p);
         ++c_.regions;
-        out_.add_piece(pi_, pj_, pts.data(), pts.size(), facet, facet < 0 ? -1 : proj_.facets[facet].id, layers);
+        out_.region(2, pi_, pj_, pts, facet, facet < 0 ? -1 : proj_.facets[facet].id, layers);
     }
 
     static std::vector<PieceRef> without(const std::vector<PieceRef>& l, int facet) {
@@ -395,15 +477,16 @@ private:
         resolve(R, without(meet, F.facet), more, nullptr, depth + 1);
     }
 
+    const Shared& sh_;
     const RenderContext& ctx_;
     const ProjectedScene& proj_;
-    VisibleMapBuilder& out_;
+    Out& out_;
     ExactCounts& c_;
-    std::vector<int> all_;
-    std::vector<std::array<double, 4>> box_;
-    std::vector<DepthPlane> plane_;
-    std::vector<std::vector<Ring2>> pieces_;
-    std::vector<bool> transparent_;
+    const std::vector<int>& all_;
+    const std::vector<std::array<double, 4>>& box_;
+    const std::vector<DepthPlane>& plane_;
+    const std::vector<std::vector<Ring2>>& pieces_;
+    const std::vector<bool>& transparent_;
     std::vector<Line> lines_;
     std::map<std::pair<int, int>, int32_t> pair_tags_;
     std::vector<int> scratch_;
@@ -412,23 +495,32 @@ private:
 
 }  // namespace
 
-VisibleMap warnock_exact_map(const RenderContext& ctx, Stats& stats) {
+VisibleMap warnock_exact_map(const RenderContext& ctx, Stats& stats, int threads) {
     const Camera& cam = ctx.camera();
     ProjectedScene proj;
     {
         PhaseTimer t(stats, "project");
         proj = project_scene(ctx);
     }
-    VisibleMapBuilder builder(cam.width, cam.height);
     ExactCounts c;
+    Out out;
     {
         PhaseTimer t(stats, "warnock_exact");
-        ExactWarnock w(ctx, proj, builder, c);
-        w.run();
+        const Shared sh(ctx, proj);
+        ExactWarnock w(sh, out, c);
+        w.parallel = threads != 1;
+        if (threads > 1) {
+            tbb::task_arena arena(threads);
+            arena.execute([&] { w.run(); });
+        } else {
+            w.run();
+        }
     }
     VisibleMap map;
     {
         PhaseTimer t(stats, "warnock_exact_assemble");
+        VisibleMapBuilder builder(cam.width, cam.height);
+        out.replay(builder);
         map = builder.finish();
     }
     stats["warnock_exact"] = {{"windows", c.windows},

@@ -50,7 +50,8 @@ SampleImage render_warnock(const RenderContext& ctx, Stats& stats, int threads =
 // surrounding facet in front of all, the window cut by the one facet meeting it), and every pixel
 // that is not simple resolved as a polygon by clipping it with the front facet's convex pieces and
 // cutting it where two depth planes cross. The VisibleMap of the ctx's scene at its raster, with
-// transparent layers; stats["warnock_exact"]: windows, outcomes, regions, cuts.
-VisibleMap warnock_exact_map(const RenderContext& ctx, Stats& stats);
+// transparent layers; stats["warnock_exact"]: windows, outcomes, regions, cuts. Windows of 4096
+// pixels or more resolve their quarters in parallel; the map does not depend on `threads`.
+VisibleMap warnock_exact_map(const RenderContext& ctx, Stats& stats, int threads = 0);
 
 }  // namespace avis

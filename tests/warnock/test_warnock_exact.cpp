@@ -121,3 +121,23 @@ TEST_CASE("exact warnock: transparent facets are layers over what lies behind", 
     for (size_t f = 0; f < s.facets.size(); f += 3) s.facets[f].material = 1;
     check_producer(s, camera_for(s, 40, 30), true);
 }
+
+TEST_CASE("exact warnock: the map does not depend on the thread count", "[warnock][exact]") {
+    const Scene s = random_scene(4, 12, 2);
+    const Camera cam = camera_for(s, 128, 96);  // windows of 4096 pixels and more: quarters in parallel
+    const RenderContext ctx(s, cam, ShadingMode::flat);
+    Stats a, b;
+    const VisibleMap one = warnock_exact_map(ctx, a, 1), all = warnock_exact_map(ctx, b, 0);
+    CHECK(a["warnock_exact"] == b["warnock_exact"]);
+    REQUIRE(one.pixel_first == all.pixel_first);
+    Ring2 ra, rb;
+    for (size_t p = 0; p < one.pixel_count(); ++p)
+        for (uint32_t r = one.begin(p); r < one.end(p); ++r) {
+            const VisibleRegion &x = one.regions[r], &y = all.regions[r];
+            CHECK(x.facet == y.facet);
+            CHECK(x.layer_count == y.layer_count);
+            one.ring(p, x, ra);
+            all.ring(p, y, rb);
+            CHECK(ra == rb);
+        }
+}
