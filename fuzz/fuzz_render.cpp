@@ -1,8 +1,9 @@
 // libFuzzer target: the whole render of a tiny scene. The bytes are an OFF file; its facets are
 // rendered at 16x16 from a fitted camera (and from a camera inside the scene) with the z-buffer,
-// the ray caster, the scanline (both modes) and the BSP painter. Every id must be -1 or a facet
-// id; and as the scanline and the BSP share core's fill with the z-buffer, their ids must equal
-// the z-buffer's except at exact depth ties (core/depth_tie.hpp) - a broken promise traps.
+// the ray caster, the scanline (both modes), the BSP painter, the depth sort and Warnock's
+// subdivision. Every id must be -1 or a facet id; and as the scanline, the BSP, the depth sort and
+// Warnock share core's fill with the z-buffer, their ids must equal the z-buffer's except at exact
+// depth ties (core/depth_tie.hpp) - a broken promise traps.
 #include "fuzz_common.hpp"
 
 #include "core/depth_tie.hpp"
@@ -10,7 +11,9 @@
 #include "core/samples.hpp"
 #include "core/zbuffer.hpp"
 #include "bsp/bsp.hpp"
+#include "bsp/depthsort.hpp"
 #include "scanline/scanline.hpp"
+#include "warnock/warnock.hpp"
 
 #include <cstdlib>
 
@@ -54,6 +57,15 @@ void render_all(const Scene& sc, const CameraSpec& spec) {
         check_ids(b, sc);
         if (compare) check_against(zb, b, rule);
     }
+    auto ds = prepare_depthsort(sc);
+    if (ds) {
+        const SampleImage d = render_depthsort(*ds, sh, st, 1);
+        check_ids(d, sc);
+        if (compare) check_against(zb, d, rule);
+    }
+    const SampleImage w = render_warnock(sh, st, 1);
+    check_ids(w, sc);
+    if (compare) check_against(zb, w, rule);
 }
 
 }  // namespace

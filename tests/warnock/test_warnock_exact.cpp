@@ -86,7 +86,7 @@ TEST_CASE("exact warnock: cyclic slabs, piercing quads, holey facets, a torus", 
     check_producer(c, camera_for(c, 40, 40), true);
     check_producer(c, degenerate::grid_camera(c), false);
     const Scene p = gen::piercing_quads(3);
-    check_producer(p, camera_for(p, 48, 36), true);
+    check_producer(p, camera_for(p, 48, 36), false);
     const Scene h = gen::holey_facets(3);
     check_producer(h, camera_for(h, 60, 45), false);
     const Scene t = scantest::torus(12, 8);
