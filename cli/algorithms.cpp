@@ -9,8 +9,10 @@
 #include "core/zbuffer.hpp"
 #include "scanline/scanline.hpp"
 #include "bsp/bsp.hpp"
+#include "bsp/depthsort.hpp"
 #include "bsp/tiles.hpp"
 #include "shadowvol/shadowvol.hpp"
+#include "warnock/warnock.hpp"
 
 namespace avis::cli {
 
@@ -18,6 +20,8 @@ std::vector<std::string> algorithm_names() {
     std::vector<std::string> names{"zbuffer", "raycast"};
     names.insert(names.end(), {"scanline", "scanline-zbuf"});
     names.push_back("bsp");
+    names.push_back("warnock");
+    names.push_back("depthsort");
     names.push_back("tiles");
     return names;
 }
@@ -59,8 +63,8 @@ Status check_algorithm(const std::string& name, const AlgoOptions& opt, bool exa
         auto o = BspOptions::parse(opt.bsp_heuristic);
         if (!o) return Error{"", 0, "--bsp-heuristic: " + o.error().what()};
     }
-    if (exact && name != "bsp" && name != "scanline" && name != "tiles")
-        return Error{"", 0, "--aa exact: --algo " + name + " has no exact producer (use --algo tiles, bsp or scanline)"};
+    if (exact && name != "bsp" && name != "scanline" && name != "tiles" && name != "warnock")
+        return Error{"", 0, "--aa exact: --algo " + name + " has no exact producer (use --algo tiles, bsp, scanline or warnock)"};
     if (!exact && name == "tiles")
         return Error{"", 0, "--algo tiles: exact coverage by tiles is an exact producer only (use it with --aa exact)"};
     if (opt.cull_back_faces && !(exact && (name == "bsp" || name == "tiles")))
@@ -106,6 +110,15 @@ Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene
         return PreparedAlgorithm{name, [t, threads](const RenderContext& s, Stats& st) { return render_bsp(*t, s, st, threads); }, t,
                                  [t, closed](const RenderContext& s, Stats& st) { return bsp_exact_map(*t, s, st, closed.get()); }};
     }
+    if (name == "depthsort") {
+        auto in = prepare_depthsort(scene);
+        if (!in) return in.error();
+        auto d = std::make_shared<DepthSortInput>(std::move(*in));
+        return PreparedAlgorithm{name, [d, threads](const RenderContext& s, Stats& st) { return render_depthsort(*d, s, st, threads); }, d, {}};
+    }
+    if (name == "warnock")
+        return PreparedAlgorithm{name, [threads](const RenderContext& s, Stats& st) { return render_warnock(s, st, threads); }, nullptr,
+                                 [threads](const RenderContext& s, Stats& st) { return warnock_exact_map(s, st, threads); }};
     if (name == "tiles") {
         TilesOptions to;
         if (!opt.bsp_heuristic.empty()) {

@@ -90,6 +90,21 @@ run scale_pixels.txt "$B/cli/avis" bench --algos tiles --aa exact --shadows none
 for t in 1 2; do
   run "exact_large_t$t.json" "$B/bench/exact_bench" --gen "$SCALE_1M" 1024x1024 --order tiles --cull-both --repeat 1 --threads "$t"
 done
+# 7. The course's other two families, depth sort (priority) and Warnock (subdivision), per mesh at
+#    one size, with their counters (--stats): windows per pixel, splits per piece; exact Warnock
+#    beside the exact BSP.
+FAMILY_SIZE=512x512
+[ "$QUICK" = 1 ] && FAMILY_SIZE=320x240
+for m in $PEER_MESHES; do
+  for a in zbuffer warnock depthsort; do
+    run "family_${m}_${a}.txt" "$B/cli/avis" render "$DATA/$m.off" --size "$FAMILY_SIZE" --algo "$a" --threads "$THREADS" \
+        --stats "$OUT/family_${m}_${a}.json" -o "$OUT/family.png" --quiet
+  done
+  for a in tiles bsp warnock; do
+    run "family_${m}_exact_${a}.txt" "$B/cli/avis" render "$DATA/$m.off" --size "$FAMILY_SIZE" --aa exact --algo "$a" \
+        --threads "$THREADS" --stats "$OUT/family_${m}_exact_${a}.json" -o "$OUT/family.png" --quiet
+  done
+done
 
 python3 - "$OUT" "$BUILD_DIR" "$DOC" "$QUICK" <<'EOF'
 import csv, json, os, re, sys
@@ -359,6 +374,30 @@ if sf or sp:
                   "2-thread process (scene generated in memory, both runs): %s MiB.\n\n" % peak)
         md.append(table(["scene", "facets", "threads", "back faces culled", "project", "visibility", "merge",
                          "resolve", "total (s)", "CPU s"], t) + "\n")
+
+# Depth sort and Warnock.
+fam = sorted({n[len("family_"):].rsplit("_", 1)[0] for n in commands if n.startswith("family_") and "_exact_" not in n})
+if fam:
+    md.append("## Depth sort and Warnock\n")
+    first = next(iter(n for n in commands if n.startswith("family_")))
+    md.append(about(first, first_machine) + "\n")
+    md.append("`avis render MESH --algo A` (and `--aa exact --algo A`) at %s, fitted camera, Phong, no shadows, "
+              "one process per run (commands: `%s/commands.tsv`). Seconds: the whole render (`time.total` of "
+              "`--stats`, loading included); windows / px: `warnock.windows_per_pixel`; splits / piece: "
+              "`depthsort.splits_per_piece` (with swaps and cycles found).\n\n" % ("320x240" if quick else "512x512", out))
+    t = []
+    for m in fam:
+        def js(a):
+            return load("family_%s_%s.json" % (m, a)) or {}
+        z, w, d, et, eb, ew = js("zbuffer"), js("warnock"), js("depthsort"), js("exact_tiles"), js("exact_bsp"), js("exact_warnock")
+        tot = lambda j: j.get("time", {}).get("total")
+        ds = d.get("render", {}).get("depthsort", {})
+        t.append([m, z.get("scene", {}).get("facets", ""), fmt(tot(z)), fmt(tot(w)),
+                  fmt(w.get("render", {}).get("warnock", {}).get("windows_per_pixel")), fmt(tot(d)),
+                  fmt(ds.get("splits_per_piece")), ds.get("swaps", ""), ds.get("cycles", ""), fmt(tot(et)), fmt(tot(eb)), fmt(tot(ew)),
+                  fmt(ew.get("render", {}).get("warnock_exact", {}).get("windows_per_pixel"))])
+    md.append(table(["mesh", "facets", "zbuffer (s)", "warnock (s)", "windows / px", "depthsort (s)", "splits / piece",
+                     "swaps", "cycles", "exact tiles (s)", "exact bsp (s)", "exact warnock (s)", "exact windows / px"], t) + "\n")
 
 history = ""
 if os.path.exists(doc):
