@@ -12,6 +12,7 @@
 #include "core/exact/coverage.hpp"
 
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
@@ -558,8 +559,11 @@ VisibleMap tiles_exact_map(const RenderContext& ctx, Stats& stats, const TilesOp
     double merge_s = 0;
     {
         PhaseTimer t(stats, "visibility");
+        // One arena for all bands (a new one per band leaves its workers idle while they join).
+        tbb::task_arena arena(opt.threads > 1 ? opt.threads : tbb::task_arena::automatic);
+        arena.execute([&] {
         for (int band = 0; band < ty; ++band) {
-            parallel_for_each(size_t(tx), opt.threads, [&](size_t col) {
+            parallel_for_each(size_t(tx), opt.threads == 1 ? 1 : 0, [&](size_t col) {
                 const size_t k = size_t(band) * tx + col;
                 maps[col] = run_tile(ctx, pr, bin.data() + bin_first[k], bin_first[k + 1] - bin_first[k], int(col) * T,
                                      band * T, T, opt.bsp, accs.local(), tstats[col] = {});
@@ -569,6 +573,7 @@ VisibleMap tiles_exact_map(const RenderContext& ctx, Stats& stats, const TilesOp
             append_band(maps, band * T, std::min(H, band * T + T), T, map);
             merge_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - m0).count();
         }
+        });
         map.pixel_first[size_t(W) * H] = uint32_t(map.regions.size());
     }
     stats["time"]["merge"] = merge_s;
