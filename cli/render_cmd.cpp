@@ -11,6 +11,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -94,6 +95,12 @@ int cmd_render(const RenderArgs& a) {
         auto s = load_scene(a.input, *lights, *shading != ShadingMode::flat);
         if (!s) return fail(s.error().what());
         scene = std::move(*s);
+    }
+    if (!a.input.empty()) {  // the load rate, in bytes of the input file (a scene file: its own bytes)
+        std::error_code ec;
+        const auto bytes = std::filesystem::file_size(a.input, ec);
+        const double sec = stats["time"]["load"].get<double>();
+        if (!ec) stats["load"] = {{"bytes", bytes}, {"mb_per_second", sec > 0 ? double(bytes) / 1e6 / sec : 0.0}};
     }
     const Bounds bounds = scene.bounds();
     for (const std::string& w : scene.report.warnings)

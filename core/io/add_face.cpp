@@ -70,7 +70,8 @@ void add_face(Scene& scene, int id, std::vector<Ring3> rings, int material, int 
         }
 
     if (exact::collinear(rings)) ++rep.zero_area;
-    if (exact::coplanar(rings)) {
+    // Three points always lie on one plane.
+    if ((rings.size() == 1 && rings[0].size() == 3) || exact::coplanar(rings)) {
         scene.facets.push_back(Facet{id, material, object, std::move(rings), std::move(normals), std::move(uvs)});
         return;
     }

@@ -9,6 +9,11 @@
 #include <filesystem>
 #include <fstream>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 namespace avis {
 namespace {
 
@@ -39,6 +44,48 @@ Result<std::string> read_file_bytes(const std::string& path) {
     return data;
 }
 
+MappedFile& MappedFile::operator=(MappedFile&& o) noexcept {
+    if (this != &o) {
+        if (data_) munmap(data_, size_);
+        data_ = o.data_, size_ = o.size_;
+        o.data_ = nullptr, o.size_ = 0;
+    }
+    return *this;
+}
+
+MappedFile::~MappedFile() {
+    if (data_) munmap(data_, size_);
+}
+
+Result<MappedFile> map_file(const std::string& path) {
+    std::error_code ec;
+    const auto st = std::filesystem::status(path, ec);
+    if (ec || !std::filesystem::exists(st)) return Error{path, 0, "cannot open: no such file"};
+    if (std::filesystem::is_directory(st)) return Error{path, 0, "cannot open: is a directory"};
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return Error{path, 0, std::string("cannot open: ") + std::strerror(errno)};
+    struct stat sb;
+    if (fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode)) {
+        ::close(fd);
+        return Error{path, 0, "cannot read: not a regular file"};
+    }
+    MappedFile f;
+    if (sb.st_size > 0) {
+        // MAP_POPULATE maps every page now: one pass through the page cache instead of a fault
+        // per page while parsing.
+        void* p = mmap(nullptr, size_t(sb.st_size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+        const int err = errno;
+        ::close(fd);
+        if (p == MAP_FAILED) return Error{path, 0, std::string("cannot read: ") + std::strerror(err)};
+        madvise(p, size_t(sb.st_size), MADV_SEQUENTIAL);
+        f.data_ = p;
+        f.size_ = size_t(sb.st_size);
+    } else {
+        ::close(fd);
+    }
+    return f;
+}
+
 Result<MeshSoup> read_mesh_soup(const std::string& path) {
     const std::string ext = lower_extension(path);
     Result<MeshSoup> (*parse)(const std::string&, std::string_view) = nullptr;
@@ -49,9 +96,9 @@ Result<MeshSoup> read_mesh_soup(const std::string& path) {
     else if (ext == ".om") parse = parse_om;
     else
         return Error{path, 0, "unknown mesh format '" + ext + "' (expected .obj, .off, .ply, .stl, .om or a .json scene)"};
-    auto data = read_file_bytes(path);
+    auto data = map_file(path);
     if (!data) return data.error();
-    return parse(path, *data);
+    return parse(path, data->view());
 }
 
 void add_soup(Scene& scene, const MeshSoup& m, int id_base, int material, int object, const Mat4& transform) {
@@ -72,8 +119,9 @@ void add_soup(Scene& scene, const MeshSoup& m, int id_base, int material, int ob
     scene.report.warnings.insert(scene.report.warnings.end(), m.warnings.begin(), m.warnings.end());
     scene.facets.reserve(scene.facets.size() + m.faces.size());
     for (size_t f = 0; f < m.faces.size(); ++f) {
-        const std::vector<int>& face = m.faces[f];
-        Ring3 ring;
+        const std::span<const int> face = m.faces[f];
+        std::vector<Ring3> rings(1);
+        Ring3& ring = rings[0];
         ring.reserve(face.size());
         for (int v : face) ring.push_back(point(m.points[size_t(v)]));
         std::vector<std::vector<Vec3>> nr;
@@ -86,7 +134,7 @@ void add_soup(Scene& scene, const MeshSoup& m, int id_base, int material, int ob
             uv.emplace_back();
             for (int i : m.face_uvs[f]) uv[0].push_back(m.uvs[size_t(i)]);
         }
-        add_face(scene, id_base + int(f), {std::move(ring)}, material, object, std::move(nr), std::move(uv));
+        add_face(scene, id_base + int(f), std::move(rings), material, object, std::move(nr), std::move(uv));
     }
 }
 

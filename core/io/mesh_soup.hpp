@@ -6,20 +6,63 @@
 #include "core/error.hpp"
 #include "core/geometry.hpp"
 
+#include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace avis {
 
+// A list of faces, each a list of indices, stored as one index array and the offset where each
+// face starts (no allocation per face). A face is built by add() and closed by end_face().
+class FaceList {
+public:
+    size_t size() const { return start_.size() - 1; }
+    bool empty() const { return size() == 0; }
+    size_t corners() const { return idx_.size(); }
+    std::span<const int> operator[](size_t f) const {
+        return {idx_.data() + start_[f], size_t(start_[f + 1] - start_[f])};
+    }
+    void reserve(size_t faces, size_t corners) {
+        start_.reserve(faces + 1);
+        idx_.reserve(corners);
+    }
+    void add(int i) { idx_.push_back(i); }
+    void end_face() { start_.push_back(idx_.size()); }
+    void push_back(std::span<const int> face) {
+        idx_.insert(idx_.end(), face.begin(), face.end());
+        end_face();
+    }
+    size_t open_size() const { return idx_.size() - start_.back(); }  // indices of the face being built
+
+    class iterator {
+    public:
+        iterator(const FaceList* l, size_t f) : l_(l), f_(f) {}
+        std::span<const int> operator*() const { return (*l_)[f_]; }
+        iterator& operator++() { return ++f_, *this; }
+        bool operator==(const iterator& o) const { return f_ == o.f_; }
+    private:
+        const FaceList* l_;
+        size_t f_;
+    };
+    iterator begin() const { return {this, 0}; }
+    iterator end() const { return {this, size()}; }
+    bool operator==(const FaceList& o) const { return start_ == o.start_ && idx_ == o.idx_; }
+
+private:
+    std::vector<int> idx_;
+    std::vector<uint64_t> start_{0};
+};
+
 struct MeshSoup {
     std::vector<Vec3> points;
-    std::vector<std::vector<int>> faces;  // indices into points, all in range
+    FaceList faces;  // indices into points, all in range
     // Attribute tables and, per face, one index per corner into them; a face's list is empty when
     // the file gives the attribute for some corners only (or not at all).
     std::vector<Vec3> normals;
     std::vector<Vec2> uvs;
-    std::vector<std::vector<int>> face_normals, face_uvs;
+    FaceList face_normals, face_uvs;
     std::vector<std::string> warnings;  // tolerated oddities, e.g. content after the declared faces
 };
 
@@ -47,5 +90,24 @@ void add_soup(Scene& scene, const MeshSoup& m, int id_base, int material, int ob
 
 // The whole content of a file; the error names the file and says why it could not be read.
 Result<std::string> read_file_bytes(const std::string& path);
+
+// A file's content mapped read-only into memory (mmap, pages populated at once), unmapped when
+// destroyed; the same checks and errors as read_file_bytes.
+class MappedFile {
+public:
+    MappedFile() = default;
+    MappedFile(MappedFile&& o) noexcept : data_(o.data_), size_(o.size_) { o.data_ = nullptr, o.size_ = 0; }
+    MappedFile& operator=(MappedFile&& o) noexcept;
+    MappedFile(const MappedFile&) = delete;
+    MappedFile& operator=(const MappedFile&) = delete;
+    ~MappedFile();
+    std::string_view view() const { return {static_cast<const char*>(data_), size_}; }
+
+private:
+    friend Result<MappedFile> map_file(const std::string& path);
+    void* data_ = nullptr;
+    size_t size_ = 0;
+};
+Result<MappedFile> map_file(const std::string& path);
 
 }  // namespace avis

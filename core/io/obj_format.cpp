@@ -53,11 +53,11 @@ Result<MeshSoup> parse_obj(const std::string& path, std::string_view text) {
     auto fail = [&](int line, std::string msg) { return Error{path, line, std::move(msg)}; };
     TextScanner sc(text);
     MeshSoup m;
-    struct Pending {
-        std::vector<Corner> corners;
-        int line;
-    };
-    std::vector<Pending> faces;
+    // The faces' corners, resolved once every element is known: face i is corners
+    // [starts[i], starts[i + 1]) of the statement on lines[i].
+    std::vector<Corner> corners;
+    std::vector<size_t> starts{0};
+    std::vector<int> lines;
     std::string_view tok;
     bool first = true;
 
@@ -71,8 +71,8 @@ Result<MeshSoup> parse_obj(const std::string& path, std::string_view text) {
             const char* what = is_v ? "vertex" : is_vn ? "normal" : "texture coordinate";
             double c[3] = {0, 0, 0};
             int k = 0;
-            while (k < 3 && sc.next_on_line(tok)) {
-                if (!parse_double(tok, c[k])) return fail(line, std::string(what) + ": bad number " + quoted(tok));
+            for (int got; k < 3 && (got = sc.number(c[k], tok, false));) {
+                if (got < 0) return fail(line, std::string(what) + ": bad number " + quoted(tok));
                 if (!std::isfinite(c[k])) return fail(line, std::string(what) + ": " + quoted(tok) + " is not finite");
                 ++k;
             }
@@ -85,7 +85,6 @@ Result<MeshSoup> parse_obj(const std::string& path, std::string_view text) {
             else if (is_vn) m.normals.emplace_back(c[0], c[1], c[2]);
             else m.uvs.emplace_back(c[0], c[1]);
         } else if (tok == "f" || tok == "fo") {
-            Pending p{{}, line};
             while (sc.next_on_line(tok)) {
                 Corner c;
                 if (!split_corner(tok, c))
@@ -103,11 +102,12 @@ Result<MeshSoup> parse_obj(const std::string& path, std::string_view text) {
                                               std::to_string(counts[k]) + " defined so far");
                     *slots[k] = r;
                 }
-                if (p.corners.size() >= kMaxElements) return fail(line, "face with too many vertices");
-                p.corners.push_back(c);
+                if (corners.size() - starts.back() >= kMaxElements) return fail(line, "face with too many vertices");
+                corners.push_back(c);
             }
-            faces.push_back(std::move(p));
-            if (faces.size() >= kMaxElements) return fail(line, "more than " + std::to_string(kMaxElements) + " faces");
+            starts.push_back(corners.size());
+            lines.push_back(line);
+            if (lines.size() >= kMaxElements) return fail(line, "more than " + std::to_string(kMaxElements) + " faces");
         }
         sc.skip_line();
     }
@@ -116,29 +116,32 @@ Result<MeshSoup> parse_obj(const std::string& path, std::string_view text) {
 
     // Positive indices may refer to elements defined later in the file (as OpenMesh allows).
     const int64_t nv = int64_t(m.points.size()), nt = int64_t(m.uvs.size()), nn = int64_t(m.normals.size());
-    m.faces.reserve(faces.size());
-    for (const Pending& p : faces) {
-        std::vector<int> f, ft, fn;
-        bool all_t = !p.corners.empty(), all_n = !p.corners.empty();
-        for (const Corner& c : p.corners) {
+    m.faces.reserve(lines.size(), corners.size());
+    m.face_uvs.reserve(lines.size(), nt ? corners.size() : 0);
+    m.face_normals.reserve(lines.size(), nn ? corners.size() : 0);
+    for (size_t i = 0; i < lines.size(); ++i) {
+        const int line = lines[i];
+        bool all_t = starts[i + 1] > starts[i], all_n = all_t;
+        for (size_t j = starts[i]; j < starts[i + 1]; ++j) {
+            const Corner& c = corners[j];
             if (c.v > nv)
-                return fail(p.line, "face: vertex index " + std::to_string(c.v) + " out of range (the file has " +
+                return fail(line, "face: vertex index " + std::to_string(c.v) + " out of range (the file has " +
                                         std::to_string(nv) + " vertices)");
             if (c.t > nt)
-                return fail(p.line, "face: texture coordinate index " + std::to_string(c.t) +
+                return fail(line, "face: texture coordinate index " + std::to_string(c.t) +
                                         " out of range (the file has " + std::to_string(nt) + ")");
             if (c.n > nn)
-                return fail(p.line, "face: normal index " + std::to_string(c.n) + " out of range (the file has " +
+                return fail(line, "face: normal index " + std::to_string(c.n) + " out of range (the file has " +
                                         std::to_string(nn) + ")");
-            f.push_back(int(c.v - 1));
+            m.faces.add(int(c.v - 1));
             all_t = all_t && c.t > 0;
             all_n = all_n && c.n > 0;
-            ft.push_back(int(c.t - 1));
-            fn.push_back(int(c.n - 1));
         }
-        m.faces.push_back(std::move(f));
-        m.face_uvs.push_back(all_t ? std::move(ft) : std::vector<int>{});
-        m.face_normals.push_back(all_n ? std::move(fn) : std::vector<int>{});
+        m.faces.end_face();
+        for (size_t j = starts[i]; all_t && j < starts[i + 1]; ++j) m.face_uvs.add(int(corners[j].t - 1));
+        for (size_t j = starts[i]; all_n && j < starts[i + 1]; ++j) m.face_normals.add(int(corners[j].n - 1));
+        m.face_uvs.end_face();
+        m.face_normals.end_face();
     }
     return m;
 }

@@ -52,27 +52,28 @@ Result<MeshSoup> parse_off(const std::string& path, std::string_view text) {
     m.points.reserve(size_t(nv));
     if (has_n) m.normals.reserve(size_t(nv));
     if (has_st) m.uvs.reserve(size_t(nv));
+    std::vector<double> rest;
     for (int64_t i = 0; i < nv; ++i) {
         double c[3];
         for (int k = 0; k < 3; ++k) {
-            if (k == 0 ? !sc.next(tok) : !sc.next_on_line(tok)) {
+            const int got = sc.number(c[k], tok, k == 0);
+            if (got == 0) {
                 if (k == 0 && sc.at_end())
                     return fail(sc.cur_line(), "truncated: expected " + std::to_string(nv) + " vertices, found " +
                                                    std::to_string(i));
                 return fail(sc.cur_line(), "vertex " + std::to_string(i) + ": expected 3 coordinates, found " +
                                                std::to_string(k));
             }
-            if (!parse_double(tok, c[k])) return fail(sc.line(), "vertex " + std::to_string(i) + ": bad coordinate " + quoted(tok));
+            if (got < 0) return fail(sc.line(), "vertex " + std::to_string(i) + ": bad coordinate " + quoted(tok));
             if (!std::isfinite(c[k]))
                 return fail(sc.line(), "vertex " + std::to_string(i) + ": coordinate " + quoted(tok) + " is not finite");
         }
         const int vline = sc.line();
         m.points.emplace_back(c[0], c[1], c[2]);
         // The rest of the line: [normal] [colour] [texcoord].
-        std::vector<double> rest;
-        while (sc.next_on_line(tok)) {
-            double x;
-            if (!parse_double(tok, x)) return fail(sc.line(), "vertex " + std::to_string(i) + ": bad number " + quoted(tok));
+        rest.clear();
+        for (double x; int got = sc.number(x, tok, false);) {
+            if (got < 0) return fail(sc.line(), "vertex " + std::to_string(i) + ": bad number " + quoted(tok));
             rest.push_back(x);
         }
         if (has_n) {
@@ -87,40 +88,39 @@ Result<MeshSoup> parse_off(const std::string& path, std::string_view text) {
         sc.skip_line();
     }
 
-    m.faces.reserve(size_t(nf));
+    // Corners: a guess from the bytes left (a triangle line takes at least 8), capped by the count.
+    m.faces.reserve(size_t(nf), std::min<size_t>(size_t(nf) * 3, sc.remaining() / 2 + 1));
     for (int64_t f = 0; f < nf; ++f) {
-        if (!sc.next(tok))
-            return fail(sc.cur_line(), "truncated: expected " + std::to_string(nf) + " faces, found " + std::to_string(f));
         int64_t n;
-        if (!parse_int(tok, n) || n < 0)
+        const int got = sc.number(n, tok, true);
+        if (got == 0)
+            return fail(sc.cur_line(), "truncated: expected " + std::to_string(nf) + " faces, found " + std::to_string(f));
+        if (got < 0 || n < 0)
             return fail(sc.line(), "face " + std::to_string(f) + ": bad vertex count " + quoted(tok));
         if (uint64_t(n) * 2 > sc.remaining() + 1)
             return fail(sc.line(), "face " + std::to_string(f) + ": vertex count " + std::to_string(n) +
                                        " exceeds what is left of the file");
-        std::vector<int> face;
-        face.reserve(size_t(n));
         for (int64_t k = 0; k < n; ++k) {
-            if (!sc.next_on_line(tok))
+            int64_t idx;
+            const int g = sc.number(idx, tok, false);
+            if (g == 0)
                 return fail(sc.cur_line(), "face " + std::to_string(f) + " declares " + std::to_string(n) +
                                                " vertices but its line has " + std::to_string(k) + " indices");
-            int64_t idx;
-            if (!parse_int(tok, idx)) return fail(sc.line(), "face " + std::to_string(f) + ": bad vertex index " + quoted(tok));
+            if (g < 0) return fail(sc.line(), "face " + std::to_string(f) + ": bad vertex index " + quoted(tok));
             if (idx < 0 || idx >= nv)
                 return fail(sc.line(), "face " + std::to_string(f) + ": vertex index " + std::to_string(idx) +
                                            " out of range [0, " + std::to_string(nv) + ")");
-            face.push_back(int(idx));
+            m.faces.add(int(idx));
         }
+        m.faces.end_face();
         // The rest of the line is an optional colour: it must at least be numbers.
-        while (sc.next_on_line(tok)) {
-            double x;
-            if (!parse_double(tok, x))
+        for (double x; int g = sc.number(x, tok, false);)
+            if (g < 0)
                 return fail(sc.line(), "face " + std::to_string(f) + ": unexpected " + quoted(tok) +
                                            " after its vertex indices (count does not match?)");
-        }
         sc.skip_line();
-        if (has_n) m.face_normals.push_back(face);
-        if (has_st) m.face_uvs.push_back(face);
-        m.faces.push_back(std::move(face));
+        if (has_n) m.face_normals.push_back(m.faces[size_t(f)]);
+        if (has_st) m.face_uvs.push_back(m.faces[size_t(f)]);
     }
     // More faces than the header declares: OpenMesh and CGAL read the declared ones; so does avis,
     // with a warning.

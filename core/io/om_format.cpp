@@ -87,7 +87,7 @@ Result<MeshSoup> read_with_openmesh(const std::string& path) {
         all_t = all_t && imp.has_texcoord[size_t(i)];
     }
     m.points = std::move(imp.points);
-    m.faces = std::move(imp.faces);
+    for (const std::vector<int>& f : imp.faces) m.faces.push_back(f);
     if (all_n) {
         m.normals = std::move(imp.normals);
         m.face_normals = m.faces;

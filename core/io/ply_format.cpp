@@ -63,32 +63,34 @@ public:
     bool ascii() const { return format_ == 0; }
     size_t remaining() const { return ascii() ? sc_.remaining() : bin_.size() - off_; }
 
-    // Reads a value of type t into `out`; false with `err` set on failure.
-    bool read(Type t, double& out, Error& err, const std::string& what) {
+    // Reads a value of type t into `out`; false with `err` set on failure. `what` names the value
+    // in errors (element `name`, index `i`), built only then.
+    bool read(Type t, double& out, Error& err, std::string_view name, uint64_t i) {
+        auto what = [&] { return std::string(name) + " " + std::to_string(i); };
         if (ascii()) {
             std::string_view tok;
-            if (!sc_.next(tok)) {
-                err = Error{path_, sc_.cur_line() + line_offset_, "truncated: file ends while reading " + what};
+            int got;
+            if (is_float(t)) {
+                got = sc_.number(out, tok, true);
+            } else {
+                int64_t v = 0;
+                got = sc_.number(v, tok, true);
+                out = double(v);
+            }
+            if (got == 0) {
+                err = Error{path_, sc_.cur_line() + line_offset_, "truncated: file ends while reading " + what()};
                 return false;
             }
-            if (is_float(t)) {
-                if (!parse_double(tok, out)) {
-                    err = Error{path_, sc_.line() + line_offset_, what + ": bad number " + quoted(tok)};
-                    return false;
-                }
-            } else {
-                int64_t v;
-                if (!parse_int(tok, v)) {
-                    err = Error{path_, sc_.line() + line_offset_, what + ": bad integer " + quoted(tok)};
-                    return false;
-                }
-                out = double(v);
+            if (got < 0) {
+                err = Error{path_, sc_.line() + line_offset_,
+                            what() + (is_float(t) ? ": bad number " : ": bad integer ") + quoted(tok)};
+                return false;
             }
             return true;
         }
         const size_t n = size_of(t);
         if (bin_.size() - off_ < n) {
-            err = Error{path_, 0, "truncated: file ends at byte " + std::to_string(bin_.size()) + " while reading " + what};
+            err = Error{path_, 0, "truncated: file ends at byte " + std::to_string(bin_.size()) + " while reading " + what()};
             return false;
         }
         unsigned char b[8];
@@ -234,7 +236,7 @@ Result<MeshSoup> parse_ply(const std::string& path, std::string_view data) {
         if (is_face) {
             if (ilist < 0) return fail(e.line, "face element without a vertex_indices list");
             if (!have_vertex) return fail(e.line, "face element before the vertex element");
-            m.faces.reserve(size_t(e.count));
+            m.faces.reserve(size_t(e.count), 3 * size_t(e.count));
         }
         // An element without properties has no bytes to read, whatever its count (fuzz: a binary
         // file declaring 43,539,800 of them spent its time naming each one).
@@ -242,44 +244,44 @@ Result<MeshSoup> parse_ply(const std::string& path, std::string_view data) {
         const bool normals = is_vertex && inx >= 0 && iny >= 0 && inz >= 0;
         const bool uvs = is_vertex && iu >= 0 && iv >= 0;
         std::vector<double> vals(e.props.size());
+        auto what = [&](uint64_t i) { return e.name + " " + std::to_string(i); };
         for (uint64_t i = 0; i < e.count; ++i) {
-            const std::string what = e.name + " " + std::to_string(i);
-            std::vector<int> face;
             for (size_t k = 0; k < e.props.size(); ++k) {
                 const Property& p = e.props[k];
                 if (!p.list()) {
-                    if (!r.read(p.type, vals[k], err, what)) return err;
+                    if (!r.read(p.type, vals[k], err, e.name, i)) return err;
                     continue;
                 }
                 double cnt;
-                if (!r.read(p.count_type, cnt, err, what)) return err;
-                if (cnt < 0) return fail(r.line(), what + ": negative list length" + r.where());
+                if (!r.read(p.count_type, cnt, err, e.name, i)) return err;
+                if (cnt < 0) return fail(r.line(), what(i) + ": negative list length" + r.where());
                 const uint64_t n = uint64_t(cnt);
                 if (n > r.remaining() / (format == 0 ? 2 : size_of(p.type)) + 1)
-                    return fail(r.line(), what + ": list length " + std::to_string(n) + " exceeds what is left of the file" +
+                    return fail(r.line(), what(i) + ": list length " + std::to_string(n) + " exceeds what is left of the file" +
                                               r.where());
                 for (uint64_t j = 0; j < n; ++j) {
                     double x;
-                    if (!r.read(p.type, x, err, what)) return err;
+                    if (!r.read(p.type, x, err, e.name, i)) return err;
                     if (int(k) != ilist) continue;
-                    if (is_float(p.type)) return fail(r.line(), what + ": vertex indices must be integers" + r.where());
+                    if (is_float(p.type)) return fail(r.line(), what(i) + ": vertex indices must be integers" + r.where());
                     if (x < 0 || x >= double(nv))
-                        return fail(r.line(), what + ": vertex index " + std::to_string(int64_t(x)) + " out of range [0, " +
+                        return fail(r.line(), what(i) + ": vertex index " + std::to_string(int64_t(x)) + " out of range [0, " +
                                                   std::to_string(nv) + ")" + r.where());
-                    face.push_back(int(x));
+                    m.faces.add(int(x));
                 }
             }
             if (is_vertex) {
                 const Vec3 p(vals[size_t(ix)], vals[size_t(iy)], vals[size_t(iz)]);
-                if (!finite(p)) return fail(r.line(), what + ": coordinate is not finite" + r.where());
+                if (!finite(p)) return fail(r.line(), what(i) + ": coordinate is not finite" + r.where());
                 m.points.push_back(p);
                 if (normals) m.normals.emplace_back(vals[size_t(inx)], vals[size_t(iny)], vals[size_t(inz)]);
                 if (uvs) m.uvs.emplace_back(vals[size_t(iu)], vals[size_t(iv)]);
             }
             if (is_face) {
+                m.faces.end_face();
+                const std::span<const int> face = m.faces[m.faces.size() - 1];
                 if (normals || !m.normals.empty()) m.face_normals.push_back(face);
                 if (!m.uvs.empty()) m.face_uvs.push_back(face);
-                m.faces.push_back(std::move(face));
             }
         }
     }

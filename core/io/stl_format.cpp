@@ -9,31 +9,55 @@
 
 #include <bit>
 #include <cstring>
-#include <unordered_map>
+#include <algorithm>
 
 namespace avis {
 namespace {
 
-struct VecHash {
-    size_t operator()(const Vec3& v) const {
-        const std::hash<double> h;
-        return h(v.x) * 73856093u ^ h(v.y) * 19349663u ^ h(v.z) * 83492791u;
-    }
-};
-
+// Shares vertices by exact position: an open-addressing hash table of point indices (linear
+// probing, at most half full), keyed by the coordinates' bits (-0 is made 0 first).
 class Welder {
 public:
-    explicit Welder(MeshSoup& m) : m_(m) {}
+    explicit Welder(MeshSoup& m, size_t expected = 0) : m_(m) { rehash(std::bit_ceil(std::max<size_t>(64, 2 * expected))); }
     int index(const Vec3& p) {
         const Vec3 key(p.x == 0 ? 0.0 : p.x, p.y == 0 ? 0.0 : p.y, p.z == 0 ? 0.0 : p.z);  // -0 == 0
-        auto [it, fresh] = map_.try_emplace(key, int(m_.points.size()));
-        if (fresh) m_.points.push_back(key);
-        return it->second;
+        for (size_t s = hash(key) & mask_;; s = (s + 1) & mask_) {
+            const int i = slots_[s];
+            if (i < 0) {
+                const int fresh = int(m_.points.size());
+                m_.points.push_back(key);
+                slots_[s] = fresh;
+                if (2 * m_.points.size() > slots_.size()) rehash(2 * slots_.size());
+                return fresh;
+            }
+            if (m_.points[size_t(i)] == key) return i;
+        }
     }
 
 private:
+    static uint64_t bits(double d) {
+        uint64_t u;
+        std::memcpy(&u, &d, 8);
+        return u;
+    }
+    static size_t hash(const Vec3& v) {
+        uint64_t h = bits(v.x) * 0x9E3779B97F4A7C15ull;
+        h = (h ^ (h >> 29) ^ bits(v.y)) * 0xBF58476D1CE4E5B9ull;
+        h = (h ^ (h >> 31) ^ bits(v.z)) * 0x94D049BB133111EBull;
+        return size_t(h ^ (h >> 32));
+    }
+    void rehash(size_t n) {
+        slots_.assign(n, -1);
+        mask_ = n - 1;
+        for (size_t i = 0; i < m_.points.size(); ++i) {
+            size_t s = hash(m_.points[i]) & mask_;
+            while (slots_[s] >= 0) s = (s + 1) & mask_;
+            slots_[s] = int(i);
+        }
+    }
     MeshSoup& m_;
-    std::unordered_map<Vec3, int, VecHash> map_;
+    std::vector<int> slots_;
+    size_t mask_ = 0;
 };
 
 float le_float(const char* p) {
@@ -47,19 +71,19 @@ float le_float(const char* p) {
 
 Result<MeshSoup> parse_binary(const std::string& path, std::string_view d, uint64_t n) {
     MeshSoup m;
-    Welder w(m);
-    m.faces.reserve(size_t(n));
+    m.points.reserve(size_t(n) / 2 + 3);  // a closed triangle mesh has about n / 2 vertices
+    Welder w(m, size_t(n) / 2 + 3);
+    m.faces.reserve(size_t(n), 3 * size_t(n));
     for (uint64_t i = 0; i < n; ++i) {
         const char* t = d.data() + 84 + 50 * i;
-        std::vector<int> face;
         for (int k = 0; k < 3; ++k) {
             const Vec3 p(le_float(t + 12 + 12 * k), le_float(t + 16 + 12 * k), le_float(t + 20 + 12 * k));
             if (!finite(p))
                 return Error{path, 0, "triangle " + std::to_string(i) + ": coordinate is not finite (byte " +
                                           std::to_string(84 + 50 * i + 12 + 12 * k) + ")"};
-            face.push_back(w.index(p));
+            m.faces.add(w.index(p));
         }
-        m.faces.push_back(std::move(face));
+        m.faces.end_face();
     }
     return m;
 }
@@ -90,23 +114,23 @@ Result<MeshSoup> parse_ascii(const std::string& path, std::string_view text) {
         sc.skip_line();  // "normal nx ny nz": avis computes its own normals
         if (!expect("outer")) return unexpected("outer");
         if (!expect("loop")) return unexpected("loop");
-        std::vector<int> face;
         while (sc.next(tok) && tok == "vertex") {
             double c[3];
             for (int k = 0; k < 3; ++k) {
-                if (!sc.next_on_line(tok)) return fail(sc.cur_line(), "vertex: expected 3 coordinates");
-                if (!parse_double(tok, c[k])) return fail(sc.line(), "vertex: bad coordinate " + quoted(tok));
+                const int got = sc.number(c[k], tok, false);
+                if (got == 0) return fail(sc.cur_line(), "vertex: expected 3 coordinates");
+                if (got < 0) return fail(sc.line(), "vertex: bad coordinate " + quoted(tok));
                 if (!std::isfinite(c[k])) return fail(sc.line(), "vertex: coordinate " + quoted(tok) + " is not finite");
             }
-            if (face.size() >= kMaxElements) return fail(sc.line(), "facet with too many vertices");
-            face.push_back(w.index(Vec3(c[0], c[1], c[2])));
+            if (m.faces.open_size() >= kMaxElements) return fail(sc.line(), "facet with too many vertices");
+            m.faces.add(w.index(Vec3(c[0], c[1], c[2])));
         }
         if (tok != "endloop") return unexpected("endloop");
-        if (face.size() < 3)
-            return fail(fline, "facet with " + std::to_string(face.size()) + " vertices (at least 3 expected)");
+        if (m.faces.open_size() < 3)
+            return fail(fline, "facet with " + std::to_string(m.faces.open_size()) + " vertices (at least 3 expected)");
         if (!expect("endfacet")) return unexpected("endfacet");
         if (m.faces.size() >= kMaxElements) return fail(fline, "more than " + std::to_string(kMaxElements) + " facets");
-        m.faces.push_back(std::move(face));
+        m.faces.end_face();
     }
     return fail(sc.cur_line(), "truncated: no 'endsolid'");
 }

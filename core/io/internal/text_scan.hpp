@@ -27,6 +27,27 @@ public:
             ++line_;
         }
     }
+    // The next token (anywhere ahead, or on the current line only) as a number of type T:
+    // 1 when it is one (tok is the token), 0 when there is no token, -1 when the token is not a
+    // whole number (tok is the token, the scanner is after it). The same as next / next_on_line
+    // followed by parse_double / parse_int, parsing in place without scanning the token twice.
+    template <class T>
+    int number(T& out, std::string_view& tok, bool cross_lines) {
+        skip_space(cross_lines);
+        if (pos_ >= s_.size() || s_[pos_] == '\n') return 0;
+        const size_t b = pos_;
+        const char* first = s_.data() + b + (s_[b] == '+');
+        const char* last = s_.data() + s_.size();
+        const auto [p, ec] = std::from_chars(first, last, out);
+        if (ec == std::errc() && p != first && (p == last || delimiter(*p))) {
+            pos_ = size_t(p - s_.data());
+            tok = s_.substr(b, pos_ - b);
+            tok_line_ = line_;
+            return 1;
+        }
+        scan(tok, cross_lines);
+        return -1;
+    }
     bool at_end() {
         skip_space(true);
         return pos_ >= s_.size();
@@ -37,6 +58,9 @@ public:
     size_t remaining() const { return s_.size() - pos_; }
 
 private:
+    bool delimiter(char c) const {
+        return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v' || (comments_ && c == '#');
+    }
     void skip_space(bool cross_lines) {
         while (pos_ < s_.size()) {
             const char c = s_[pos_];
