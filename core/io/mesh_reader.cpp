@@ -117,7 +117,7 @@ void add_soup(Scene& scene, const MeshSoup& m, int id_base, int material, int ob
     };
     scene.report.input_vertices += m.points.size();
     scene.report.warnings.insert(scene.report.warnings.end(), m.warnings.begin(), m.warnings.end());
-    scene.facets.reserve(scene.facets.size() + m.faces.size());
+    reserve_huge(scene.facets, scene.facets.size() + m.faces.size());
     for (size_t f = 0; f < m.faces.size(); ++f) {
         const std::span<const int> face = m.faces[f];
         std::vector<Ring3> rings(1);

@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "core/geometry.hpp"
+#include "core/memory.hpp"
 
 #include <cstdint>
 #include <span>
@@ -25,8 +26,8 @@ public:
         return {idx_.data() + start_[f], size_t(start_[f + 1] - start_[f])};
     }
     void reserve(size_t faces, size_t corners) {
-        start_.reserve(faces + 1);
-        idx_.reserve(corners);
+        reserve_huge(start_, faces + 1);
+        reserve_huge(idx_, corners);
     }
     void add(int i) { idx_.push_back(i); }
     void end_face() { start_.push_back(idx_.size()); }

@@ -49,7 +49,7 @@ Result<MeshSoup> parse_off(const std::string& path, std::string_view text) {
     sc.skip_line();
 
     MeshSoup m;
-    m.points.reserve(size_t(nv));
+    reserve_huge(m.points, size_t(nv));
     if (has_n) m.normals.reserve(size_t(nv));
     if (has_st) m.uvs.reserve(size_t(nv));
     std::vector<double> rest;

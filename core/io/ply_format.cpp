@@ -231,7 +231,7 @@ Result<MeshSoup> parse_ply(const std::string& path, std::string_view data) {
             if (ix < 0 || iy < 0 || iz < 0) return fail(e.line, "vertex element without x, y and z properties");
             have_vertex = true;
             nv = e.count;
-            m.points.reserve(size_t(e.count));
+            reserve_huge(m.points, size_t(e.count));
         }
         if (is_face) {
             if (ilist < 0) return fail(e.line, "face element without a vertex_indices list");

@@ -1,7 +1,7 @@
 #include "core/io/internal/scene_checks.hpp"
+#include "core/memory.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cstdint>
 #include <cstring>
 
@@ -42,36 +42,33 @@ uint64_t hash_key(const std::vector<Vec3>& key) {
 
 void finish_report(Scene& scene) {
     SceneReport& rep = scene.report;
-    // A face is a duplicate when an earlier face has the same vertex set: every face's set goes
-    // through a hash table (open addressing, at most half full) of the first facet of each
-    // distinct set so far, sets with equal hashes compared exactly.
-    size_t faces = 0;
-    for (size_t i = 0; i < scene.facets.size(); ++i) faces += i == 0 || scene.facets[i].id != scene.facets[i - 1].id;
-    struct Slot {
-        uint64_t hash = 0;
-        size_t first = SIZE_MAX;  // first facet of the face, SIZE_MAX: empty
-    };
-    std::vector<Slot> table(std::bit_ceil(std::max<size_t>(16, 2 * faces)));
-    const size_t mask = table.size() - 1;
-    std::vector<Vec3> key, other;
-    rep.duplicate = 0;
+    // A face is a duplicate when an earlier face has the same vertex set. Every face's set is
+    // hashed, the (hash, first facet) pairs sorted (sequential memory traffic, unlike a hash
+    // table), and the sets of each run of equal hashes compared exactly: a run of k faces holding
+    // d distinct sets has k - d duplicates.
+    std::vector<std::pair<uint64_t, size_t>> hashes;
+    reserve_huge(hashes, scene.facets.size());
+    std::vector<Vec3> key;
     for (size_t i = 0; i < scene.facets.size();) {
         const size_t next = face_key(scene, i, key);
-        const uint64_t h = hash_key(key);
-        for (size_t s = h & mask;; s = (s + 1) & mask) {
-            Slot& slot = table[s];
-            if (slot.first == SIZE_MAX) {
-                slot = {h, i};
-                break;
-            }
-            if (slot.hash != h) continue;
-            face_key(scene, slot.first, other);
-            if (other == key) {
-                ++rep.duplicate;
-                break;
-            }
-        }
+        hashes.emplace_back(hash_key(key), i);
         i = next;
+    }
+    std::sort(hashes.begin(), hashes.end());
+    rep.duplicate = 0;
+    std::vector<std::vector<Vec3>> distinct;
+    for (size_t a = 0; a < hashes.size();) {
+        size_t b = a + 1;
+        while (b < hashes.size() && hashes[b].first == hashes[a].first) ++b;
+        if (b - a > 1) {
+            distinct.clear();
+            for (size_t k = a; k < b; ++k) {
+                face_key(scene, hashes[k].second, key);
+                if (std::find(distinct.begin(), distinct.end(), key) == distinct.end()) distinct.push_back(key);
+            }
+            rep.duplicate += (b - a) - distinct.size();
+        }
+        a = b;
     }
 
     auto warn = [&](size_t n, const std::string& what) {

@@ -71,7 +71,7 @@ float le_float(const char* p) {
 
 Result<MeshSoup> parse_binary(const std::string& path, std::string_view d, uint64_t n) {
     MeshSoup m;
-    m.points.reserve(size_t(n) / 2 + 3);  // a closed triangle mesh has about n / 2 vertices
+    reserve_huge(m.points, size_t(n) / 2 + 3);  // a closed triangle mesh has about n / 2 vertices
     Welder w(m, size_t(n) / 2 + 3);
     m.faces.reserve(size_t(n), 3 * size_t(n));
     for (uint64_t i = 0; i < n; ++i) {

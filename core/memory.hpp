@@ -1,0 +1,33 @@
+// Transparent huge pages for large buffers that are written once: a hint, never a change of
+// results. First-touch page faults cost tens of microseconds per 4 KiB page on virtual machines,
+// where they dominated loading and the sampled renderers' buffers; one 2 MiB page replaces 512.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <sys/mman.h>
+
+namespace avis {
+
+// Asks the kernel to back the whole 2 MiB pages inside [p, p + bytes) with huge pages when they
+// are first written (Linux, THP in madvise mode); nothing elsewhere.
+inline void advise_huge(const void* p, size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    const uintptr_t huge = uintptr_t(2) << 20;
+    const uintptr_t a = (uintptr_t(p) + huge - 1) & ~(huge - 1), b = (uintptr_t(p) + bytes) & ~(huge - 1);
+    if (b > a) madvise(reinterpret_cast<void*>(a), b - a, MADV_HUGEPAGE);
+#else
+    (void)p, (void)bytes;
+#endif
+}
+
+// v.reserve(n), then the hint on the reserved capacity (worth it for a fresh, large reservation).
+template <class T>
+void reserve_huge(std::vector<T>& v, size_t n) {
+    v.reserve(n);
+    if (v.capacity() * sizeof(T) >= (size_t(4) << 20)) advise_huge(v.data(), v.capacity() * sizeof(T));
+}
+
+}  // namespace avis
