@@ -64,28 +64,33 @@ ClipRing clip_ring(const ClipRing& ring) {
     return in;
 }
 
+void project_ring(const Camera& cam, const ClipRing& r, ScreenFacet& out) {
+    // Fast path: a ring entirely inside the view volume needs no clipping (nor a copy).
+    bool inside = true;
+    for (const ClipVertex& v : r)
+        for (int k = 0; k < 6 && inside; ++k) inside = plane_value(v.clip, k) >= 0;
+    ClipRing cut;
+    if (!inside) cut = clip_ring(r);
+    const ClipRing& clipped = inside ? r : cut;
+    if (clipped.size() < 3) return;
+    ScreenRing s;
+    s.reserve(clipped.size());
+    for (const ClipVertex& v : clipped) {
+        ScreenVertex sv;
+        sv.p = cam.raster(v.clip);
+        sv.inv_w = 1.0 / v.clip.w;
+        sv.attr_w = v.attr * sv.inv_w;
+        s.push_back(sv);
+    }
+    out.rings.push_back(std::move(s));
+}
+
 bool project_facet(const Camera& cam, const std::vector<ClipRing>& rings, int facet_index, int id, ScreenFacet& out) {
     out.facet = facet_index;
     out.id = id;
     out.rings.clear();
-    for (const ClipRing& r : rings) {
-        // Fast path: a ring entirely inside the view volume needs no clipping.
-        bool inside = true;
-        for (const ClipVertex& v : r)
-            for (int k = 0; k < 6 && inside; ++k) inside = plane_value(v.clip, k) >= 0;
-        const ClipRing clipped = inside ? r : clip_ring(r);
-        if (clipped.size() < 3) continue;
-        ScreenRing s;
-        s.reserve(clipped.size());
-        for (const ClipVertex& v : clipped) {
-            ScreenVertex sv;
-            sv.p = cam.raster(v.clip);
-            sv.inv_w = 1.0 / v.clip.w;
-            sv.attr_w = v.attr * sv.inv_w;
-            s.push_back(sv);
-        }
-        out.rings.push_back(std::move(s));
-    }
+    out.rings.reserve(rings.size());
+    for (const ClipRing& r : rings) project_ring(cam, r, out);
     return !out.rings.empty();
 }
 

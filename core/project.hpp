@@ -55,6 +55,9 @@ struct ScreenFacet {
 // A ring partly behind the eye is cut at the near plane, never wrapped around.
 ClipRing clip_ring(const ClipRing& ring);
 
+// Clips one ring and appends its projection to out.rings when at least 3 vertices remain.
+void project_ring(const Camera& cam, const ClipRing& ring, ScreenFacet& out);
+
 // Projects `facet` with `cam`: clip ring by ring, drop rings with fewer than 3 vertices.
 // Returns false when nothing of the facet is inside the view volume.
 bool project_facet(const Camera& cam, const std::vector<ClipRing>& rings, int facet_index, int id,

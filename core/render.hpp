@@ -6,6 +6,7 @@
 #include "core/camera.hpp"
 #include "core/error.hpp"
 #include "core/io/image.hpp"
+#include "core/memory.hpp"
 #include "core/scene.hpp"
 #include "core/shading.hpp"
 #include "core/stats.hpp"
@@ -45,8 +46,15 @@ struct SampleImage {
                                // (empty when the renderer had no shadows)
 
     SampleImage() = default;
-    SampleImage(int w, int h, const Vec3& background)
-        : width(w), height(h), color(size_t(w) * h, background), cover(size_t(w) * h, 0.f), id(size_t(w) * h, -1) {}
+    SampleImage(int w, int h, const Vec3& background) : width(w), height(h) {
+        const size_t n = size_t(w) * h;
+        reserve_huge(color, n);
+        reserve_huge(cover, n);
+        reserve_huge(id, n);
+        color.assign(n, background);
+        cover.assign(n, 0.f);
+        id.assign(n, -1);
+    }
 };
 
 // The final pixels.

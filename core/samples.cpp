@@ -58,18 +58,39 @@ long long shade_visible(const RenderContext& ctx, const ProjectedScene& proj, co
         img.shadow.assign(winner.size(), 0.f);
         for (size_t k = 0; k < winner.size(); ++k) img.shadow[k] = winner[k] >= 0 && ((*shadow)[k] & 1u) ? 1.f : 0.f;
     }
+    // Flat shading needs no attributes: every sample is shaded from its winner alone. Otherwise
+    // the facets that won a sample are filled again for their interpolated attributes (the
+    // others, hidden everywhere, are skipped).
+    const bool flat = ctx.mode() == ShadingMode::flat;
+    std::vector<char> won;
+    if (!flat) {
+        won.assign(proj.facets.size(), 0);
+        for (int f : winner)
+            if (f >= 0) won[size_t(f)] = 1;
+    }
     std::atomic<long long> layers{0};
     parallel_rows(img.height, threads, [&](int y0, int y1) {
-        for (int f : proj.opaque) {
-            if (!proj.in_rows(f, y0, y1)) continue;
-            const int id = proj.facets[f].id;
-            fill(proj.facets[f], W, y0, y1, [&](int i, int j, double, const Attr& a) {
-                const size_t k = size_t(j) * W + i;
-                if (winner[k] != f) return;
-                img.color[k] = ctx.color(f, a, shadow ? (*shadow)[k] : 0u);
-                img.id[k] = id;
+        if (flat) {
+            const Attr none;
+            for (size_t k = size_t(y0) * W, e = size_t(y1) * W; k < e; ++k) {
+                const int f = winner[k];
+                if (f < 0) continue;
+                img.color[k] = ctx.color(f, none, shadow ? (*shadow)[k] : 0u);
+                img.id[k] = proj.facets[f].id;
                 img.cover[k] = 1;
-            });
+            }
+        } else {
+            for (int f : proj.opaque) {
+                if (!won[size_t(f)] || !proj.in_rows(f, y0, y1)) continue;
+                const int id = proj.facets[f].id;
+                fill(proj.facets[f], W, y0, y1, [&](int i, int j, double, const Attr& a) {
+                    const size_t k = size_t(j) * W + i;
+                    if (winner[k] != f) return;
+                    img.color[k] = ctx.color(f, a, shadow ? (*shadow)[k] : 0u);
+                    img.id[k] = id;
+                    img.cover[k] = 1;
+                });
+            }
         }
         if (proj.transparent.empty()) return;
         std::vector<Layer> list;

@@ -181,7 +181,19 @@ std::vector<ClipRing> RenderContext::clip_rings(int facet, const std::vector<Rin
 }
 
 bool RenderContext::project(int facet, ScreenFacet& out) const {
-    return project_facet(cam_, clip_rings(facet), facet, scene_.facets[facet].id, out);
+    // project_facet(cam_, clip_rings(facet), ...) ring by ring through one reused buffer.
+    const Facet& f = scene_.facets[facet];
+    out.facet = facet;
+    out.id = f.id;
+    out.rings.clear();
+    out.rings.reserve(f.rings.size());
+    thread_local ClipRing ring;
+    for (size_t r = 0; r < f.rings.size(); ++r) {
+        ring.resize(f.rings[r].size());
+        for (size_t i = 0; i < f.rings[r].size(); ++i) ring[i] = {cam_.clip(f.rings[r][i]), vertex_attr(facet, r, i)};
+        project_ring(cam_, ring, out);
+    }
+    return !out.rings.empty();
 }
 
 Attr RenderContext::attr_at(int facet, const Vec2& raster) const {

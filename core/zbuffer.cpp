@@ -6,6 +6,7 @@
 #include "core/zbuffer.hpp"
 
 #include "core/fill.hpp"
+#include "core/memory.hpp"
 #include "core/samples.hpp"
 
 #include <atomic>
@@ -24,8 +25,12 @@ SampleImage render_zbuffer(const RenderContext& ctx, Stats& stats, int threads) 
         PhaseTimer t(stats, "project");
         proj = project_scene(ctx);
     }
-    std::vector<double> depth(size_t(W) * H, std::numeric_limits<double>::infinity());
-    std::vector<int> winner(size_t(W) * H, -1);
+    std::vector<double> depth;
+    std::vector<int> winner;
+    reserve_huge(depth, size_t(W) * H);
+    reserve_huge(winner, size_t(W) * H);
+    depth.assign(size_t(W) * H, std::numeric_limits<double>::infinity());
+    winner.assign(size_t(W) * H, -1);
     std::atomic<long long> writes{0}, tested{0};
     {
         PhaseTimer t(stats, "visibility");

@@ -3,6 +3,7 @@
 // leaves no partial output.
 #pragma once
 
+#include "core/memory.hpp"
 #include "core/error.hpp"
 #include "core/geometry.hpp"
 
@@ -17,7 +18,10 @@ struct Image {
     std::vector<float> data;
 
     Image() = default;
-    Image(int w, int h, int c, float fill = 0) : width(w), height(h), channels(c), data(size_t(w) * h * c, fill) {}
+    Image(int w, int h, int c, float fill = 0) : width(w), height(h), channels(c) {
+        reserve_huge(data, size_t(w) * h * c);
+        data.assign(size_t(w) * h * c, fill);
+    }
     float* at(int x, int y) { return &data[(size_t(y) * width + x) * channels]; }
     const float* at(int x, int y) const { return &data[(size_t(y) * width + x) * channels]; }
 };
