@@ -9,6 +9,7 @@
 #include <tbb/task_arena.h>
 
 #include <charconv>
+#include <numeric>
 
 namespace avis {
 
@@ -77,43 +78,58 @@ Frame render_samples(const Scene& scene, const Camera& cam, const RenderOptions&
     Frame fr;
     const int n = (opt.aa.mode == AAMode::ssaa || opt.aa.mode == AAMode::bartlett) ? opt.aa.n : 1;
     const Camera sc = cam.scaled(n);
-    SampleImage s;
-    {
-        RenderContext ctx(scene, sc, opt.shading);
-        if (opt.shadows) ctx.set_shadows(opt.shadows(ctx, fr.stats));
-        s = algo(ctx, fr.stats);
-    }
-    PhaseTimer timer(fr.stats, "resolve");
     const int W = cam.width, H = cam.height;
     fr.color = Image(W, H, 3);
     fr.alpha = Image(W, H, 1);
     fr.ids = Image(W, H, 1, -1.f);
-    const bool shadow = !s.shadow.empty();
-    if (shadow) fr.shadow = Image(W, H, 1);
     std::vector<double> w(n);
     double wsum = 0;
     for (int i = 0; i < n; ++i) w[i] = opt.aa.mode == AAMode::bartlett ? std::min(i + 1, n - i) : 1;
     for (double a : w)
         for (double b : w) wsum += a * b;
-    parallel_rows(H, opt.threads, [&](int y0, int y1) {
-        for (int y = y0; y < y1; ++y)
-            for (int x = 0; x < W; ++x) {
-                Vec3 c(0);
-                double a = 0, sh = 0;
-                for (int j = 0; j < n; ++j)
-                    for (int i = 0; i < n; ++i) {
-                        const size_t k = size_t(y * n + j) * s.width + (x * n + i);
-                        c += s.color[k] * (w[i] * w[j]);
-                        a += s.cover[k] * (w[i] * w[j]);
-                        if (shadow) sh += s.shadow[k] * (w[i] * w[j]);
-                    }
-                float* p = fr.color.at(x, y);
-                for (int ch = 0; ch < 3; ++ch) p[ch] = float(c[ch] / wsum);
-                *fr.alpha.at(x, y) = float(a / wsum);
-                if (shadow) *fr.shadow.at(x, y) = float(sh / wsum);
-                if (n % 2 == 1) *fr.ids.at(x, y) = float(s.id[size_t(y * n + n / 2) * s.width + (x * n + n / 2)]);
+    // Filters the pixel rows [py0, py1) from the samples of `s` (which holds their sample rows).
+    auto resolve = [&](const SampleImage& s, int py0, int py1) {
+        PhaseTimer timer(fr.stats, "resolve");
+        const bool shadow = !s.shadow.empty();
+        if (shadow && fr.shadow.data.empty()) fr.shadow = Image(W, H, 1);
+        parallel_rows(py1 - py0, opt.threads, [&](int r0, int r1) {
+            for (int y = py0 + r0; y < py0 + r1; ++y)
+                for (int x = 0; x < W; ++x) {
+                    Vec3 c(0);
+                    double a = 0, sh = 0;
+                    for (int j = 0; j < n; ++j)
+                        for (int i = 0; i < n; ++i) {
+                            const size_t k = size_t(y * n + j - s.row0) * s.width + (x * n + i);
+                            c += s.color[k] * (w[i] * w[j]);
+                            a += s.cover[k] * (w[i] * w[j]);
+                            if (shadow) sh += s.shadow[k] * (w[i] * w[j]);
+                        }
+                    float* p = fr.color.at(x, y);
+                    for (int ch = 0; ch < 3; ++ch) p[ch] = float(c[ch] / wsum);
+                    *fr.alpha.at(x, y) = float(a / wsum);
+                    if (shadow) *fr.shadow.at(x, y) = float(sh / wsum);
+                    if (n % 2 == 1)
+                        *fr.ids.at(x, y) = float(s.id[size_t(y * n + n / 2 - s.row0) * s.width + (x * n + n / 2)]);
+                }
+        });
+    };
+    {
+        RenderContext ctx(scene, sc, opt.shading);
+        if (opt.shadows) ctx.set_shadows(opt.shadows(ctx, fr.stats));
+        // Bands of sample rows: whole pixel rows (a multiple of n) starting on row blocks (a
+        // multiple of kRowBlock), about half as many samples as the 1-spp grid each.
+        const int unit = std::lcm(kRowBlock, n);
+        const int band = n > 1 && !ctx.shadows() ? unit * std::max(1, (H / (2 * n) + unit - 1) / unit) : sc.height;
+        for (int y0 = 0; y0 < sc.height; y0 += band) {
+            ctx.set_rows(y0, std::min(sc.height, y0 + band));
+            const SampleImage s = algo(ctx, fr.stats);
+            if (s.row0 == 0 && s.height == sc.height) {  // the whole grid: an algorithm without bands
+                resolve(s, 0, H);
+                break;
             }
-    });
+            resolve(s, y0 / n, std::min(sc.height, y0 + band) / n);
+        }
+    }
     if (n % 2 == 0) {  // no sample at the pixel centre: one more pass at one sample per pixel
         RenderContext ctx(scene, cam, opt.shading);
         Stats ignored;

@@ -44,6 +44,7 @@ struct SampleImage {
     std::vector<int> id;       // facet id of the nearest facet (transparent or not), or -1
     std::vector<float> shadow; // 1 where the opaque visible point is in the shadow of light 0
                                // (empty when the renderer had no shadows)
+    int row0 = 0;              // the first row of the sample grid held (a band: RenderContext::set_rows)
 
     SampleImage() = default;
     SampleImage(int w, int h, const Vec3& background) : width(w), height(h) {
@@ -75,6 +76,9 @@ using SampleRenderer = std::function<SampleImage(const RenderContext& ctx, Stats
 // the centre). The ids are those of the sample at the pixel centre (an extra 1-spp pass when n
 // is even). With opt.shadows, the shadows are built for the sample grid's camera and handed to
 // the algorithm through its RenderContext; the shadow mask is filtered like the alpha.
+// Supersampling without shadows renders and filters bands of rows in turn (RenderContext::set_rows)
+// when the algorithm renders bands, so that the n^2-times sample grid is never held whole: the
+// same pixels, in memory bounded by about half the 1-spp grid per band.
 Frame render_samples(const Scene& scene, const Camera& cam, const RenderOptions& opt, const SampleRenderer& algo);
 
 // Runs `body(row_begin, row_end)` over [0, height) in fixed blocks of rows, in parallel. Blocks

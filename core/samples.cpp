@@ -35,6 +35,11 @@ ProjectedScene project_scene(const RenderContext& ctx) {
     return ps;
 }
 
+const ProjectedScene& RenderContext::projected() const {
+    if (!projected_) projected_ = std::make_shared<const ProjectedScene>(project_scene(*this));
+    return *projected_;
+}
+
 namespace {
 struct Layer {
     size_t pixel;
@@ -69,10 +74,13 @@ long long shade_visible(const RenderContext& ctx, const ProjectedScene& proj, co
             if (f >= 0) won[size_t(f)] = 1;
     }
     std::atomic<long long> layers{0};
-    parallel_rows(img.height, threads, [&](int y0, int y1) {
+    // Rows of the sample grid; img, winner and depth hold rows [row0, row0 + height).
+    const int row0 = img.row0;
+    parallel_rows(img.height, threads, [&](int r0, int r1) {
+        const int y0 = row0 + r0, y1 = row0 + r1;
         if (flat) {
             const Attr none;
-            for (size_t k = size_t(y0) * W, e = size_t(y1) * W; k < e; ++k) {
+            for (size_t k = size_t(r0) * W, e = size_t(r1) * W; k < e; ++k) {
                 const int f = winner[k];
                 if (f < 0) continue;
                 img.color[k] = ctx.color(f, none, shadow ? (*shadow)[k] : 0u);
@@ -84,7 +92,7 @@ long long shade_visible(const RenderContext& ctx, const ProjectedScene& proj, co
                 if (!won[size_t(f)] || !proj.in_rows(f, y0, y1)) continue;
                 const int id = proj.facets[f].id;
                 fill(proj.facets[f], W, y0, y1, [&](int i, int j, double, const Attr& a) {
-                    const size_t k = size_t(j) * W + i;
+                    const size_t k = size_t(j - row0) * W + i;
                     if (winner[k] != f) return;
                     img.color[k] = ctx.color(f, a, shadow ? (*shadow)[k] : 0u);
                     img.id[k] = id;
@@ -97,7 +105,7 @@ long long shade_visible(const RenderContext& ctx, const ProjectedScene& proj, co
         for (int f : proj.transparent) {
             if (!proj.in_rows(f, y0, y1)) continue;
             fill(proj.facets[f], W, y0, y1, [&](int i, int j, double z, const Attr& a) {
-                const size_t k = size_t(j) * W + i;
+                const size_t k = size_t(j - row0) * W + i;
                 if (z < depth[k]) list.push_back({k, z, f, ctx.color(f, a)});
             });
         }

@@ -21,7 +21,9 @@ struct ProjectedScene {
 // Clips and projects every facet (in parallel; the result does not depend on the thread count).
 ProjectedScene project_scene(const RenderContext& ctx);
 
-// Deferred shading. `winner[k]` is the facet index (into Scene::facets) of the opaque facet
+// Deferred shading of the rows [img.row0, img.row0 + img.height) of the sample grid (img.row0 a
+// multiple of kRowBlock), sample k of winner, depth and img being at row row0 + k / width.
+// `winner[k]` is the facet index (into Scene::facets) of the opaque facet
 // visible at sample k, or -1; `depth[k]` its ndc depth. Fills each opaque facet again with its
 // attributes and shades the samples it won; then adds the transparent facets in front of the
 // opaque depth, composited back to front per sample with I = Kt Ir + (1 - Kt) I_behind (equal

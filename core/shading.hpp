@@ -10,9 +10,12 @@
 #include "core/shadow.hpp"
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace avis {
+
+struct ProjectedScene;  // core/samples.hpp
 
 enum class ShadingMode { flat, gouraud, phong };
 
@@ -57,6 +60,18 @@ public:
     void set_shadows(ShadowsPtr s) { shadows_ = std::move(s); }
     const Shadows* shadows() const { return shadows_.get(); }
 
+    // The rows [row_begin, row_end) of the sample grid asked for: the whole grid unless set.
+    // render_samples sets bands of rows when supersampling without shadows; a renderer that
+    // renders bands (the z-buffer) returns only those rows (SampleImage::row0 = row_begin), one
+    // that does not ignores them and returns the whole grid.
+    void set_rows(int begin, int end) { row_begin_ = begin, row_end_ = end; }
+    int row_begin() const { return row_begin_; }
+    int row_end() const { return row_end_ < 0 ? cam_.height : row_end_; }
+    // The scene projected with this context's camera (project_scene, core/samples.hpp), computed
+    // on first use and kept while the context lives, so that a renderer called once per band of
+    // rows projects once. Not thread-safe: call it from one thread at a time.
+    const ProjectedScene& projected() const;
+
     const Scene& scene() const { return scene_; }
     const Camera& camera() const { return cam_; }
     ShadingMode mode() const { return mode_; }
@@ -80,6 +95,8 @@ private:
     std::vector<Vec3> flat_at_;      // the point it is evaluated at (the outer ring's vertex mean)
     ShadowsPtr shadows_;
     Mat4 inv_viewproj_{1.0};
+    int row_begin_ = 0, row_end_ = -1;
+    mutable std::shared_ptr<const ProjectedScene> projected_;
 };
 
 // The geometric unit normal of a facet (Newell's, of its outer ring); 0 for a zero-area facet.

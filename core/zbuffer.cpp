@@ -17,14 +17,19 @@ namespace avis {
 SampleImage render_zbuffer(const RenderContext& ctx, Stats& stats, int threads) {
     const Scene& scene = ctx.scene();
     const Camera& cam = ctx.camera();
-    const int W = cam.width, H = cam.height;
+    // The rows asked for (a band when render_samples supersamples): filled in the same fixed row
+    // blocks as the whole grid (row_begin is a multiple of kRowBlock), so they are the same samples.
+    const int row0 = ctx.row_begin();
+    const int W = cam.width, H = ctx.row_end() - row0;
     SampleImage img(W, H, scene.background);
+    img.row0 = row0;
 
-    ProjectedScene proj;
+    const ProjectedScene* projected;
     {
         PhaseTimer t(stats, "project");
-        proj = project_scene(ctx);
+        projected = &ctx.projected();
     }
+    const ProjectedScene& proj = *projected;
     std::vector<double> depth;
     std::vector<int> winner;
     reserve_huge(depth, size_t(W) * H);
@@ -34,7 +39,8 @@ SampleImage render_zbuffer(const RenderContext& ctx, Stats& stats, int threads) 
     std::atomic<long long> writes{0}, tested{0};
     {
         PhaseTimer t(stats, "visibility");
-        parallel_rows(H, threads, [&](int y0, int y1) {
+        parallel_rows(H, threads, [&](int r0, int r1) {
+            const int y0 = row0 + r0, y1 = row0 + r1;
             long long w = 0, n = 0;
             for (int f : proj.opaque) {
                 if (!proj.in_rows(f, y0, y1)) continue;
@@ -42,7 +48,7 @@ SampleImage render_zbuffer(const RenderContext& ctx, Stats& stats, int threads) 
                     proj.facets[f], W, y0, y1,
                     [&](int i, int j, double z, const Attr&) {
                         ++n;
-                        const size_t k = size_t(j) * W + i;
+                        const size_t k = size_t(j - row0) * W + i;
                         if (!(z < depth[k])) return;
                         depth[k] = z;
                         winner[k] = f;
@@ -63,9 +69,10 @@ SampleImage render_zbuffer(const RenderContext& ctx, Stats& stats, int threads) 
     stats["facets_in_view"] = proj.opaque.size() + proj.transparent.size();
     stats["facets_culled"] = scene.facets.size() - (proj.opaque.size() + proj.transparent.size());
     stats["transparent_facets"] = proj.transparent.size();
-    stats["samples_tested"] = tested.load();
-    stats["depth_writes"] = writes.load();
-    stats["transparent_layers"] = layers;
+    auto add = [&](const char* key, long long v) { stats[key] = (stats.contains(key) ? stats[key].get<long long>() : 0) + v; };
+    add("samples_tested", tested.load());  // summed over the bands
+    add("depth_writes", writes.load());
+    add("transparent_layers", layers);
     return img;
 }
 
