@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -67,23 +68,22 @@ template <class EdgeFn>
 // Builds the edge table of a facet: edges bucketed by first scanline, clamped to [y0, y1).
 void build_edges(const ScreenFacet& f, int y0, int y1, std::vector<FillEdge>& edges);
 
-// Calls pixel(i, j, z, attr) for every pixel centre of rows [y0, y1) and columns [0, width)
-// inside `f` by the even-odd rule. `attr` is the perspective-correct interpolated attribute.
-// `interpolate` = false skips attribute work (depth and coverage only): attr is then zero.
-template <class PixelFn>
-void fill(const ScreenFacet& f, int width, int y0, int y1, PixelFn&& pixel, bool interpolate = true) {
-    thread_local std::vector<FillEdge> edges;
-    thread_local std::vector<FillEdge*> active;
-    build_edges(f, y0, y1, edges);
+namespace detail {
+
+// The scanline loop of fill over an edge table (FillEdge: with 1/w and attributes; DepthEdge:
+// depth only, attr is then zero).
+template <class Edge, class PixelFn>
+void fill_edges(std::vector<Edge>& edges, std::vector<Edge*>& active, int width, int y1, PixelFn&& pixel) {
+    constexpr bool interpolate = std::is_same_v<Edge, FillEdge>;
     if (edges.empty()) return;
     // The edge table: by first scanline, and by x within it, so that the edges entering at a
     // scanline arrive sorted and merge into the active list in linear time.
     std::sort(edges.begin(), edges.end(),
-              [](const FillEdge& a, const FillEdge& b) { return a.first != b.first ? a.first < b.first : a.x < b.x; });
+              [](const Edge& a, const Edge& b) { return a.first != b.first ? a.first < b.first : a.x < b.x; });
     active.clear();
     size_t next = 0;
     int j = edges.front().first;
-    const auto by_x = [](const FillEdge* a, const FillEdge* b) { return a->x < b->x; };
+    const auto by_x = [](const Edge* a, const Edge* b) { return a->x < b->x; };
     while (j < y1 && (next < edges.size() || !active.empty())) {
         if (active.empty() && next < edges.size() && edges[next].first > j) j = edges[next].first;
         // The active edges stay sorted from line to line but where two of them cross
@@ -92,39 +92,73 @@ void fill(const ScreenFacet& f, int width, int y0, int y1, PixelFn&& pixel, bool
             for (size_t b = a; b > 0 && active[b]->x < active[b - 1]->x; --b) std::swap(active[b], active[b - 1]);
         const size_t old = active.size();
         while (next < edges.size() && edges[next].first == j) active.push_back(&edges[next++]);
-        if (old > 0 && active.size() > old) std::inplace_merge(active.begin(), active.begin() + old, active.end(), by_x);
+        if (old > 0 && active.size() > old) {
+            // std::inplace_merge's stable merge (an equal x keeps the old edge first), without
+            // its temporary buffer allocation.
+            thread_local std::vector<Edge*> merged;
+            merged.clear();
+            size_t p = 0, q = old;
+            while (p < old && q < active.size()) merged.push_back(by_x(active[q], active[p]) ? active[q++] : active[p++]);
+            while (p < old) merged.push_back(active[p++]);
+            while (q < active.size()) merged.push_back(active[q++]);
+            std::copy(merged.begin(), merged.end(), active.begin());
+        }
         for (size_t k = 0; k + 1 < active.size(); k += 2) {
-            const FillEdge& L = *active[k];
-            const FillEdge& R = *active[k + 1];
+            const Edge& L = *active[k];
+            const Edge& R = *active[k + 1];
             int i0 = std::max(0, (int)std::ceil(L.x - 0.5));
             int i1 = std::min(width, (int)std::ceil(R.x - 0.5));
             if (i0 >= i1) continue;
             const double span = R.x - L.x;
             const double t0 = (i0 + 0.5 - L.x) / span, dt = 1.0 / span;
             double z = L.z + (R.z - L.z) * t0, dz = (R.z - L.z) * dt;
-            if (!interpolate) {
-                Attr zero;
+            if constexpr (!interpolate) {
+                const Attr zero;
                 for (int i = i0; i < i1; ++i, z += dz) pixel(i, j, z, zero);
-                continue;
+            } else {
+                double iw = L.iw + (R.iw - L.iw) * t0, diw = (R.iw - L.iw) * dt;
+                Attr a = L.a + (R.a - L.a) * t0, da = (R.a - L.a) * dt;
+                for (int i = i0; i < i1; ++i, z += dz, iw += diw, a += da) pixel(i, j, z, a * (1.0 / iw));
             }
-            double iw = L.iw + (R.iw - L.iw) * t0, diw = (R.iw - L.iw) * dt;
-            Attr a = L.a + (R.a - L.a) * t0, da = (R.a - L.a) * dt;
-            for (int i = i0; i < i1; ++i, z += dz, iw += diw, a += da) pixel(i, j, z, a * (1.0 / iw));
         }
         // Next scanline: advance, drop finished edges.
         ++j;
         size_t w = 0;
-        for (FillEdge* e : active) {
+        for (Edge* e : active) {
             if (--e->lines <= 0) continue;
             e->x += e->dx;
             e->z += e->dz;
-            if (interpolate) {
+            if constexpr (interpolate) {
                 e->iw += e->diw;
                 e->a += e->da;
             }
             active[w++] = e;
         }
         active.resize(w);
+    }
+}
+
+}  // namespace detail
+
+// Calls pixel(i, j, z, attr) for every pixel centre of rows [y0, y1) and columns [0, width)
+// inside `f` by the even-odd rule. `attr` is the perspective-correct interpolated attribute.
+// `interpolate` = false skips attribute work (depth and coverage only, with edges that carry no
+// attributes): attr is then zero. Crossings and depths are the same doubles either way.
+template <class PixelFn>
+void fill(const ScreenFacet& f, int width, int y0, int y1, PixelFn&& pixel, bool interpolate = true) {
+    if (interpolate) {
+        thread_local std::vector<FillEdge> edges;
+        thread_local std::vector<FillEdge*> active;
+        build_edges(f, y0, y1, edges);
+        detail::fill_edges(edges, active, width, y1, pixel);
+    } else {
+        thread_local std::vector<DepthEdge> edges;
+        thread_local std::vector<DepthEdge*> active;
+        edges.clear();
+        for_each_edge(f, y0, y1, [&](const DepthEdge& d, const ScreenVertex&, const ScreenVertex&, double, double) {
+            edges.push_back(d);
+        });
+        detail::fill_edges(edges, active, width, y1, pixel);
     }
 }
 

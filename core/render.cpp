@@ -93,6 +93,21 @@ Frame render_samples(const Scene& scene, const Camera& cam, const RenderOptions&
         const bool shadow = !s.shadow.empty();
         if (shadow && fr.shadow.data.empty()) fr.shadow = Image(W, H, 1);
         parallel_rows(py1 - py0, opt.threads, [&](int r0, int r1) {
+            if (n == 1) {  // the general loop with its weights of 1 (0 + v * 1 / 1): the same floats
+                for (int y = py0 + r0; y < py0 + r1; ++y) {
+                    const size_t k0 = size_t(y - s.row0) * s.width;
+                    for (int x = 0; x < W; ++x) {
+                        const size_t k = k0 + size_t(x);
+                        const Vec3 c = Vec3(0) + s.color[k];
+                        float* p = fr.color.at(x, y);
+                        for (int ch = 0; ch < 3; ++ch) p[ch] = float(c[ch]);
+                        *fr.alpha.at(x, y) = float(0.0 + double(s.cover[k]));
+                        if (shadow) *fr.shadow.at(x, y) = float(0.0 + double(s.shadow[k]));
+                        *fr.ids.at(x, y) = float(s.id[k]);
+                    }
+                }
+                return;
+            }
             for (int y = py0 + r0; y < py0 + r1; ++y)
                 for (int x = 0; x < W; ++x) {
                     Vec3 c(0);

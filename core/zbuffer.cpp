@@ -9,6 +9,7 @@
 #include "core/memory.hpp"
 #include "core/samples.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <limits>
 
@@ -39,11 +40,35 @@ SampleImage render_zbuffer(const RenderContext& ctx, Stats& stats, int threads) 
     std::atomic<long long> writes{0}, tested{0};
     {
         PhaseTimer t(stats, "visibility");
+        // The opaque facets of each row block, in scene order (the order of the depth ties):
+        // block b holds facet f when f's rows meet rows [row0 + b kRowBlock, ...) (in_rows).
+        const int blocks = (H + kRowBlock - 1) / kRowBlock;
+        std::vector<size_t> start(size_t(blocks) + 1, 0);
+        auto block_span = [&](int f, int& b0, int& b1) {
+            const int lo = std::max(proj.ylo[f], row0), hi = std::min(proj.yhi[f], row0 + H - 1);
+            b0 = (lo - row0) / kRowBlock, b1 = lo <= hi ? (hi - row0) / kRowBlock + 1 : b0;
+        };
+        for (int f : proj.opaque) {
+            int b0, b1;
+            block_span(f, b0, b1);
+            for (int b = b0; b < b1; ++b) ++start[size_t(b) + 1];
+        }
+        for (int b = 0; b < blocks; ++b) start[size_t(b) + 1] += start[size_t(b)];
+        std::vector<int> in_block(start.back());
+        {
+            std::vector<size_t> cursor(start.begin(), start.end() - 1);
+            for (int f : proj.opaque) {
+                int b0, b1;
+                block_span(f, b0, b1);
+                for (int b = b0; b < b1; ++b) in_block[cursor[size_t(b)]++] = f;
+            }
+        }
         parallel_rows(H, threads, [&](int r0, int r1) {
             const int y0 = row0 + r0, y1 = row0 + r1;
+            const int b = r0 / kRowBlock;
             long long w = 0, n = 0;
-            for (int f : proj.opaque) {
-                if (!proj.in_rows(f, y0, y1)) continue;
+            for (size_t q = start[size_t(b)]; q < start[size_t(b) + 1]; ++q) {
+                const int f = in_block[q];
                 fill(
                     proj.facets[f], W, y0, y1,
                     [&](int i, int j, double z, const Attr&) {

@@ -206,3 +206,37 @@ TEST_CASE("antialiasing modes (--aa) parse", "[aa]") {
     for (const char* bad : {"", "ssaa", "ssaa:", "ssaa:0", "ssaa:17", "ssaa:3x", "box:2", "bartlett:-1"})
         CHECK_FALSE(AntiAlias::parse(bad).ok());
 }
+
+TEST_CASE("supersampling in bands of rows gives the pixels of the whole sample grid", "[zbuffer][aa]") {
+    // Random triangles, every third one transparent, at a height whose last band is partial.
+    Scene sc = random_triangles(80, 21);
+    Material glass;
+    glass.kt = 0.4;
+    glass.color = {0.2, 0.6, 0.9};
+    sc.materials.push_back(glass);
+    for (size_t k = 0; k < sc.facets.size(); k += 3) sc.facets[k].material = 1;
+    const Camera cam = camera(sc, 53, 70);
+    int calls = 0;
+    const SampleRenderer banded = [&](const RenderContext& c, Stats& st) {
+        ++calls;
+        return render_zbuffer(c, st);
+    };
+    // The same renderer on a context without bands: the whole grid at once.
+    const SampleRenderer whole = [](const RenderContext& c, Stats& st) {
+        RenderContext all(c.scene(), c.camera(), c.mode());
+        return render_zbuffer(all, st);
+    };
+    for (ShadingMode m : {ShadingMode::flat, ShadingMode::phong})
+        for (const char* aa : {"ssaa:2", "ssaa:3", "bartlett:4", "ssaa:5"}) {
+            RenderOptions o;
+            o.shading = m;
+            o.aa = *AntiAlias::parse(aa);
+            calls = 0;
+            const Frame a = render_samples(sc, cam, o, banded), b = render_samples(sc, cam, o, whole);
+            INFO(aa << " shading " << int(m));
+            CHECK(calls > 2);  // rendered in bands (plus the 1-spp ids pass for even n)
+            CHECK(a.color.data == b.color.data);
+            CHECK(a.alpha.data == b.alpha.data);
+            CHECK(a.ids.data == b.ids.data);
+        }
+}
