@@ -79,9 +79,6 @@ Frame render_samples(const Scene& scene, const Camera& cam, const RenderOptions&
     const int n = (opt.aa.mode == AAMode::ssaa || opt.aa.mode == AAMode::bartlett) ? opt.aa.n : 1;
     const Camera sc = cam.scaled(n);
     const int W = cam.width, H = cam.height;
-    fr.color = Image(W, H, 3);
-    fr.alpha = Image(W, H, 1);
-    fr.ids = Image(W, H, 1, -1.f);
     std::vector<double> w(n);
     double wsum = 0;
     for (int i = 0; i < n; ++i) w[i] = opt.aa.mode == AAMode::bartlett ? std::min(i + 1, n - i) : 1;
@@ -90,6 +87,11 @@ Frame render_samples(const Scene& scene, const Camera& cam, const RenderOptions&
     // Filters the pixel rows [py0, py1) from the samples of `s` (which holds their sample rows).
     auto resolve = [&](const SampleImage& s, int py0, int py1) {
         PhaseTimer timer(fr.stats, "resolve");
+        if (fr.color.data.empty()) {  // allocated at the first band (or after the whole grid's context is gone)
+            fr.color = Image(W, H, 3);
+            fr.alpha = Image(W, H, 1);
+            fr.ids = Image(W, H, 1, -1.f);
+        }
         const bool shadow = !s.shadow.empty();
         if (shadow && fr.shadow.data.empty()) fr.shadow = Image(W, H, 1);
         parallel_rows(py1 - py0, opt.threads, [&](int r0, int r1) {
@@ -128,6 +130,7 @@ Frame render_samples(const Scene& scene, const Camera& cam, const RenderOptions&
                 }
         });
     };
+    SampleImage whole;  // the whole grid, filtered once its context (and projection) is released
     {
         RenderContext ctx(scene, sc, opt.shading);
         if (opt.shadows) ctx.set_shadows(opt.shadows(ctx, fr.stats));
@@ -137,14 +140,15 @@ Frame render_samples(const Scene& scene, const Camera& cam, const RenderOptions&
         const int band = n > 1 && !ctx.shadows() ? unit * std::max(1, (H / (2 * n) + unit - 1) / unit) : sc.height;
         for (int y0 = 0; y0 < sc.height; y0 += band) {
             ctx.set_rows(y0, std::min(sc.height, y0 + band));
-            const SampleImage s = algo(ctx, fr.stats);
-            if (s.row0 == 0 && s.height == sc.height) {  // the whole grid: an algorithm without bands
-                resolve(s, 0, H);
+            SampleImage s = algo(ctx, fr.stats);
+            if (s.row0 == 0 && s.height == sc.height) {  // the whole grid (one band, or an algorithm without bands)
+                whole = std::move(s);
                 break;
             }
             resolve(s, y0 / n, std::min(sc.height, y0 + band) / n);
         }
     }
+    if (whole.height == sc.height) resolve(whole, 0, H);
     if (n % 2 == 0) {  // no sample at the pixel centre: one more pass at one sample per pixel
         RenderContext ctx(scene, cam, opt.shading);
         Stats ignored;
