@@ -62,7 +62,8 @@ Result<MappedFile> map_file(const std::string& path) {
     const auto st = std::filesystem::status(path, ec);
     if (ec || !std::filesystem::exists(st)) return Error{path, 0, "cannot open: no such file"};
     if (std::filesystem::is_directory(st)) return Error{path, 0, "cannot open: is a directory"};
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    // O_NONBLOCK: a FIFO is refused below instead of blocking the open until a writer comes.
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (fd < 0) return Error{path, 0, std::string("cannot open: ") + std::strerror(errno)};
     struct stat sb;
     if (fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode)) {

@@ -13,6 +13,8 @@
 
 #include <random>
 
+#include <sys/stat.h>
+
 using namespace avis;
 using namespace avis::test;
 
@@ -61,6 +63,13 @@ TEST_CASE("missing, unreadable and unknown files", "[io][bad]") {
     auto rd = load_input(dir_off);
     REQUIRE_FALSE(rd.ok());
     CHECK(rd.error().message.find("directory") != std::string::npos);
+    // A FIFO is refused at once (the open does not wait for a writer).
+    const std::string fifo = (temp_dir("bad_input") / "pipe.off").string();
+    std::filesystem::remove(fifo);
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    auto rf = load_input(fifo);
+    REQUIRE_FALSE(rf.ok());
+    CHECK(rf.error().what().find("pipe.off: cannot read: not a regular file") != std::string::npos);
     expect_error("mesh.xyz", "whatever", 0, "unknown mesh format");
     expect_error("noextension", "OFF\n0 0 0\n", 0, "unknown mesh format");
     const std::string unreadable = write_file(temp_dir("bad_input"), "locked.off", kOff);
