@@ -10,6 +10,8 @@
 #include "core/io/mesh_soup.hpp"
 #include "core/io/internal/text_scan.hpp"
 
+#include <algorithm>
+
 namespace avis {
 namespace {
 
@@ -58,6 +60,16 @@ Result<MeshSoup> parse_obj(const std::string& path, std::string_view text) {
     std::vector<Corner> corners;
     std::vector<size_t> starts{0};
     std::vector<int> lines;
+    // Room for what the text can hold (a statement per line at most, a corner per 2 bytes at
+    // most, capped at a guess of 3 per line), reserved with the huge-page hint: no regrowth
+    // copies, untouched pages cost nothing.
+    {
+        const size_t nl = size_t(std::count(text.begin(), text.end(), '\n')) + 1;
+        reserve_huge(m.points, nl);
+        reserve_huge(starts, nl + 1);
+        reserve_huge(lines, nl);
+        reserve_huge(corners, std::min(text.size() / 2 + 1, 3 * nl));
+    }
     std::string_view tok;
     bool first = true;
 
