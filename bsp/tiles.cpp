@@ -6,7 +6,7 @@
 #include "core/backface.hpp"
 #include "core/predicates.hpp"
 #include "core/project.hpp"
-#include "core/huge_pages.hpp"
+#include "core/memory.hpp"
 #include "core/render.hpp"
 #include "core/exact/convex_pieces.hpp"
 #include "core/exact/coverage.hpp"

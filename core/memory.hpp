@@ -3,6 +3,7 @@
 // where they dominated loading and the sampled renderers' buffers; one 2 MiB page replaces 512.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -28,6 +29,12 @@ template <class T>
 void reserve_huge(std::vector<T>& v, size_t n) {
     v.reserve(n);
     if (v.capacity() * sizeof(T) >= (size_t(4) << 20)) advise_huge(v.data(), v.capacity() * sizeof(T));
+}
+
+// Makes room for `extra` more elements, doubling the capacity (with the hint) when it is short.
+template <class T>
+void grow_huge(std::vector<T>& v, size_t extra) {
+    if (v.size() + extra > v.capacity()) reserve_huge(v, std::max(2 * v.capacity(), v.size() + extra));
 }
 
 }  // namespace avis

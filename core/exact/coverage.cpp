@@ -1,7 +1,7 @@
 // Catmull 1978, per pixel, front to back (see coverage.hpp).
 #include "core/exact/coverage.hpp"
 
-#include "core/huge_pages.hpp"
+#include "core/memory.hpp"
 
 #include "core/exact/convex_pieces.hpp"
 #include "core/exact/halfplane.hpp"
