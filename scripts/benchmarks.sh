@@ -53,7 +53,7 @@ CAMERA=(--eye 1.2,0.5,1.6 --target 0,0,0 --up 0,1,0 --fov 40)
 if [ "$QUICK" = 1 ]; then
   REPEAT=1; FRAMES=3; LEVELS="3 5"; SIZES=320x240,640x480; BENCH_FLAGS=(--quick); SHADOW_FLAGS=(--quick); BSP_FLAGS=(--quick --max-soup 10000)
   PEER_MESHES="fandisk bunny00"
-  SCALE_SCENES=bumpy:10000,bumpy:31623,bumpy:100000; SCALE_SIZES=512x512,1024x1024,2048x2048; SCALE_1M=bumpy:100000
+  SCALE_SCENES=bumpy:10000,bumpy:100000,bumpy:1000000; SCALE_SIZES=512x512,1024x1024,2048x2048; SCALE_1M=bumpy:1000000
 else
   REPEAT=3; FRAMES=10; LEVELS="2 3 4 5"; SIZES=640x480,1280x960; BENCH_FLAGS=(); SHADOW_FLAGS=(--repeat 2 --size 512); BSP_FLAGS=()
   PEER_MESHES="fandisk bunny00 armadillo ChineseDragon-10kv elephant knot1"
