@@ -269,11 +269,7 @@ struct TileStats {
         facets += o.facets, pairs += o.pairs, exact_tests += o.exact_tests, constraints += o.constraints;
         sorted += o.sorted, reordered += o.reordered, local_bsp += o.local_bsp, bsp_fragments += o.bsp_fragments;
         undecided += o.undecided, cycles += o.cycles, subdivided += o.subdivided, split_dense += o.split_dense;
-        CoverageStats& c = coverage;
-        const CoverageStats& d = o.coverage;
-        c.polygons += d.polygons, c.culled += d.culled, c.convex_pieces += d.convex_pieces;
-        c.pixel_visits += d.pixel_visits, c.full_closes += d.full_closes, c.regions += d.regions;
-        c.slivers += d.slivers, c.sliver_area += d.sliver_area, c.pixels_closed += d.pixels_closed;
+        coverage += o.coverage;
     }
 };
 

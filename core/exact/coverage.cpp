@@ -14,11 +14,21 @@
 
 namespace avis {
 
+CoverageStats& CoverageStats::operator+=(const CoverageStats& o) {
+    polygons += o.polygons, culled += o.culled, convex_pieces += o.convex_pieces;
+    pixel_visits += o.pixel_visits, free_tested += o.free_tested, line_splits += o.line_splits;
+    full_closes += o.full_closes, regions += o.regions;
+    slivers += o.slivers, sliver_area += o.sliver_area, pixels_closed += o.pixels_closed;
+    return *this;
+}
+
 void CoverageStats::write(Stats& s) const {
     s["polygons"] = polygons;
     s["culled"] = culled;
     s["convex_pieces"] = convex_pieces;
     s["pixel_visits"] = pixel_visits;
+    s["free_tested"] = free_tested;
+    s["line_splits"] = line_splits;
     s["full_closes"] = full_closes;
     s["regions"] = regions;
     s["slivers_dropped"] = slivers;
@@ -281,11 +291,13 @@ void CoverageAccumulator::visit_pixel(int i, int j, const Vec2* v, size_t n, uin
     sc.next_n.clear();
     bool touched = false;
     const Vtx* piece = src_v;
+    stats_.free_tested += src_count;
     for (size_t f = 0; f < src_count; piece += src_n[f], ++f) {
         // The part of the piece still inside every edge so far: the piece itself until a cut.
         const Vtx* cv = piece;
         size_t cn = src_n[f];
-        bool inside = true, cut = false;
+        bool inside = true;
+        const size_t mark_v = sc.next_v.size(), mark_n = sc.next_n.size();
         auto keep_free = [&](const Vtx* fv, size_t fn) {
             const double ar = area_local(fv, fn, o);
             if (ar >= sliver_) {
@@ -300,14 +312,13 @@ void CoverageAccumulator::visit_pixel(int i, int j, const Vec2* v, size_t n, uin
             const int32_t l = int32_t(line0 + e);
             const Vec2& a = v[e];
             const Vec2& b = v[e + 1 == n ? 0 : e + 1];
+            ++stats_.line_splits;
             const int r = split(lines_, cv, cn, l, a, b, sc.s, sc.in, sc.out);
             if (r == kAllIn) continue;
             if (r == kAllOut) {
-                if (!transparent && cut) keep_free(cv, cn);
                 inside = false;
                 break;
             }
-            cut = true;
             if (!sc.out.empty() && !transparent) keep_free(sc.out.data(), sc.out.size());
             if (sc.in.empty()) {
                 inside = false;
@@ -320,10 +331,13 @@ void CoverageAccumulator::visit_pixel(int i, int j, const Vec2* v, size_t n, uin
         if (inside) {
             touched = true;
             if (area_local(cv, cn, o) > 0) record(pixel, cv, cn, facet, id, transparent);
-        } else if (cut) {
-            touched = true;
         } else if (!transparent) {
-            sc.next_v.insert(sc.next_v.end(), piece, piece + src_n[f]);  // untouched: stays free as is
+            // The polygon misses the piece (the edge lines that cut it before one had the rest wholly
+            // outside do not bound any of the polygon there): the piece stays free whole, not as the
+            // fragments those lines cut it into.
+            sc.next_v.resize(mark_v);
+            sc.next_n.resize(mark_n);
+            sc.next_v.insert(sc.next_v.end(), piece, piece + src_n[f]);
             sc.next_n.push_back(src_n[f]);
         }
     }

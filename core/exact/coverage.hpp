@@ -32,12 +32,15 @@ struct CoverageStats {
     size_t culled = 0;           // polygons skipped whole by the closed-tile mask
     size_t convex_pieces = 0;    // convex pieces after decomposing concave polygons / holes
     size_t pixel_visits = 0;     // (piece, open pixel) pairs processed
+    size_t free_tested = 0;      // free pieces of open pixels tested against a piece
+    size_t line_splits = 0;      // free pieces split (or classified) by an edge line
     size_t full_closes = 0;      // pixels closed in one step (all four corners inside)
     size_t regions = 0;          // visible pieces recorded
     size_t slivers = 0;          // free pieces dropped below sliver_area()
     double sliver_area = 0;      // their total area (px^2)
     size_t pixels_closed = 0;
 
+    CoverageStats& operator+=(const CoverageStats& o);
     void write(Stats& s) const;
 };
 
