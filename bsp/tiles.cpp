@@ -68,8 +68,11 @@ void project_block(const RenderContext& ctx, const std::vector<uint8_t>& back, s
     const ViewDepth depth(cam);
     const bool parallel = cam.ortho();
     const Vec3 to_eye = cam.to_eye(cam.eye);
-    ScreenFacet sf;
     std::vector<Ring2> rings, pieces;
+    out.facet.reserve(f1 - f0);
+    out.info.reserve(f1 - f0);
+    out.start.reserve(f1 - f0 + 1);
+    out.pts.reserve(3 * (f1 - f0));
     for (size_t f = f0; f < f1; ++f) {
         if (!back.empty() && back[f]) {
             ++out.culled;
@@ -90,24 +93,17 @@ void project_block(const RenderContext& ctx, const std::vector<uint8_t>& back, s
             ++out.empty;
             continue;
         }
-        if (!project_facet(cam, ctx.clip_rings(int(f)), int(f), F.id, sf)) {
+        if (!project_rings_xy(cam, F.rings, rings)) {
             ++out.clipped_away;
             continue;
         }
-        rings.clear();
         pieces.clear();
-        for (const ScreenRing& sr : sf.rings) {
-            Ring2 r;
-            r.reserve(sr.size());
-            for (const ScreenVertex& v : sr) r.push_back({v.p.x, v.p.y});
-            rings.push_back(std::move(r));
-        }
         if (rings.size() == 1 && rings[0].size() == 3) {
-            Ring2 t = rings[0];
+            Ring2& t = rings[0];
             clean_ring(t);
             if (t.size() == 3) {
                 if (exact::orient2d(t[0], t[1], t[2]) < 0) std::swap(t[1], t[2]);
-                pieces.push_back(std::move(t));
+                pieces.push_back(t);
             }
         } else {
             convex_pieces(rings, pieces);
@@ -145,7 +141,15 @@ Projection project_all(const RenderContext& ctx, const std::vector<uint8_t>& bac
     parallel_for_each(parts.size(), threads, [&](size_t k) {
         project_block(ctx, back, k * block, std::min(n, (k + 1) * block), parts[k]);
     });
+    // The parts in facet order, into arrays sized once (growing them copied and first-touched
+    // every page twice).
     Projection all;
+    size_t nf = 0, np = 0, nv = 0;
+    for (const Projection& p : parts) nf += p.info.size(), np += p.start.size() - 1, nv += p.pts.size();
+    reserve_huge(all.facet, nf);
+    reserve_huge(all.info, nf);
+    reserve_huge(all.start, np + 1);
+    reserve_huge(all.pts, nv);
     for (Projection& p : parts) {
         const uint32_t piece0 = uint32_t(all.start.size() - 1), pt0 = uint32_t(all.pts.size());
         for (FacetInfo fi : p.info) {
@@ -161,17 +165,24 @@ Projection project_all(const RenderContext& ctx, const std::vector<uint8_t>& bac
     return all;
 }
 
-// Side of every outer-ring vertex of facet `q` with respect to the plane of facet `p`, seen from
-// the eye: whether all are on the eye's side or on it (front), and whether all are on the far side
-// or on it (back). Exact orient3d on input points.
-void sides(const Scene& scene, const Projection& pr, uint32_t p, uint32_t q, bool& front, bool& back) {
-    const FacetInfo& P = pr.info[p];
-    const Ring3& rp = scene.facets[pr.facet[p]].rings[0];
-    const Vec3 &a = rp[0], &b = rp[P.b], &c = rp[P.c];
+struct Item {
+    uint32_t v;              // visible index
+    double x0, y0, x1, y1;   // its box inside the tile
+    double dmin, dmax;
+    const Ring3* ring;       // its outer ring (world space)
+    exact::PlaneSide plane;  // its plane
+    int eye;                 // the eye's side of it
+};
+
+// Side of every outer-ring vertex of `q` with respect to the plane of `p`, seen from the eye:
+// whether all are on the eye's side or on it (front), and whether all are on the far side or on it
+// (back). Exact orient3d on input points.
+void sides(const Item& p, const Item& q, bool& front, bool& back) {
+    const Vec3 &a = p.plane.a(), &b = p.plane.b(), &c = p.plane.c();
     front = back = true;
-    for (const Vec3& x : scene.facets[pr.facet[q]].rings[0]) {
+    for (const Vec3& x : *q.ring) {
         if (x == a || x == b || x == c) continue;  // on the plane (a shared vertex: no exact zero test)
-        const int s = exact::orient3d(a, b, c, x) * P.eye;
+        const int s = p.plane(x) * p.eye;
         if (s > 0) back = false;
         if (s < 0) front = false;
         if (!front && !back) return;
@@ -208,10 +219,9 @@ bool projections_disjoint(const Projection& pr, uint32_t p, uint32_t q) {
 // candidate separating planes of two convex polygons): +1 p first, -1 q first, 0 either (the eye
 // on that plane: no ray meets both), 2 none found (the facets meet). Exact determinants of input
 // point differences.
-int separating_order(const Scene& scene, const Projection& pr, uint32_t p, uint32_t q, const Camera& cam,
-                     const Vec3& to_eye) {
-    const Ring3& P = scene.facets[pr.facet[p]].rings[0];
-    const Ring3& Q = scene.facets[pr.facet[q]].rings[0];
+int separating_order(const Item& p, const Item& q, const Camera& cam, const Vec3& to_eye) {
+    const Ring3& P = *p.ring;
+    const Ring3& Q = *q.ring;
     const Vec3 zero(0);
     for (size_t i = 0; i < P.size(); ++i) {
         const Vec3 &a = P[i], &b = P[(i + 1) % P.size()];
@@ -242,22 +252,22 @@ int separating_order(const Scene& scene, const Projection& pr, uint32_t p, uint3
 
 // The order two facets whose boxes and depth ranges overlap must keep: +1 p first, -1 q first,
 // 0 either, 2 undecided (they pierce each other, or the tests cannot tell).
-int order_pair(const Scene& scene, const Projection& pr, uint32_t p, uint32_t q, const Camera& cam, const Vec3& to_eye,
+int order_pair(const Projection& pr, const Item& p, const Item& q, const Camera& cam, const Vec3& to_eye,
                size_t& exact_tests) {
-    if (pr.info[p].eye == 0 || pr.info[q].eye == 0) return 0;  // an edge-on facet covers nothing
+    if (p.eye == 0 || q.eye == 0) return 0;  // an edge-on facet covers nothing
     ++exact_tests;
     bool qf, qb, pf, pb;
-    sides(scene, pr, p, q, qf, qb);
-    if (qf && qb) return pr.facet[p] < pr.facet[q] ? 1 : -1;  // coplanar: the first drawn is seen
-    sides(scene, pr, q, p, pf, pb);
+    sides(p, q, qf, qb);
+    if (qf && qb) return pr.facet[p.v] < pr.facet[q.v] ? 1 : -1;  // coplanar: the first drawn is seen
+    sides(q, p, pf, pb);
     const bool q_cannot_hide_p = qb || pf, p_cannot_hide_q = pb || qf;
     if (q_cannot_hide_p && p_cannot_hide_q) return 0;
     // A constraint between facets whose projections do not overlap would only restrict the order
     // (and could close a false cycle).
-    if (projections_disjoint(pr, p, q)) return 0;
+    if (projections_disjoint(pr, p.v, q.v)) return 0;
     if (q_cannot_hide_p) return 1;
     if (p_cannot_hide_q) return -1;
-    return separating_order(scene, pr, p, q, cam, to_eye);
+    return separating_order(p, q, cam, to_eye);
 }
 
 struct TileStats {
@@ -271,12 +281,6 @@ struct TileStats {
         undecided += o.undecided, cycles += o.cycles, subdivided += o.subdivided, split_dense += o.split_dense;
         coverage += o.coverage;
     }
-};
-
-struct Item {
-    uint32_t v;              // visible index
-    double x0, y0, x1, y1;   // its box inside the tile
-    double dmin, dmax;
 };
 
 bool boxes_overlap(const Item& a, const Item& b) {
@@ -322,7 +326,7 @@ bool kahn(const std::vector<Item>& it, const std::vector<std::pair<uint32_t, uin
 
 // The front-to-back order of a tile's items (sorted by nearest depth), or false when it needs a
 // BSP (a pair no test orders, or a cycle).
-bool tile_order(const Scene& scene, const Projection& pr, const std::vector<Item>& it, const Camera& cam,
+bool tile_order(const Projection& pr, const std::vector<Item>& it, const Camera& cam,
                 std::vector<uint32_t>& order, TileStats& ts) {
     const Vec3 to_eye = cam.to_eye(cam.eye);
     const size_t n = it.size();
@@ -332,7 +336,7 @@ bool tile_order(const Scene& scene, const Projection& pr, const std::vector<Item
         for (uint32_t j = i + 1; j < n && it[j].dmin <= it[i].dmax; ++j) {
             if (!boxes_overlap(it[i], it[j])) continue;
             ++ts.pairs;
-            const int r = order_pair(scene, pr, it[i].v, it[j].v, cam, to_eye, ts.exact_tests);
+            const int r = order_pair(pr, it[i], it[j], cam, to_eye, ts.exact_tests);
             if (r == 2) {
                 ++ts.undecided;
                 return false;
@@ -414,7 +418,9 @@ void run_window(const RenderContext& ctx, const Projection& pr, const std::vecto
     for (uint32_t v : cand) {
         const FacetInfo& f = pr.info[v];
         if (!(f.x0 < X1 && f.x1 > X0 && f.y0 < Y1 && f.y1 > Y0)) continue;
-        items.push_back({v, std::max(f.x0, X0), std::max(f.y0, Y0), std::min(f.x1, X1), std::min(f.y1, Y1), f.dmin, f.dmax});
+        const Ring3& r = scene.facets[pr.facet[v]].rings[0];
+        items.push_back({v, std::max(f.x0, X0), std::max(f.y0, Y0), std::min(f.x1, X1), std::min(f.y1, Y1), f.dmin, f.dmax,
+                         &r, exact::PlaneSide(r[0], r[f.b], r[f.c]), f.eye});
     }
     if (items.empty()) return;
     const bool big = items.size() > kWindowFacets && (x1 - x0 > 1 || y1 - y0 > 1);
@@ -423,7 +429,7 @@ void run_window(const RenderContext& ctx, const Projection& pr, const std::vecto
         std::sort(items.begin(), items.end(),
                   [](const Item& a, const Item& b) { return a.dmin != b.dmin ? a.dmin < b.dmin : a.v < b.v; });
     std::vector<uint32_t> order;
-    if (!big && tile_order(scene, pr, items, ctx.camera(), order, ts)) {
+    if (!big && tile_order(pr, items, ctx.camera(), order, ts)) {
         acc.set_clip(x0, y0, x1, y1);
         for (uint32_t pos : order) {
             const uint32_t v = items[pos].v;

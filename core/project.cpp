@@ -94,6 +94,31 @@ bool project_facet(const Camera& cam, const std::vector<ClipRing>& rings, int fa
     return !out.rings.empty();
 }
 
+bool project_rings_xy(const Camera& cam, const std::vector<Ring3>& rings, std::vector<Ring2>& out) {
+    thread_local ClipRing ring, cut;
+    size_t k = 0;
+    for (const Ring3& r : rings) {
+        ring.resize(r.size());
+        bool inside = true;
+        for (size_t i = 0; i < r.size(); ++i) {
+            ring[i].clip = cam.clip(r[i]);
+            for (int p = 0; p < 6 && inside; ++p) inside = plane_value(ring[i].clip, p) >= 0;
+        }
+        if (!inside) cut = clip_ring(ring);
+        const ClipRing& c = inside ? ring : cut;
+        if (c.size() < 3) continue;
+        if (out.size() <= k) out.emplace_back();
+        Ring2& o = out[k++];
+        o.resize(c.size());
+        for (size_t i = 0; i < c.size(); ++i) {
+            const Vec3 q = cam.raster(c[i].clip);
+            o[i] = {q.x, q.y};
+        }
+    }
+    out.resize(k);
+    return k > 0;
+}
+
 bool depth_triple(const ScreenFacet& f, Vec3& p, Vec3& q, Vec3& r) {
     const ScreenVertex* first = nullptr;
     for (const ScreenRing& ring : f.rings)

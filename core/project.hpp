@@ -63,6 +63,11 @@ void project_ring(const Camera& cam, const ClipRing& ring, ScreenFacet& out);
 bool project_facet(const Camera& cam, const std::vector<ClipRing>& rings, int facet_index, int id,
                    ScreenFacet& out);
 
+// The raster (x, y) of a facet's world-space rings clipped to the view volume, without attributes:
+// the same points project_facet gives for them. Rings with fewer than 3 vertices left are dropped;
+// false when nothing is left. `out` is reused (its rings keep their capacity).
+bool project_rings_xy(const Camera& cam, const std::vector<Ring3>& rings, std::vector<Ring2>& out);
+
 // Three raster vertices of `f` (any ring) through which its depth plane is well conditioned: p the
 // first vertex, q the vertex farthest from p, r the vertex farthest from the line pq (doubles
 // choose; the caller builds the plane exactly through them). The first non-collinear triple is not
