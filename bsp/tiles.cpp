@@ -10,6 +10,7 @@
 #include "core/render.hpp"
 #include "core/exact/convex_pieces.hpp"
 #include "core/exact/coverage.hpp"
+#include "core/exact/halfplane.hpp"
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/task_arena.h>
@@ -19,7 +20,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <functional>
-#include <queue>
 
 namespace avis {
 
@@ -29,18 +29,30 @@ namespace {
 struct FacetInfo {
     double x0, y0, x1, y1;  // raster box of its pieces
     double dmin, dmax;      // its depth range along the view axis, widened by the rounding bound
-    uint32_t piece_first, piece_count;  // its convex pieces in Projection::start
+    uint32_t piece_first, piece_count;  // its convex pieces in its block's start
     uint32_t b, c;          // its plane: outer ring vertices 0, b, c (not collinear)
     int8_t eye;             // the eye's side of that plane (+1, -1); 0: seen edge-on
 };
 
-// Every visible facet of the view, in facet order.
-struct Projection {
-    std::vector<int> facet;            // visible index -> Scene::facets index
-    std::vector<FacetInfo> info;       // per visible index
+// The visible facets of a block of at most 2^16 consecutive scene facets, in facet order.
+struct Block {
+    std::vector<int> facet;            // local index -> Scene::facets index
+    std::vector<FacetInfo> info;       // per local index
     std::vector<uint32_t> start{0};    // piece k: pts[start[k], start[k + 1]), positively oriented
     std::vector<Vec2> pts;
     size_t culled = 0, clipped_away = 0, empty = 0;
+};
+
+// Every visible facet of the view, by blocks (kept as they were built: merging them copied and
+// first-touched every page twice). Visible index v: block v >> 16, local index v & 0xffff, so the
+// visible indices follow the facet order.
+struct Projection {
+    std::vector<Block> blocks;
+    size_t visible = 0, culled = 0, clipped_away = 0, empty = 0;
+
+    const Block& block(uint32_t v) const { return blocks[v >> 16]; }
+    const FacetInfo& info(uint32_t v) const { return blocks[v >> 16].info[v & 0xffff]; }
+    int facet(uint32_t v) const { return blocks[v >> 16].facet[v & 0xffff]; }
 };
 
 // The camera's depth along its view axis, -(view row 2) . (p, 1): an affine function (its
@@ -62,7 +74,7 @@ struct ViewDepth {
 };
 
 // Projects facets [f0, f1) into `out` (a block of a parallel loop).
-void project_block(const RenderContext& ctx, const std::vector<uint8_t>& back, size_t f0, size_t f1, Projection& out) {
+void project_block(const RenderContext& ctx, const std::vector<uint8_t>& back, size_t f0, size_t f1, Block& out) {
     const Scene& scene = ctx.scene();
     const Camera& cam = ctx.camera();
     const ViewDepth depth(cam);
@@ -70,9 +82,9 @@ void project_block(const RenderContext& ctx, const std::vector<uint8_t>& back, s
     const Vec3 to_eye = cam.to_eye(cam.eye);
     std::vector<Ring2> rings, pieces;
     out.facet.reserve(f1 - f0);
-    out.info.reserve(f1 - f0);
+    reserve_huge(out.info, f1 - f0);
     out.start.reserve(f1 - f0 + 1);
-    out.pts.reserve(3 * (f1 - f0));
+    reserve_huge(out.pts, 4 * (f1 - f0));
     for (size_t f = f0; f < f1; ++f) {
         if (!back.empty() && back[f]) {
             ++out.culled;
@@ -97,18 +109,20 @@ void project_block(const RenderContext& ctx, const std::vector<uint8_t>& back, s
             ++out.clipped_away;
             continue;
         }
-        pieces.clear();
+        // Its convex pieces: a triangle is its own (positively oriented), other facets are cut.
+        const Ring2* piece = &rings[0];
+        size_t count = 1;
         if (rings.size() == 1 && rings[0].size() == 3) {
             Ring2& t = rings[0];
             clean_ring(t);
-            if (t.size() == 3) {
-                if (exact::orient2d(t[0], t[1], t[2]) < 0) std::swap(t[1], t[2]);
-                pieces.push_back(t);
-            }
+            if (t.size() < 3) count = 0;
+            else if (halfplane::orient(t[0], t[1], t[2]) < 0) std::swap(t[1], t[2]);
         } else {
+            pieces.clear();
             convex_pieces(rings, pieces);
+            piece = pieces.data(), count = pieces.size();
         }
-        if (pieces.empty()) {
+        if (count == 0) {
             ++out.empty;
             continue;
         }
@@ -116,13 +130,13 @@ void project_block(const RenderContext& ctx, const std::vector<uint8_t>& back, s
         fi.x0 = fi.y0 = INFINITY;
         fi.x1 = fi.y1 = -INFINITY;
         fi.piece_first = uint32_t(out.start.size() - 1);
-        fi.piece_count = uint32_t(pieces.size());
-        for (const Ring2& p : pieces) {
-            for (const Vec2& q : p) {
+        fi.piece_count = uint32_t(count);
+        for (size_t k = 0; k < count; ++k) {
+            for (const Vec2& q : piece[k]) {
                 fi.x0 = std::min(fi.x0, q.x), fi.x1 = std::max(fi.x1, q.x);
                 fi.y0 = std::min(fi.y0, q.y), fi.y1 = std::max(fi.y1, q.y);
             }
-            out.pts.insert(out.pts.end(), p.begin(), p.end());
+            out.pts.insert(out.pts.end(), piece[k].begin(), piece[k].end());
             out.start.push_back(uint32_t(out.pts.size()));
         }
         fi.dmin = INFINITY, fi.dmax = -INFINITY;
@@ -136,33 +150,17 @@ void project_block(const RenderContext& ctx, const std::vector<uint8_t>& back, s
 }
 
 Projection project_all(const RenderContext& ctx, const std::vector<uint8_t>& back, int threads) {
-    const size_t n = ctx.scene().facets.size(), block = 2048;
-    std::vector<Projection> parts((n + block - 1) / block);
-    parallel_for_each(parts.size(), threads, [&](size_t k) {
-        project_block(ctx, back, k * block, std::min(n, (k + 1) * block), parts[k]);
+    // Blocks large enough for their arrays to take huge pages (first-touch faults of 4 KiB pages
+    // dominated the phase at 1M facets), small enough to balance the threads.
+    const size_t n = ctx.scene().facets.size(), block = std::clamp<size_t>(n / 16, 2048, size_t(1) << 16);
+    Projection pr;
+    pr.blocks.resize((n + block - 1) / block);
+    parallel_for_each(pr.blocks.size(), threads, [&](size_t k) {
+        project_block(ctx, back, k * block, std::min(n, (k + 1) * block), pr.blocks[k]);
     });
-    // The parts in facet order, into arrays sized once (growing them copied and first-touched
-    // every page twice).
-    Projection all;
-    size_t nf = 0, np = 0, nv = 0;
-    for (const Projection& p : parts) nf += p.info.size(), np += p.start.size() - 1, nv += p.pts.size();
-    reserve_huge(all.facet, nf);
-    reserve_huge(all.info, nf);
-    reserve_huge(all.start, np + 1);
-    reserve_huge(all.pts, nv);
-    for (Projection& p : parts) {
-        const uint32_t piece0 = uint32_t(all.start.size() - 1), pt0 = uint32_t(all.pts.size());
-        for (FacetInfo fi : p.info) {
-            fi.piece_first += piece0;
-            all.info.push_back(fi);
-        }
-        all.facet.insert(all.facet.end(), p.facet.begin(), p.facet.end());
-        for (size_t k = 1; k < p.start.size(); ++k) all.start.push_back(p.start[k] + pt0);
-        all.pts.insert(all.pts.end(), p.pts.begin(), p.pts.end());
-        all.culled += p.culled, all.clipped_away += p.clipped_away, all.empty += p.empty;
-        p = {};
-    }
-    return all;
+    for (const Block& b : pr.blocks)
+        pr.visible += b.info.size(), pr.culled += b.culled, pr.clipped_away += b.clipped_away, pr.empty += b.empty;
+    return pr;
 }
 
 struct Item {
@@ -196,7 +194,7 @@ bool separated(const Vec2* a, size_t na, const Vec2* b, size_t nb) {
         for (size_t e = 0; e < nu; ++e) {
             const Vec2 &p = u[e], &q = u[e + 1 == nu ? 0 : e + 1];
             bool all = true;
-            for (size_t k = 0; k < nv && all; ++k) all = v[k] == p || v[k] == q || exact::orient2d(p, q, v[k]) <= 0;
+            for (size_t k = 0; k < nv && all; ++k) all = halfplane::orient(p, q, v[k]) <= 0;
             if (all) return true;
         }
         return false;
@@ -205,11 +203,12 @@ bool separated(const Vec2* a, size_t na, const Vec2* b, size_t nb) {
 }
 
 bool projections_disjoint(const Projection& pr, uint32_t p, uint32_t q) {
-    const FacetInfo &P = pr.info[p], &Q = pr.info[q];
+    const FacetInfo &P = pr.info(p), &Q = pr.info(q);
+    const Block &bp = pr.block(p), &bq = pr.block(q);
     for (uint32_t i = P.piece_first; i < P.piece_first + P.piece_count; ++i)
         for (uint32_t j = Q.piece_first; j < Q.piece_first + Q.piece_count; ++j)
-            if (!separated(&pr.pts[pr.start[i]], pr.start[i + 1] - pr.start[i], &pr.pts[pr.start[j]],
-                           pr.start[j + 1] - pr.start[j]))
+            if (!separated(&bp.pts[bp.start[i]], bp.start[i + 1] - bp.start[i], &bq.pts[bq.start[j]],
+                           bq.start[j + 1] - bq.start[j]))
                 return false;
     return true;
 }
@@ -258,7 +257,7 @@ int order_pair(const Projection& pr, const Item& p, const Item& q, const Camera&
     ++exact_tests;
     bool qf, qb, pf, pb;
     sides(p, q, qf, qb);
-    if (qf && qb) return pr.facet[p.v] < pr.facet[q.v] ? 1 : -1;  // coplanar: the first drawn is seen
+    if (qf && qb) return pr.facet(p.v) < pr.facet(q.v) ? 1 : -1;  // coplanar: the first drawn is seen
     sides(q, p, pf, pb);
     const bool q_cannot_hide_p = qb || pf, p_cannot_hide_q = pb || qf;
     if (q_cannot_hide_p && p_cannot_hide_q) return 0;
@@ -272,12 +271,12 @@ int order_pair(const Projection& pr, const Item& p, const Item& q, const Camera&
 
 struct TileStats {
     size_t facets = 0, pairs = 0, exact_tests = 0, constraints = 0;
-    size_t sorted = 0, reordered = 0, local_bsp = 0, bsp_fragments = 0, undecided = 0, cycles = 0, subdivided = 0, split_dense = 0;
+    size_t dropped = 0, sorted = 0, reordered = 0, local_bsp = 0, bsp_fragments = 0, undecided = 0, cycles = 0, subdivided = 0, split_dense = 0;
     CoverageStats coverage;
 
     void add(const TileStats& o) {
         facets += o.facets, pairs += o.pairs, exact_tests += o.exact_tests, constraints += o.constraints;
-        sorted += o.sorted, reordered += o.reordered, local_bsp += o.local_bsp, bsp_fragments += o.bsp_fragments;
+        dropped += o.dropped, sorted += o.sorted, reordered += o.reordered, local_bsp += o.local_bsp, bsp_fragments += o.bsp_fragments;
         undecided += o.undecided, cycles += o.cycles, subdivided += o.subdivided, split_dense += o.split_dense;
         coverage += o.coverage;
     }
@@ -287,88 +286,88 @@ bool boxes_overlap(const Item& a, const Item& b) {
     return a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
 }
 
-// Kahn's algorithm on positions [0, n) with constraints `edges` (before, after), the smallest
-// position first; with `depth_rule`, an item waits while another waiting item's dmax is below its
-// dmin. False when it stops short (a cycle, or the rule blocks).
-bool kahn(const std::vector<Item>& it, const std::vector<std::pair<uint32_t, uint32_t>>& edges, bool depth_rule,
-          std::vector<uint32_t>& order) {
-    const size_t n = it.size();
-    std::vector<uint32_t> indeg(n, 0), first(n + 1, 0), next(edges.size());
-    for (const auto& e : edges) ++indeg[e.second], ++first[e.first + 1];
-    for (size_t k = 0; k < n; ++k) first[k + 1] += first[k];
-    {
-        std::vector<uint32_t> fill(first.begin(), first.end() - 1);
-        for (const auto& e : edges) next[fill[e.first]++] = e.second;
-    }
-    std::priority_queue<uint32_t, std::vector<uint32_t>, std::greater<>> ready;
-    using Depth = std::pair<double, uint32_t>;
-    std::priority_queue<Depth, std::vector<Depth>, std::greater<>> waiting;  // (dmax, position)
-    std::vector<uint8_t> done(n, 0);
-    for (uint32_t k = 0; k < n; ++k) {
-        if (!indeg[k]) ready.push(k);
-        if (depth_rule) waiting.push({it[k].dmax, k});
-    }
-    order.clear();
-    while (!ready.empty()) {
-        const uint32_t k = ready.top();
-        if (depth_rule) {
-            while (done[waiting.top().second]) waiting.pop();
-            if (it[k].dmin > waiting.top().first) return false;
-        }
-        ready.pop();
-        done[k] = 1;
-        order.push_back(k);
-        for (uint32_t e = first[k]; e < first[k + 1]; ++e)
-            if (--indeg[next[e]] == 0) ready.push(next[e]);
-    }
-    return order.size() == n;
-}
+constexpr int8_t kUntested = 3;
 
-// The front-to-back order of a tile's items (sorted by nearest depth), or false when it needs a
-// BSP (a pair no test orders, or a cycle).
-bool tile_order(const Projection& pr, const std::vector<Item>& it, const Camera& cam,
-                std::vector<uint32_t>& order, TileStats& ts) {
+// Emits a window's items (sorted by nearest depth) front to back into `acc`, each next facet chosen
+// lazily as in Newell, Newell and Sancha's depth sort: the first item not yet emitted, unless an
+// item not yet emitted must come before it (order_pair on a pair whose boxes and depth ranges
+// overlap), then that one, and so on along the chain. An item whose box lies on closed pixels only
+// is dropped untested (nothing of it can be seen), and the window stops once all its pixels are
+// closed, so the facets behind a closed surface cost no pair test. False when a pair that no test
+// orders, or a cycle, stops it: `done` then marks the items emitted or dropped, a prefix of a
+// front-to-back order of the whole window (every item emitted went before every item left).
+bool emit_lazy(const RenderContext& ctx, const Projection& pr, const std::vector<Item>& it, CoverageAccumulator& acc,
+               std::vector<uint8_t>& done, TileStats& ts) {
+    const Scene& scene = ctx.scene();
+    const Camera& cam = ctx.camera();
     const Vec3 to_eye = cam.to_eye(cam.eye);
     const size_t n = it.size();
-    std::vector<std::pair<uint32_t, uint32_t>> edges;  // (before, after) positions
-    bool backward = false;
-    for (uint32_t i = 0; i < n; ++i)
-        for (uint32_t j = i + 1; j < n && it[j].dmin <= it[i].dmax; ++j) {
-            if (!boxes_overlap(it[i], it[j])) continue;
-            ++ts.pairs;
-            const int r = order_pair(pr, it[i], it[j], cam, to_eye, ts.exact_tests);
-            if (r == 2) {
-                ++ts.undecided;
+    thread_local std::vector<int8_t> memo;  // memo[i * n + j]: order_pair of items i, j
+    thread_local std::vector<uint8_t> in_chain;
+    thread_local std::vector<uint32_t> chain;
+    memo.assign(n * n, kUntested);
+    in_chain.assign(n, 0);
+    done.assign(n, 0);
+    bool moved = false;
+    for (size_t head = 0;;) {
+        while (head < n && done[head]) ++head;
+        if (head == n) break;
+        uint32_t c = uint32_t(head);
+        chain.assign(1, c);
+        in_chain[c] = 1;
+        for (;;) {
+            const Item& P = it[c];
+            if (acc.occluded(P.x0, P.y0, P.x1, P.y1)) {
+                done[c] = 1;
+                ++ts.dropped;
+                break;
+            }
+            uint32_t before = uint32_t(n);  // an item that must precede P
+            for (uint32_t j = 0; j < n; ++j) {
+                if (j == c || done[j]) continue;
+                if (j > c && it[j].dmin > P.dmax) break;  // sorted: the rest lie wholly behind P
+                if (!boxes_overlap(P, it[j])) continue;
+                int8_t& r = memo[size_t(c) * n + j];
+                if (r == kUntested) {
+                    ++ts.pairs;
+                    r = int8_t(order_pair(pr, P, it[j], cam, to_eye, ts.exact_tests));
+                    memo[size_t(j) * n + c] = r == 1 || r == -1 ? int8_t(-r) : r;
+                }
+                if (r == 2) {
+                    ++ts.undecided;
+                    for (uint32_t k : chain) in_chain[k] = 0;
+                    return false;
+                }
+                if (r == -1) {
+                    before = j;
+                    break;
+                }
+            }
+            if (before == n) {
+                const int facet = pr.facet(P.v);
+                const FacetInfo& f = pr.info(P.v);
+                const Block& b = pr.block(P.v);
+                acc.add_convex_pieces(b.pts.data(), &b.start[f.piece_first], f.piece_count, facet,
+                                      scene.facets[facet].id, ctx.material(facet).transparent());
+                done[c] = 1;
+                break;
+            }
+            ++ts.constraints;
+            moved = true;
+            if (in_chain[before]) {
+                ++ts.cycles;
+                for (uint32_t k : chain) in_chain[k] = 0;
                 return false;
             }
-            if (r == 1) edges.push_back({i, j});
-            if (r == -1) edges.push_back({j, i}), backward = true;
+            in_chain[before] = 1;
+            chain.push_back(before);
+            c = before;
         }
-    ts.constraints += edges.size();
-    order.resize(n);
-    for (uint32_t k = 0; k < n; ++k) order[k] = k;
-    if (!backward) {  // every constraint, and every pair skipped by depth, follows the sort
-        ++ts.sorted;
-        return true;
+        for (uint32_t k : chain) in_chain[k] = 0;
+        if (acc.all_closed()) break;
     }
-    // Kahn's topological sort, the smallest sorted position first, emitting an item only when no
-    // item still waiting is wholly nearer than it (dmin <= the least dmax still waiting), so that
-    // the pairs skipped by depth keep their order too; when that blocks, the skipped pairs become
-    // constraints and the sort runs again without the rule.
-    if (kahn(it, edges, true, order)) {
-        ++ts.reordered;
-        return true;
-    }
-    for (uint32_t i = 0; i < n; ++i)
-        for (uint32_t j = i + 1; j < n; ++j)
-            if (it[j].dmin > it[i].dmax && boxes_overlap(it[i], it[j]) && !projections_disjoint(pr, it[i].v, it[j].v))
-                edges.push_back({i, j});
-    if (kahn(it, edges, false, order)) {
-        ++ts.reordered;
-        return true;
-    }
-    ++ts.cycles;
-    return false;
+    ++(moved ? ts.reordered : ts.sorted);
+    return true;
 }
 
 // The tile's facets through a BSP of their own, front to back.
@@ -376,7 +375,7 @@ void tile_bsp(const RenderContext& ctx, const Projection& pr, const std::vector<
               CoverageAccumulator& acc, TileStats& ts) {
     const Scene& scene = ctx.scene();
     std::vector<int> facets;
-    for (const Item& x : it) facets.push_back(pr.facet[x.v]);
+    for (const Item& x : it) facets.push_back(pr.facet(x.v));
     std::sort(facets.begin(), facets.end());
     Scene sub;
     for (int f : facets) {
@@ -402,9 +401,11 @@ void tile_bsp(const RenderContext& ctx, const Projection& pr, const std::vector<
 // The side (pixels) of the windows that get a local BSP rather than a further cut: bunny00 at
 // 1024^2 (2,133 undecided windows) spent the least CPU time with 4 among 1, 2, 4, 8 and 16.
 constexpr int kBspWindow = 4;
-// A window with more facets than this is cut in four before any ordering: the pair tests are
-// quadratic in a window's facets (Warnock's subdivision by complexity).
-constexpr size_t kWindowFacets = 64;
+// A window with more facets than this is cut in four before any ordering: choosing each next
+// facet scans the window's facets left (Warnock's subdivision by complexity). Among 64, 128, 256,
+// 512 and no limit, 256 and 512 were fastest on bunny00 and on a 1M-facet sphere at 1024^2 (no
+// limit: 2.3x slower on the sphere).
+constexpr size_t kWindowFacets = 256;
 
 // The pixels [x0, x1) x [y0, y1) of the accumulator's tile: the facets of `cand` whose box meets
 // them, sorted by nearest depth and ordered exactly, fed with the accumulator clipped to them. When
@@ -416,9 +417,9 @@ void run_window(const RenderContext& ctx, const Projection& pr, const std::vecto
     const double X0 = x0, Y0 = y0, X1 = x1, Y1 = y1;
     std::vector<Item> items;
     for (uint32_t v : cand) {
-        const FacetInfo& f = pr.info[v];
+        const FacetInfo& f = pr.info(v);
         if (!(f.x0 < X1 && f.x1 > X0 && f.y0 < Y1 && f.y1 > Y0)) continue;
-        const Ring3& r = scene.facets[pr.facet[v]].rings[0];
+        const Ring3& r = scene.facets[pr.facet(v)].rings[0];
         items.push_back({v, std::max(f.x0, X0), std::max(f.y0, Y0), std::min(f.x1, X1), std::min(f.y1, Y1), f.dmin, f.dmax,
                          &r, exact::PlaneSide(r[0], r[f.b], r[f.c]), f.eye});
     }
@@ -428,21 +429,17 @@ void run_window(const RenderContext& ctx, const Projection& pr, const std::vecto
     if (!big)
         std::sort(items.begin(), items.end(),
                   [](const Item& a, const Item& b) { return a.dmin != b.dmin ? a.dmin < b.dmin : a.v < b.v; });
-    std::vector<uint32_t> order;
-    if (!big && tile_order(pr, items, ctx.camera(), order, ts)) {
+    std::vector<uint8_t> done;
+    if (!big) {
         acc.set_clip(x0, y0, x1, y1);
-        for (uint32_t pos : order) {
-            const uint32_t v = items[pos].v;
-            const FacetInfo& f = pr.info[v];
-            const int facet = pr.facet[v];
-            acc.add_convex_pieces(pr.pts.data(), &pr.start[f.piece_first], f.piece_count, facet, scene.facets[facet].id,
-                                  ctx.material(facet).transparent());
-            if (acc.all_closed()) break;
-        }
-        return;
+        if (emit_lazy(ctx, pr, items, acc, done, ts)) return;
+        // What is left goes on, behind what was emitted.
+        size_t k = 0;
+        for (size_t i = 0; i < items.size(); ++i)
+            if (!done[i]) items[k++] = items[i];
+        items.resize(k);
     }
     if (!big && x1 - x0 <= kBspWindow && y1 - y0 <= kBspWindow) {
-        acc.set_clip(x0, y0, x1, y1);
         tile_bsp(ctx, pr, items, bo, acc, ts);
         return;
     }
@@ -535,9 +532,11 @@ VisibleMap tiles_exact_map(const RenderContext& ctx, Stats& stats, const TilesOp
                 bin.resize(bin_first[ntiles]);
                 fill.assign(bin_first.begin(), bin_first.end() - 1);
             }
-            for (uint32_t v = 0; v < pr.info.size(); ++v) {
+            for (uint32_t b = 0; b < pr.blocks.size(); ++b)
+            for (uint32_t k = 0; k < pr.blocks[b].info.size(); ++k) {
+                const uint32_t v = b << 16 | k;
                 int i0, i1, j0, j1;
-                if (!range(pr.info[v], i0, i1, j0, j1)) continue;
+                if (!range(pr.blocks[b].info[k], i0, i1, j0, j1)) continue;
                 for (int j = j0; j <= j1; ++j)
                     for (int i = i0; i <= i1; ++i) {
                         const size_t k = size_t(j) * tx + i;
@@ -582,7 +581,7 @@ VisibleMap tiles_exact_map(const RenderContext& ctx, Stats& stats, const TilesOp
     stats["algorithm"] = "tiles-exact";
     stats["tile"] = T;
     stats["tiles"] = ntiles;
-    stats["facets_visible"] = pr.info.size();
+    stats["facets_visible"] = pr.visible;
     stats["facets_clipped_away"] = pr.clipped_away;
     stats["facets_empty"] = pr.empty;
     if (closed) stats["back_faces_culled"] = back_faces;
@@ -590,6 +589,7 @@ VisibleMap tiles_exact_map(const RenderContext& ctx, Stats& stats, const TilesOp
     stats["pairs_overlapping"] = total.pairs;
     stats["pairs_tested_exactly"] = total.exact_tests;
     stats["constraints"] = total.constraints;
+    stats["facets_dropped_occluded"] = total.dropped;
     stats["windows_sorted"] = total.sorted;
     stats["windows_reordered"] = total.reordered;
     stats["windows_subdivided"] = total.subdivided;

@@ -110,9 +110,9 @@ bool CoverageAccumulator::occluded(double x0, double y0, double x1, double y1) c
     if (!(x0 <= x1 && y0 <= y1)) return true;  // empty (or NaN) box: nothing to see
     // Window-local pixel ranges (the raster box clamped far outside before the conversion to int).
     const int i0 = std::max(0, int(std::floor(std::max(x0 - x0_, -1.0))));
-    const int i1 = std::min(width_ - 1, int(std::floor(std::min(x1 - x0_, 1e9))));
+    const int i1 = std::min(width_ - 1, int(std::ceil(std::min(x1 - x0_, 1e9))) - 1);
     const int j0 = std::max(0, int(std::floor(std::max(y0 - y0_, -1.0))));
-    const int j1 = std::min(height_ - 1, int(std::floor(std::min(y1 - y0_, 1e9))));
+    const int j1 = std::min(height_ - 1, int(std::ceil(std::min(y1 - y0_, 1e9))) - 1);
     if (i0 > i1 || j0 > j1) return true;
     for (int ty = j0 / kCoverageTile; ty <= j1 / kCoverageTile; ++ty)
         for (int tx = i0 / kCoverageTile; tx <= i1 / kCoverageTile; ++tx) {
