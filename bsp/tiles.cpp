@@ -465,34 +465,48 @@ VisibleMap run_tile(const RenderContext& ctx, const Projection& pr, const uint32
     return acc.finish();
 }
 
-// Appends the regions of raster rows [y0, y1) from the band's tile maps to `map`.
-void append_band(std::vector<VisibleMap>& maps, int y0, int y1, int T, VisibleMap& map) {
-    std::vector<uint32_t> point0(maps.size()), layer0(maps.size());
-    size_t points = 0, regions = 0;
-    for (const VisibleMap& m : maps) points += m.points.size(), regions += m.regions.size();
-    grow_huge(map.points, points);
-    grow_huge(map.regions, regions);
-    for (size_t c = 0; c < maps.size(); ++c) {
-        point0[c] = uint32_t(map.points.size());
-        layer0[c] = uint32_t(map.layers.size());
-        map.points.insert(map.points.end(), maps[c].points.begin(), maps[c].points.end());
-        map.layers.insert(map.layers.end(), maps[c].layers.begin(), maps[c].layers.end());
+// Appends the regions of raster rows [y0, y1) from the band's tile maps to `map`: the offsets of
+// every (row, tile) first, then the tiles copied in parallel, each to its own ranges.
+void append_band(std::vector<VisibleMap>& maps, int y0, int y1, int T, int threads, VisibleMap& map) {
+    const size_t nt = maps.size(), rows = size_t(y1 - y0);
+    std::vector<uint32_t> point0(nt), layer0(nt), region0(rows * nt);
+    size_t points = map.points.size(), layers = map.layers.size(), regions = map.regions.size();
+    for (size_t c = 0; c < nt; ++c) {
+        point0[c] = uint32_t(points), layer0[c] = uint32_t(layers);
+        points += maps[c].points.size(), layers += maps[c].layers.size();
     }
-    const int W = map.width;
-    for (int y = y0; y < y1; ++y)
-        for (int x = 0; x < W; ++x) {
-            const size_t c = size_t(x / T);
+    for (size_t r = 0; r < rows; ++r)
+        for (size_t c = 0; c < nt; ++c) {
             const VisibleMap& m = maps[c];
-            const size_t p = size_t(y - y0) * m.width + (x - int(c) * T);
-            map.pixel_first[size_t(y) * W + x] = uint32_t(map.regions.size());
-            for (uint32_t r = m.pixel_first[p]; r < m.pixel_first[p + 1]; ++r) {
-                VisibleRegion reg = m.regions[r];
-                if (reg.count) reg.first += point0[c];
-                reg.layer_first += layer0[c];
-                map.regions.push_back(reg);
+            region0[r * nt + c] = uint32_t(regions);
+            regions += m.pixel_first[(r + 1) * m.width] - m.pixel_first[r * m.width];
+        }
+    grow_huge(map.points, points - map.points.size());
+    grow_huge(map.regions, regions - map.regions.size());
+    map.points.resize(points);
+    map.layers.resize(layers);
+    map.regions.resize(regions);
+    const int W = map.width;
+    parallel_for_each(nt, threads, [&](size_t c) {
+        VisibleMap& m = maps[c];
+        std::copy(m.points.begin(), m.points.end(), map.points.begin() + point0[c]);
+        std::copy(m.layers.begin(), m.layers.end(), map.layers.begin() + layer0[c]);
+        const int x0 = int(c) * T;
+        for (size_t r = 0; r < rows; ++r) {
+            uint32_t out = region0[r * nt + c];
+            for (int i = 0; i < m.width; ++i) {
+                const size_t p = r * m.width + i;
+                map.pixel_first[(size_t(y0) + r) * W + x0 + i] = out;
+                for (uint32_t k = m.pixel_first[p]; k < m.pixel_first[p + 1]; ++k) {
+                    VisibleRegion reg = m.regions[k];
+                    if (reg.count) reg.first += point0[c];
+                    reg.layer_first += layer0[c];
+                    map.regions[out++] = reg;
+                }
             }
         }
-    for (VisibleMap& m : maps) m = {};
+        m = {};
+    });
 }
 
 }  // namespace
@@ -551,8 +565,10 @@ VisibleMap tiles_exact_map(const RenderContext& ctx, Stats& stats, const TilesOp
     // appended to the raster's map row by row, so that only one band of tile maps is alive.
     VisibleMap map(W, H);
     reserve_huge(map.pixel_first, map.pixel_first.size());
-    reserve_huge(map.regions, size_t(W) * H + 1024);
-    reserve_huge(map.points, 4 * size_t(W) * H + 1024);
+    // Address space only (pages are touched as the bands fill them): room for a few regions per
+    // pixel and per visible facet, so that the arrays rarely move (a move copies and touches all).
+    reserve_huge(map.regions, size_t(W) * H + 4 * pr.visible + 1024);
+    reserve_huge(map.points, 4 * size_t(W) * H + 16 * pr.visible + 1024);
     std::vector<VisibleMap> maps(static_cast<size_t>(tx));
     TileStats total;
     std::vector<TileStats> tstats(static_cast<size_t>(tx));
@@ -571,7 +587,7 @@ VisibleMap tiles_exact_map(const RenderContext& ctx, Stats& stats, const TilesOp
             });
             const auto m0 = std::chrono::steady_clock::now();
             for (const TileStats& ts : tstats) total.add(ts);
-            append_band(maps, band * T, std::min(H, band * T + T), T, map);
+            append_band(maps, band * T, std::min(H, band * T + T), T, opt.threads == 1 ? 1 : 0, map);
             merge_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - m0).count();
         }
         });
