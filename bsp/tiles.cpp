@@ -323,7 +323,7 @@ bool emit_lazy(const RenderContext& ctx, const Projection& pr, const std::vector
                 break;
             }
             uint32_t before = uint32_t(n);  // an item that must precede P
-            for (uint32_t j = 0; j < n; ++j) {
+            for (uint32_t j = uint32_t(head); j < n; ++j) {  // every item before head is done
                 if (j == c || done[j]) continue;
                 if (j > c && it[j].dmin > P.dmax) break;  // sorted: the rest lie wholly behind P
                 if (!boxes_overlap(P, it[j])) continue;
