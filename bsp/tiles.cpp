@@ -2,6 +2,7 @@
 // exact priority order (or a local BSP) fed to the coverage accumulator, then the merge.
 #include "bsp/tiles.hpp"
 
+#include "bsp/internal/view_depth.hpp"
 #include "bsp/kernel.hpp"
 #include "core/backface.hpp"
 #include "core/predicates.hpp"
@@ -43,29 +44,11 @@ struct Projection {
     size_t culled = 0, clipped_away = 0, empty = 0;
 };
 
-// The camera's depth along its view axis, -(view row 2) . (p, 1): an affine function (its
-// coefficients are the view matrix's doubles) that grows along every ray from the eye through a
-// visible point (its value at the eye is a rounding residue, far below the near distance), and
-// along the view direction of a parallel camera.
-struct ViewDepth {
-    double a, b, c, t;
-    explicit ViewDepth(const Camera& cam)
-        : a(-cam.view[0][2]), b(-cam.view[1][2]), c(-cam.view[2][2]), t(-cam.view[3][2]) {}
-    // The exact value of the function at p lies in [lo, hi] (4 products and 3 sums in doubles:
-    // error below 4 eps (1 + 4 eps) times the sum of the magnitudes; 1e-15 bounds it).
-    void range(const Vec3& p, double& lo, double& hi) const {
-        const double v = a * p.x + b * p.y + c * p.z + t;
-        const double e = 1e-15 * (std::fabs(a * p.x) + std::fabs(b * p.y) + std::fabs(c * p.z) + std::fabs(t)) + 1e-300;
-        lo = std::min(lo, v - e);
-        hi = std::max(hi, v + e);
-    }
-};
-
 // Projects facets [f0, f1) into `out` (a block of a parallel loop).
 void project_block(const RenderContext& ctx, const std::vector<uint8_t>& back, size_t f0, size_t f1, Projection& out) {
     const Scene& scene = ctx.scene();
     const Camera& cam = ctx.camera();
-    const ViewDepth depth(cam);
+    const bsp::ViewDepth depth(cam);
     const bool parallel = cam.ortho();
     const Vec3 to_eye = cam.to_eye(cam.eye);
     ScreenFacet sf;
