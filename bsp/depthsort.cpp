@@ -3,6 +3,7 @@
 
 #include "bsp/internal/cutter.hpp"
 #include "bsp/internal/painter.hpp"
+#include "bsp/internal/view_depth.hpp"
 #include "core/predicates.hpp"
 #include "core/project.hpp"
 
@@ -32,11 +33,12 @@ struct Counts {
     std::array<long long, 5> passed{};
 };
 
-// A fragment as the sort sees it: its projection and the extents of the projected doubles.
+// A fragment as the sort sees it: its projection, the x and y extents of the projected doubles,
+// and bounds on the exact view depths of its exact vertices (dlo <= every depth <= dhi).
 struct Item {
     ScreenFacet sf;
     bool visible = false, marked = false;
-    double xmin = 0, xmax = 0, ymin = 0, ymax = 0, zmin = 0, zmax = 0;
+    double xmin = 0, xmax = 0, ymin = 0, ymax = 0, dlo = 0, dhi = 0;
 };
 
 class DepthSort {
@@ -44,6 +46,7 @@ public:
     DepthSort(const DepthSortInput& in, const RenderContext& ctx)
         : in_(in), ctx_(ctx), verts_(in.base.vertices), vf_(in.base.vfilters),
           cut_(in.base.points, in.base.planes, in.base.filters, verts_, vf_), view_(BspView::of(ctx.camera())),
+          depth_(ctx.camera()),
           eye_side_(in.base.planes.size(), 2) {
         for (const bsp::Piece& p : in.pieces) cut_.add_piece(p);
         budget_ = 8 * cut_.frags.size() + 4096;
@@ -60,44 +63,74 @@ public:
         for (uint32_t f = 0; f < items_.size(); ++f)
             if (items_[f].visible) start.push_back(f);
         std::sort(start.begin(), start.end(), [&](uint32_t a, uint32_t b) { return before(a, b); });
+        // The fragments not drawn yet: the moved ones (marked, the last moved on top) and the
+        // others in sort order. The head P is the top moved one, else the first of the others.
         std::list<uint32_t> L(start.begin(), start.end());
+        std::vector<uint32_t> moved;
         std::vector<uint32_t> order;
         long long moves = 0;  // moves since the last fragment drawn or cut
-        while (!L.empty()) {
-            const uint32_t P = L.front();
-            auto it = std::next(L.begin());
-            bool clear = true;
-            for (; it != L.end(); ++it) {
-                const uint32_t Q = *it;
-                if (items_[Q].zmax <= items_[P].zmin) {
-                    ++c.passed[0];
-                    break;
-                }
+        while (!L.empty() || !moved.empty()) {
+            const bool p_moved = !moved.empty();
+            const uint32_t P = p_moved ? moved.back() : L.front();
+            // The first Q that P may obscure: the moved ones all tested (they are in no order),
+            // then the others in sort order until test 1 passes (it then passes for every later
+            // one: they are sorted by the upper bound it compares).
+            bool found = false, q_moved = false;
+            size_t qi = 0;
+            std::list<uint32_t>::iterator it = L.begin();
+            auto fails = [&](uint32_t Q) {
                 ++c.pairs;
                 const int stage = obscures_not(P, Q);
                 if (stage >= 0) {
                     ++c.passed[stage];
-                    continue;
+                    return false;
                 }
                 ++c.failed;
-                clear = false;
-                break;
+                return true;
+            };
+            for (size_t k = moved.size() - (p_moved ? 1 : 0); k-- > 0 && !found;) {
+                if (items_[moved[k]].dhi <= items_[P].dlo) {
+                    ++c.passed[0];
+                    continue;
+                }
+                if (fails(moved[k])) found = q_moved = true, qi = k;
             }
-            if (clear) {
+            if (!found) {
+                if (!p_moved) ++it;
+                for (; it != L.end(); ++it) {
+                    if (items_[*it].dhi <= items_[P].dlo) {
+                        ++c.passed[0];
+                        break;
+                    }
+                    if (fails(*it)) {
+                        found = true;
+                        break;
+                    }
+                }
+            }
+            auto erase_p = [&] {
+                if (p_moved) moved.pop_back();
+                else L.pop_front();
+            };
+            auto erase_q = [&] {
+                if (q_moved) moved.erase(moved.begin() + std::ptrdiff_t(qi));
+                else L.erase(it);
+            };
+            if (!found) {
                 order.push_back(P);
                 items_[P].marked = false;
-                L.pop_front();
+                erase_p();
                 moves = 0;
                 continue;
             }
-            const uint32_t Q = *it;
+            const uint32_t Q = q_moved ? moved[qi] : *it;
             const int32_t pp = cut_.frags[P].plane, qp = cut_.frags[Q].plane;
             const bool q_first = wholly(Q, pp, -eye_side(pp)) || wholly(P, qp, eye_side(qp));
             const bool p_cut = cuts(P, qp), q_cut = !p_cut && cuts(Q, pp);
             if (q_first && items_[Q].marked) ++c.cycles;
-            if (q_first && (!items_[Q].marked || (!p_cut && !q_cut && moves <= 2 * (long long)L.size() + 16))) {
-                L.erase(it);
-                L.push_front(Q);
+            if (q_first && (!items_[Q].marked || (!p_cut && !q_cut && moves <= 2 * (long long)(L.size() + moved.size()) + 16))) {
+                erase_q();
+                moved.push_back(Q);
                 items_[Q].marked = true;
                 ++c.swaps;
                 ++moves;
@@ -108,15 +141,16 @@ public:
                 ++c.splits;
                 const uint32_t victim = p_cut ? P : Q;
                 const auto [a, b] = split(victim, p_cut ? qp : pp);
-                if (p_cut) L.pop_front();
-                else L.erase(it);
+                if (p_cut) erase_p();
+                else erase_q();
                 for (uint32_t piece : {a, b})
-                    if (items_[piece].visible) insert(L, piece, !p_cut);
+                    if (items_[piece].visible) insert(L, piece);
                 continue;
             }
             ++c.unresolved;
             order.push_back(P);
-            L.pop_front();
+            items_[P].marked = false;
+            erase_p();
         }
         return order;
     }
@@ -125,15 +159,14 @@ public:
     size_t fragments() const { return cut_.frags.size(); }
 
 private:
-    // Sort order: farthest ndc depth first, then the fragment index.
+    // Sort order: the upper bound of the farthest view depth first, then the fragment index.
     bool before(uint32_t a, uint32_t b) const {
-        return items_[a].zmax != items_[b].zmax ? items_[a].zmax > items_[b].zmax : a < b;
+        return items_[a].dhi != items_[b].dhi ? items_[a].dhi > items_[b].dhi : a < b;
     }
 
-    // Into the sorted list, after its head when `keep_head`.
-    void insert(std::list<uint32_t>& L, uint32_t f, bool keep_head) const {
+    // Into the sorted list.
+    void insert(std::list<uint32_t>& L, uint32_t f) const {
         auto it = L.begin();
-        if (keep_head && it != L.end()) ++it;
         while (it != L.end() && before(*it, f)) ++it;
         L.insert(it, f);
     }
@@ -231,14 +264,15 @@ private:
         it.visible = project_facet(ctx_.camera(), rings, F.facet, scene.facets[F.facet].id, it.sf);
         if (!it.visible) return;
         const double inf = std::numeric_limits<double>::infinity();
-        it.xmin = it.ymin = it.zmin = inf;
-        it.xmax = it.ymax = it.zmax = -inf;
+        it.xmin = it.ymin = inf;
+        it.xmax = it.ymax = -inf;
         for (const ScreenRing& r : it.sf.rings)
             for (const ScreenVertex& v : r) {
                 it.xmin = std::min(it.xmin, v.p.x), it.xmax = std::max(it.xmax, v.p.x);
                 it.ymin = std::min(it.ymin, v.p.y), it.ymax = std::max(it.ymax, v.p.y);
-                it.zmin = std::min(it.zmin, v.p.z), it.zmax = std::max(it.zmax, v.p.z);
             }
+        it.dlo = inf, it.dhi = -inf;
+        for (uint32_t i = 0; i < F.count; ++i) depth_.range(vf_[cut_.fv[F.first + i]], it.dlo, it.dhi);
     }
 
     // Cuts fragment f by plane p (exact) and projects both pieces.
@@ -262,6 +296,7 @@ private:
     std::vector<bsp::VertexFilter> vf_;
     bsp::Cutter cut_;
     BspView view_;
+    bsp::ViewDepth depth_;
     std::vector<int8_t> eye_side_;
     std::vector<Item> items_;
     std::vector<Vec3> rounded_;

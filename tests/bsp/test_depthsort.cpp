@@ -1,8 +1,8 @@
 // The depth sort (--algo depthsort, Newell, Newell & Sancha) against the z-buffer, sample by
 // sample at the pixel centres (a disagreement is forgiven only at an exact depth tie,
 // core/depth_tie.hpp): random concave facets with holes piercing each other (cut by each other's
-// planes), cyclic triples (swapped, marked, then cut), the shared degenerate scenes, piercing
-// quads, a closed torus, transparency and volume shadows.
+// planes), cyclic triples (swapped, marked, then cut), a chain of moves, the shared degenerate
+// scenes, piercing quads, a closed torus, transparency and volume shadows.
 #include "bsp/depthsort.hpp"
 #include "degenerate_scenes.hpp"
 #include "scanline_testing.hpp"
@@ -84,6 +84,30 @@ TEST_CASE("depth sort: cyclic overlaps are swapped, found cyclic and cut", "[dep
     CHECK(st["swaps"].get<long long>() > 0);
     CHECK(st["cycles"].get<long long>() > 0);
     CHECK(st["splits"].get<long long>() > 0);
+}
+
+TEST_CASE("depth sort: the scan after moves tests every moved fragment", "[depthsort]") {
+    // Sorted farthest first: a long tilted A, B, D, C. A overlaps C in front of it: C moves to the
+    // head. C lies over D: D moves to the head. D's depths are all beyond C's, yet B (sorted
+    // before D, behind D where they overlap) must still be drawn first: the moved fragments are in
+    // no depth order, so the depth-extent test must not end the scan at C.
+    Scene s;
+    s.facets.push_back(planar_facet(0, {{{-2.5, 0.5}, {6, 1}, {-2.5, 1.5}}}, -0.125, 0, -1.3125));  // A
+    s.facets.push_back(degenerate::rect(1, -4, -4, -3, -2, -1.75));                                 // B
+    s.facets.push_back(degenerate::rect(2, -4, 0, -2, 2, -1.25));                                   // C
+    s.facets.push_back(degenerate::rect(3, -4, -3, -3, 1, -1.5));                                   // D
+    const Camera cam = degenerate::grid_camera(s);
+    const Stats st = check_scene(s, cam);
+    CHECK(st["swaps"].get<long long>() >= 3);
+    CHECK(st["splits"].get<long long>() == 0);
+    const SampleImage img = render(s, cam);
+    size_t d_over_b = 0;
+    for (int j = 0; j < 64; ++j)
+        for (int i = 0; i < 64; ++i) {
+            const double x = (i + 0.5) / 4 - 8, y = 8 - (j + 0.5) / 4;
+            if (x > -4 && x < -3 && y > -3 && y < -2) d_over_b += img.id[j * 64 + i] == 3;
+        }
+    CHECK(d_over_b == 16);
 }
 
 TEST_CASE("depth sort: degenerate scenes", "[depthsort][degenerate]") {
