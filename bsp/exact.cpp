@@ -7,6 +7,7 @@
 // fragments that are hidden; the accumulator decides everything else exactly).
 #include "bsp/bsp.hpp"
 
+#include "bsp/internal/fragment_hull.hpp"
 #include "bsp/kernel.hpp"
 #include "core/backface.hpp"
 #include "core/exact/coverage.hpp"
@@ -92,7 +93,7 @@ VisibleMap bsp_exact_map(const BspTree& tree, const RenderContext& ctx, Stats& s
             if (project_facet(cam, ctx.clip_rings(fr.facet, {fragment_ring(tree, fr)}), fr.facet,
                               scene.facets[fr.facet].id, sf)) {
                 ++projected;
-                acc.add(sf, ctx.material(fr.facet).transparent());
+                bsp::add_fragment(acc, sf, ctx.material(fr.facet).transparent());
             }
         };
         // traverse_bsp's front-to-back walk (node index * 2, plus 1 for the node's own fragments),

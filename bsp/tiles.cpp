@@ -2,6 +2,7 @@
 // exact priority order (or a local BSP) fed to the coverage accumulator, then the merge.
 #include "bsp/tiles.hpp"
 
+#include "bsp/internal/fragment_hull.hpp"
 #include "bsp/internal/view_depth.hpp"
 #include "bsp/kernel.hpp"
 #include "core/backface.hpp"
@@ -377,7 +378,7 @@ void tile_bsp(const RenderContext& ctx, const Projection& pr, const std::vector<
         const int f = facets[fr.facet];
         ++ts.bsp_fragments;
         if (project_facet(ctx.camera(), ctx.clip_rings(f, {fragment_ring(*tree, fr)}), f, scene.facets[f].id, sf))
-            acc.add(sf, ctx.material(f).transparent());
+            bsp::add_fragment(acc, sf, ctx.material(f).transparent());
         if (acc.all_closed()) break;
     }
 }

@@ -1,8 +1,10 @@
 // The whole exact pipeline on scenes that need splitting: the BSP's front-to-back fragments
-// (bsp/bsp.hpp) through the coverage accumulator (core/exact/coverage.hpp), against the exact oracle
-// (tests/oracle.hpp), which handles facets piercing each other by adding the projected lines where
-// their planes meet. Random triangles in a cube pierce and overlap cyclically.
+// (bsp/bsp.hpp, each the hull of its projection) through the coverage accumulator
+// (core/exact/coverage.hpp), against the exact oracle (tests/oracle.hpp), which handles facets
+// piercing each other by adding the projected lines where their planes meet. Random triangles in
+// a cube pierce and overlap cyclically.
 #include "bsp/bsp.hpp"
+#include "bsp/internal/fragment_hull.hpp"
 #include "core/exact/coverage.hpp"
 #include "exact_testing.hpp"
 #include "oracle.hpp"
@@ -25,7 +27,7 @@ VisibleMap bsp_exact(const BspTree& tree, const RenderContext& ctx) {
         ScreenFacet sf;
         const std::vector<Ring3> piece{fragment_ring(tree, fr)};
         if (project_facet(cam, ctx.clip_rings(fr.facet, piece), fr.facet, ctx.scene().facets[fr.facet].id, sf))
-            acc.add(sf, ctx.material(fr.facet).transparent());
+            bsp::add_fragment(acc, sf, ctx.material(fr.facet).transparent());
     }
     return acc.finish();
 }

@@ -188,9 +188,8 @@ TEST_CASE("tiles: a closed bumpy sphere needs no local BSP, with or without back
 
 TEST_CASE("tiles: dense windows are cut before ordering, the eye inside a closed mesh", "[exact][tiles]") {
     // Many facets per tile (cut by count), and the eye inside a sphere: every facet seen from its
-    // back, near-plane clipping of the facets around the eye. Compared with the scanline sweep (at
-    // eye (0.4, 0.5, 4) the BSP producer's map differs from both by up to 1e-5 px^2 with the
-    // balanced heuristic's tree).
+    // back, near-plane clipping of the facets around the eye. Compared with the scanline sweep, and
+    // from outside with the BSP producer (test_exact_degenerate has a band of this sphere).
     const Scene sc = test::sphere(40);
     for (Vec3 eye : {Vec3{0.1, 0.2, 0.3}, Vec3{0.4, 0.5, 4}}) {
         const Camera cam = test::camera(sc, 32, 24, eye, {0, 0, 0});
@@ -200,6 +199,7 @@ TEST_CASE("tiles: dense windows are cut before ordering, the eye inside a closed
         const VisibleMap m = tiles(ctx, 32, st);
         INFO("eye z " << eye.z);
         check_same_areas(ref, m);
+        if (eye.z > 1) check_same_areas(ref, bsp_exact_map(build_bsp(sc).value(), ctx, ss));
         if (eye.z > 1) CHECK(stat(st, "windows_split_dense") > 0);
     }
 }
