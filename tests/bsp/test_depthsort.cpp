@@ -60,23 +60,7 @@ TEST_CASE("depth sort: cyclic overlaps are swapped, found cyclic and cut", "[dep
     const Scene s = degenerate::cyclic_slabs();
     for (const Camera& cam : {degenerate::grid_camera(s), camera_for(s, 200, 200)})
         CHECK(check_scene(s, cam)["splits"].get<long long>() > 0);
-    std::vector<SampleImage> alone;
-    const Camera cam = degenerate::grid_camera(s);
-    for (int k = 0; k < 3; ++k) {
-        Scene one;
-        one.facets.push_back(s.facets[k]);
-        one.facets[0].id = k;
-        alone.push_back(render(one, cam));
-    }
-    const SampleImage img = render(s, cam);
-    bool over[3][3] = {};
-    for (size_t p = 0; p < img.id.size(); ++p) {
-        int in[3], n = 0;
-        for (int k = 0; k < 3; ++k)
-            if (alone[k].id[p] >= 0) in[n++] = k;
-        if (n == 2) over[img.id[p]][img.id[p] == in[0] ? in[1] : in[0]] = true;
-    }
-    CHECK(((over[0][1] && over[1][2] && over[2][0]) || (over[1][0] && over[2][1] && over[0][2])));
+    CHECK(degenerate::slabs_seen_cyclically(s, [&](const Scene& x) { return render(x, degenerate::grid_camera(s)); }));
     // Five concave stars (triangulated into 13 pieces) whose pieces overlap cyclically with one
     // plane of a pair not cutting the other: moved to the head, marked, met again, then cut.
     const Scene r = random_scene(142, 5, 0);
@@ -112,39 +96,20 @@ TEST_CASE("depth sort: the scan after moves tests every moved fragment", "[depth
 
 TEST_CASE("depth sort: degenerate scenes", "[depthsort][degenerate]") {
     {
-        Scene s;
-        s.facets.push_back(planar_facet(0, {{{-6, -6}, {6, 6}, {0, 0}}}, 0, 0, -1));
-        s.facets.push_back(planar_facet(1, {{{-6, 2}, {-6, 2}, {-6, 2}}}, 0, 0, 1));
-        s.facets.push_back(planar_facet(2, {{{-5, -5}, {-5, -5}, {0, -5}, {5, -5}, {5, 0}, {5, 5}, {5, 5}, {-5, 5}}}, 0, 0, 0));
-        s.facets.push_back(planar_facet(3, {{{-4.25, -7}, {-4.25, 7}, {-4.25, 0}}}, 0, 0, 2));
-        s.facets.push_back(planar_facet(4, {{{-7, 6.3}, {7, 6.3}, {0, 6.3}}}, 0, 0, 2));
+        const Scene s = degenerate::zero_area_scene();
         const Camera cam = degenerate::grid_camera(s);
         check_scene(s, cam);
-        size_t square = 0;
-        for (int id : render(s, cam).id) square += id == 2;
-        CHECK(square == 40 * 40);
+        CHECK(degenerate::square_pixels(render(s, cam)) == 40 * 40);
     }
     {
-        Scene s;
-        for (const Facet& f : random_scene(7, 6, 2).facets) {
-            Facet a = f, b = f;
-            a.id = int(s.facets.size());
-            s.facets.push_back(a);
-            b.id = int(s.facets.size());
-            s.facets.push_back(b);
-        }
+        const Scene s = degenerate::duplicated(random_scene(7, 6, 2));
         check_scene(s, camera_for(s, 160, 120));
     }
     {
         const Scene s = degenerate::coplanar_and_t_junction();
         const Camera cam = degenerate::grid_camera(s);
         check_scene(s, cam);
-        const SampleImage img = render(s, cam);
-        for (int j = 0; j < 64; ++j)
-            for (int i = 0; i < 64; ++i) {
-                const double x = (i + 0.5) / 4 - 8, y = 8 - (j + 0.5) / 4;
-                if (x > 2 && x < 7 && y > -7 && y < 7) CHECK(img.id[j * 64 + i] >= 2);
-            }
+        CHECK(degenerate::t_junction_gaps(render(s, cam)) == 0);
     }
     {
         const Scene s = degenerate::eye_plane_scene();

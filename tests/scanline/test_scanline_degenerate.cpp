@@ -36,42 +36,25 @@ using degenerate::grid_camera;
 }  // namespace
 
 TEST_CASE("zero-area facets, repeated and collinear vertices", "[scanline][degenerate]") {
-    Scene s;
-    // Collinear (zero area) along the diagonal x + y = 64 in raster space, which passes through
-    // pixel centres: the projection's rounding leaves a sliver that may hold those centres (core
-    // fill does the same; the comparison with the z-buffer below includes it). Behind the square.
-    s.facets.push_back(planar_facet(0, {{{-6, -6}, {6, 6}, {0, 0}}}, 0, 0, -1));
-    s.facets.push_back(planar_facet(1, {{{-6, 2}, {-6, 2}, {-6, 2}}}, 0, 0, 1));           // one point
-    s.facets.push_back(planar_facet(2, {{{-5, -5}, {-5, -5}, {0, -5}, {5, -5}, {5, 0}, {5, 5}, {5, 5}, {-5, 5}}}, 0, 0,
-                                    0));  // repeated corners, collinear midpoints
-    s.facets.push_back(planar_facet(3, {{{-4.25, -7}, {-4.25, 7}, {-4.25, 0}}}, 0, 0, 2));  // vertical segment
-    s.facets.push_back(planar_facet(4, {{{-7, 6.3}, {7, 6.3}, {0, 6.3}}}, 0, 0, 2));        // horizontal segment
+    // The segment along the raster diagonal may hold the centres it passes through (core fill
+    // does the same; the comparison with the z-buffer includes it).
+    const Scene s = degenerate::zero_area_scene();
     const Camera cam = grid_camera(s);
     check_both(s, cam);
     for (ScanlineMode mode : {ScanlineMode::span, ScanlineMode::zbuf}) {
         const SampleImage img = render(s, cam, mode);
-        size_t square = 0;
         for (int j = 0; j < 64; ++j)
             for (int i = 0; i < 64; ++i) {
                 const int id = img.id[j * 64 + i];
-                square += id == 2;
                 if (id == 0) CHECK(i + j == 63);  // only centres exactly on the degenerate diagonal
                 else if (id != 2) CHECK(id == -1);
             }
-        CHECK(square == 40 * 40);  // the 10 x 10 square at 4 px per unit, pixel centres in [-5, 5)
+        CHECK(degenerate::square_pixels(img) == 40 * 40);
     }
 }
 
 TEST_CASE("duplicated facets: the first one in the scene wins everywhere", "[scanline][degenerate]") {
-    Scene s;
-    const Scene r = random_scene(7, 6, 2);
-    for (const Facet& f : r.facets) {
-        Facet a = f, b = f;
-        a.id = int(s.facets.size());
-        s.facets.push_back(a);
-        b.id = int(s.facets.size());
-        s.facets.push_back(b);
-    }
+    const Scene s = degenerate::duplicated(random_scene(7, 6, 2));
     const Camera cam = camera_for(s, 160, 120);
     check_both(s, cam);
     for (ScanlineMode mode : {ScanlineMode::span, ScanlineMode::zbuf})
@@ -83,14 +66,8 @@ TEST_CASE("coplanar overlapping facets and a T-junction", "[scanline][degenerate
     const Camera cam = grid_camera(s);
     check_both(s, cam);
     // The T-junction is watertight: every centre of [2, 7] x [-7, 7] is covered by exactly one.
-    for (ScanlineMode mode : {ScanlineMode::span, ScanlineMode::zbuf}) {
-        const SampleImage img = render(s, cam, mode);
-        for (int j = 0; j < 64; ++j)
-            for (int i = 0; i < 64; ++i) {
-                const double x = (i + 0.5) / 4 - 8, y = 8 - (j + 0.5) / 4;
-                if (x > 2 && x < 7 && y > -7 && y < 7) CHECK(img.id[j * 64 + i] >= 2);
-            }
-    }
+    for (ScanlineMode mode : {ScanlineMode::span, ScanlineMode::zbuf})
+        CHECK(degenerate::t_junction_gaps(render(s, cam, mode)) == 0);
 }
 
 TEST_CASE("cyclic overlaps: three slabs each above the next", "[scanline][degenerate]") {
@@ -99,25 +76,8 @@ TEST_CASE("cyclic overlaps: three slabs each above the next", "[scanline][degene
     check_both(s, cam);
     check_both(s, camera_for(s, 200, 200));
     // Who is seen where exactly two slabs overlap: the relation must be a cycle.
-    std::vector<SampleImage> alone;
-    for (int k = 0; k < 3; ++k) {
-        Scene one;
-        one.facets.push_back(s.facets[k]);
-        one.facets[0].id = k;
-        alone.push_back(render(one, cam, ScanlineMode::span));
-    }
-    for (ScanlineMode mode : {ScanlineMode::span, ScanlineMode::zbuf}) {
-        const SampleImage img = render(s, cam, mode);
-        bool over[3][3] = {};
-        for (size_t p = 0; p < img.id.size(); ++p) {
-            int in[3], n = 0;
-            for (int k = 0; k < 3; ++k)
-                if (alone[k].id[p] >= 0) in[n++] = k;
-            if (n == 2) over[img.id[p]][img.id[p] == in[0] ? in[1] : in[0]] = true;
-        }
-        const bool cycle = (over[0][1] && over[1][2] && over[2][0]) || (over[1][0] && over[2][1] && over[0][2]);
-        CHECK(cycle);
-    }
+    for (ScanlineMode mode : {ScanlineMode::span, ScanlineMode::zbuf})
+        CHECK(degenerate::slabs_seen_cyclically(s, [&](const Scene& x) { return render(x, cam, mode); }));
 }
 
 TEST_CASE("facets crossing the eye plane", "[scanline][degenerate]") {

@@ -1,13 +1,10 @@
-// The exact producers (--aa exact: the BSP front to back through the coverage accumulator, the
-// same accumulator by tiles with their own orders, and the scanline sweep) on degenerate scenes: zero-area facets, repeated and collinear
-// vertices, duplicated and coplanar facets, T-junctions, cyclic overlaps, facets crossing the eye
-// plane, huge and tiny coordinates. Their visible areas per pixel and facet must agree within
-// 1e-9 px^2, and on the small ones equal the exact rational oracle's (tests/oracle.hpp).
-#include "bsp/bsp.hpp"
-#include "bsp/tiles.hpp"
+// The exact producers (tests/exact_producers.hpp: the BSP, tiles, the scanline sweep, Warnock)
+// on degenerate scenes: zero-area facets, repeated and collinear vertices, duplicated and
+// coplanar facets, T-junctions, cyclic overlaps, facets crossing the eye plane, huge and tiny
+// coordinates. Their visible areas per pixel and facet must agree within 1e-9 px^2, and on the
+// small ones equal the exact rational oracle's (tests/oracle.hpp).
 #include "degenerate_scenes.hpp"
-#include "exact_testing.hpp"
-#include "scanline/scanline.hpp"
+#include "exact_producers.hpp"
 #include "scanline_testing.hpp"
 
 #include <catch2/catch.hpp>
@@ -30,55 +27,6 @@ Camera ortho_square(const Scene& s, double h, int w) {
     spec.width = spec.height = w;
     spec.ortho = true;
     return make_camera(spec, s.bounds()).value();
-}
-
-// The producers on `scene` seen by `cam` (tiles of 8 pixels: window boundaries in every scene);
-// with `oracle`, the scanline map against the oracle too.
-// Facets listed in `tied` are world-space coplanar: which of them is seen where they overlap is a
-// tie (core/depth_tie.hpp), left to each algorithm's rule, so only their summed area is compared.
-void check_producers(const Scene& scene, const Camera& cam, bool oracle, const std::vector<int>& tied = {}) {
-    const RenderContext ctx(scene, cam, ShadingMode::flat);
-    Stats st;
-    auto tree = build_bsp(scene);
-    REQUIRE(tree.ok());
-    const VisibleMap bsp = bsp_exact_map(*tree, ctx, st);
-    const VisibleMap scan = scanline_exact_map(ctx, st);
-    auto merge = [&](std::map<oracle::AreaKey, double> m) {
-        std::map<oracle::AreaKey, double> out;
-        for (const auto& [k, v] : m) {
-            oracle::AreaKey key = k;
-            if (std::find(tied.begin(), tied.end(), key.second[0]) != tied.end()) key.second[0] = tied[0];
-            out[key] += v;
-        }
-        return out;
-    };
-    TilesOptions to;
-    to.tile = 8;
-    const VisibleMap til = tiles_exact_map(ctx, st, to);
-    const auto a = merge(map_by_key(bsp));
-    for (const auto& [name, map] : {std::pair<const char*, const VisibleMap*>{"scanline", &scan}, {"tiles", &til}}) {
-        const auto b = merge(map_by_key(*map));
-        std::map<oracle::AreaKey, std::pair<double, double>> all;
-        for (const auto& [k, v] : a) all[k].first = v;
-        for (const auto& [k, v] : b) all[k].second = v;
-        size_t bad = 0;
-        double covered = 0;
-        for (const auto& [k, v] : all) {
-            covered += v.first;
-            if (std::fabs(v.first - v.second) <= 1e-9) continue;
-            if (++bad > 5) break;
-            INFO("pixel " << k.first % cam.width << "," << k.first / cam.width << " facet " << k.second[0] << " bsp "
-                          << v.first << " " << name << " " << v.second);
-            CHECK(std::fabs(v.first - v.second) <= 1e-9);
-        }
-        CHECK(bad == 0);
-        CHECK(covered > 0);
-    }
-    if (!oracle || !tied.empty()) return;
-    const ProjectedScene proj = project_scene(ctx);
-    std::vector<ScreenFacet> facets;
-    for (int f : proj.opaque) facets.push_back(proj.facets[f]);
-    check_map_against_oracle(scan, facets, std::vector<bool>(facets.size(), false), cam.width, cam.height);
 }
 
 }  // namespace
@@ -108,13 +56,7 @@ TEST_CASE("exact producers: zero-area and repeated vertices in perspective", "[e
 }
 
 TEST_CASE("exact producers: duplicated facets", "[exact][degenerate]") {
-    Scene s;
-    for (const Facet& f : scantest::random_scene(7, 6, 2).facets)
-        for (int copy = 0; copy < 2; ++copy) {
-            Facet g = f;
-            g.id = int(s.facets.size());
-            s.facets.push_back(g);
-        }
+    const Scene s = degenerate::duplicated(scantest::random_scene(7, 6, 2));
     check_producers(s, scantest::camera_for(s, 80, 60), false);
 }
 
