@@ -3,6 +3,7 @@
 // coplanar facets, T-junctions, cyclic overlaps, facets crossing the eye plane, huge and tiny
 // coordinates. Their visible areas per pixel and facet must agree within 1e-9 px^2, and on the
 // small ones equal the exact rational oracle's (tests/oracle.hpp).
+#include "core/exact/convex_pieces.hpp"
 #include "degenerate_scenes.hpp"
 #include "exact_producers.hpp"
 #include "scanline_testing.hpp"
@@ -96,4 +97,41 @@ TEST_CASE("exact producers: huge and tiny coordinates", "[exact][degenerate]") {
         INFO("scale " << scale);
         check_producers(s, scantest::camera_for(s, 60, 45), false);
     }
+}
+
+// Regression: a band of a 40-segment sphere (its facets 1840 to 2299) seen from (0.4, 0.5, 4).
+// The BSP cuts a thin facet a few ulps from its apex: the two split vertices there round to
+// doubles one ulp apart in the wrong order, and the projected fragment crosses itself near the
+// apex. Decomposed as a concave ring (a constrained triangulation whose crossing point snapped
+// to a far vertex), it lost its whole body: 1e-5 px^2 of pixel (23, 7) went to a facet behind.
+// The fragments go in as the convex hull of their projection.
+TEST_CASE("exact producers: BSP fragments a few ulps from convex once projected", "[exact][degenerate]") {
+    const Scene sphere = gen::uv_sphere(40);
+    Scene s;
+    for (size_t f = 1840; f < 2300; ++f) {
+        s.facets.push_back(sphere.facets[f]);
+        s.facets.back().id = int(s.facets.size()) - 1;
+    }
+    CameraSpec spec;
+    spec.eye = {0.4, 0.5, 4};
+    spec.target = {0, 0, 0};
+    spec.up = {0, 1, 0};
+    spec.fov_deg = 40;
+    spec.width = 32;
+    spec.height = 24;
+    const Camera cam = make_camera(spec, s.bounds()).value();
+    // The scene still has such a fragment (the default tree).
+    const BspTree tree = build_bsp(s).value();
+    const RenderContext ctx(s, cam, ShadingMode::flat);
+    size_t crossing = 0;
+    for (const BspFragment& fr : tree.fragments) {
+        ScreenFacet sf;
+        if (!project_facet(cam, ctx.clip_rings(fr.facet, {fragment_ring(tree, fr)}), fr.facet, 0, sf)) continue;
+        Ring2 r;
+        for (const ScreenVertex& v : sf.rings[0]) r.push_back({v.p.x, v.p.y});
+        clean_ring(r);
+        crossing += r.size() >= 3 && !is_convex(r);
+    }
+    CHECK(crossing > 0);
+    check_producers(s, cam, false);
 }
