@@ -34,11 +34,12 @@ struct Counts {
 };
 
 // A fragment as the sort sees it: its projection, the x and y extents of the projected doubles,
-// and bounds on the exact view depths of its exact vertices (dlo <= every depth <= dhi).
+// and bounds on the exact view depths of its exact vertices: dlo <= the nearest <= near_hi,
+// far_lo <= the farthest <= dhi.
 struct Item {
     ScreenFacet sf;
     bool visible = false, marked = false;
-    double xmin = 0, xmax = 0, ymin = 0, ymax = 0, dlo = 0, dhi = 0;
+    double xmin = 0, xmax = 0, ymin = 0, ymax = 0, dlo = 0, dhi = 0, near_hi = 0, far_lo = 0;
 };
 
 class DepthSort {
@@ -73,8 +74,8 @@ public:
             const bool p_moved = !moved.empty();
             const uint32_t P = p_moved ? moved.back() : L.front();
             // The first Q that P may obscure: the moved ones all tested (they are in no order),
-            // then the others in sort order until test 1 passes (it then passes for every later
-            // one: they are sorted by the upper bound it compares).
+            // then the others in sort order until test 1 passes on the bounds (it then passes for
+            // every later one: they are sorted by the upper bound it compares).
             bool found = false, q_moved = false;
             size_t qi = 0;
             std::list<uint32_t>::iterator it = L.begin();
@@ -89,7 +90,7 @@ public:
                 return true;
             };
             for (size_t k = moved.size() - (p_moved ? 1 : 0); k-- > 0 && !found;) {
-                if (items_[moved[k]].dhi <= items_[P].dlo) {
+                if (depth_test(P, moved[k])) {
                     ++c.passed[0];
                     continue;
                 }
@@ -98,9 +99,10 @@ public:
             if (!found) {
                 if (!p_moved) ++it;
                 for (; it != L.end(); ++it) {
-                    if (items_[*it].dhi <= items_[P].dlo) {
+                    if (const int t = depth_test(P, *it)) {
                         ++c.passed[0];
-                        break;
+                        if (t == 2) break;
+                        continue;
                     }
                     if (fails(*it)) {
                         found = true;
@@ -159,6 +161,34 @@ public:
     size_t fragments() const { return cut_.frags.size(); }
 
 private:
+    // Test 1, Q nowhere farther than P's nearest point: 2 when the bounds show it (then for every
+    // Q with a smaller upper bound too), 1 when exact comparisons of the vertices do (Q touches
+    // P's nearest depth, e.g. at a shared vertex: the bounds overlap there; only input points
+    // are compared, a split vertex there fails the test), 0 when it fails.
+    int depth_test(uint32_t P, uint32_t Q) const {
+        const Item& p = items_[P];
+        const Item& q = items_[Q];
+        if (q.dhi <= p.dlo) return 2;
+        if (q.far_lo > p.near_hi) return 0;
+        const bsp::Cutter::Frag& FP = cut_.frags[P];
+        const bsp::Cutter::Frag& FQ = cut_.frags[Q];
+        const double inf = std::numeric_limits<double>::infinity();
+        for (uint32_t i = 0; i < FQ.count; ++i) {
+            const bsp::VertexFilter& vq = vf_[cut_.fv[FQ.first + i]];
+            double qlo = inf, qhi = -inf;
+            depth_.range(vq, qlo, qhi);
+            if (qhi <= p.dlo) continue;
+            for (uint32_t j = 0; j < FP.count; ++j) {
+                const bsp::VertexFilter& vp = vf_[cut_.fv[FP.first + j]];
+                double plo = inf, phi = -inf;
+                depth_.range(vp, plo, phi);
+                if (qhi <= plo) continue;
+                if (vq.r != Vec3(0) || vp.r != Vec3(0) || depth_.compare(vq.c, vp.c) > 0) return 0;
+            }
+        }
+        return 1;
+    }
+
     // Sort order: the upper bound of the farthest view depth first, then the fragment index.
     bool before(uint32_t a, uint32_t b) const {
         return items_[a].dhi != items_[b].dhi ? items_[a].dhi > items_[b].dhi : a < b;
@@ -271,8 +301,13 @@ private:
                 it.xmin = std::min(it.xmin, v.p.x), it.xmax = std::max(it.xmax, v.p.x);
                 it.ymin = std::min(it.ymin, v.p.y), it.ymax = std::max(it.ymax, v.p.y);
             }
-        it.dlo = inf, it.dhi = -inf;
-        for (uint32_t i = 0; i < F.count; ++i) depth_.range(vf_[cut_.fv[F.first + i]], it.dlo, it.dhi);
+        it.dlo = it.near_hi = inf, it.dhi = it.far_lo = -inf;
+        for (uint32_t i = 0; i < F.count; ++i) {
+            double lo = inf, hi = -inf;
+            depth_.range(vf_[cut_.fv[F.first + i]], lo, hi);
+            it.dlo = std::min(it.dlo, lo), it.near_hi = std::min(it.near_hi, hi);
+            it.far_lo = std::max(it.far_lo, lo), it.dhi = std::max(it.dhi, hi);
+        }
     }
 
     // Cuts fragment f by plane p (exact) and projects both pieces.

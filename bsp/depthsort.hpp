@@ -7,8 +7,10 @@
 // projection) and sorted by an upper bound of their farthest view depth (bsp/internal/view_depth.hpp,
 // a rigorous bound on the exact depth of their exact vertices). The head P is drawn when no other
 // fragment Q passes none of the five tests, tried in order:
-//   1. depth extents: Q's upper depth bound is at most P's lower one (Q nowhere farther than P's
-//      nearest point); the scan of the sorted fragments stops there, every later one passing too,
+//   1. depth extents: Q nowhere farther than P's nearest point, shown by the bounds (Q's upper
+//      bound at most P's lower one: the scan of the sorted fragments stops there, every later one
+//      passing too) or, where they overlap (a shared vertex at that depth), by exact comparisons
+//      of the input points there,
 //   2. x or y extents of the projections do not overlap,
 //   3. P is wholly behind Q's plane (no vertex strictly on the eye's side),
 //   4. Q is wholly in front of P's plane (no vertex strictly on the side away from the eye),

@@ -6,6 +6,8 @@
 #include "core/camera.hpp"
 #include "bsp/bsp.hpp"
 
+#include <CGAL/Gmpq.h>
+
 #include <cmath>
 #include <limits>
 
@@ -28,6 +30,15 @@ struct ViewDepth {
         const double e = 2e-15 * (std::fabs(a * p.x) + std::fabs(b * p.y) + std::fabs(c * p.z) + std::fabs(t)) + 1e-300;
         lo = std::min(lo, v - e);
         hi = std::max(hi, v + e);
+    }
+
+    // The sign of depth(p) - depth(q) for double points, exact (rational arithmetic; the offset
+    // cancels). For when their ranges overlap: equal points, or depths a few ulps apart.
+    int compare(const Vec3& p, const Vec3& q) const {
+        if (p == q) return 0;
+        using Q = CGAL::Gmpq;
+        const Q d = Q(a) * (Q(p.x) - Q(q.x)) + Q(b) * (Q(p.y) - Q(q.y)) + Q(c) * (Q(p.z) - Q(q.z));
+        return CGAL::sign(d);
     }
 
     // The same for an exact point within r of c per coordinate (a vertex filter's box): the

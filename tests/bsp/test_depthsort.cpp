@@ -4,6 +4,7 @@
 // planes), cyclic triples (swapped, marked, then cut), a chain of moves, the shared degenerate
 // scenes, piercing quads, a closed torus, transparency and volume shadows.
 #include "bsp/depthsort.hpp"
+#include "bsp/internal/view_depth.hpp"
 #include "degenerate_scenes.hpp"
 #include "scanline_testing.hpp"
 #include "shadowvol/shadowvol.hpp"
@@ -92,6 +93,34 @@ TEST_CASE("depth sort: the scan after moves tests every moved fragment", "[depth
             if (x > -4 && x < -3 && y > -3 && y < -2) d_over_b += img.id[j * 64 + i] == 3;
         }
     CHECK(d_over_b == 16);
+}
+
+TEST_CASE("depth sort: view depths are bounded rigorously and compared exactly", "[depthsort]") {
+    // Test 1 and the sort key use these bounds; points a few ulps apart in depth are compared
+    // exactly (a shared vertex at the nearest depth of one fragment and the farthest of another).
+    const Scene s = random_scene(3, 4, 0);
+    const Camera cam = camera_for(s, 64, 48);
+    const bsp::ViewDepth d(cam);
+    using Q = CGAL::Gmpq;
+    auto exact = [&](const Vec3& p) { return Q(d.a) * Q(p.x) + Q(d.b) * Q(p.y) + Q(d.c) * Q(p.z) + Q(d.t); };
+    std::mt19937_64 g(7);
+    std::uniform_real_distribution<double> u(-3, 3);
+    for (int k = 0; k < 2000; ++k) {
+        const Vec3 p{u(g), u(g), u(g)};
+        Vec3 q = p;
+        q[k % 3] = std::nextafter(q[k % 3], k % 2 ? 10.0 : -10.0);  // one ulp away
+        double lo = INFINITY, hi = -INFINITY;
+        d.range(p, lo, hi);
+        CHECK(Q(lo) <= exact(p));
+        CHECK(exact(p) <= Q(hi));
+        const bsp::VertexFilter box{p, Vec3(1e-9, 2e-9, 0)};
+        double blo = INFINITY, bhi = -INFINITY;
+        d.range(box, blo, bhi);
+        CHECK(Q(blo) <= exact(p) - Q(std::fabs(d.a)) * Q(1e-9) - Q(std::fabs(d.b)) * Q(2e-9));
+        CHECK(exact(p) + Q(std::fabs(d.a)) * Q(1e-9) + Q(std::fabs(d.b)) * Q(2e-9) <= Q(bhi));
+        CHECK(d.compare(p, q) == CGAL::sign(exact(p) - exact(q)));
+        CHECK(d.compare(p, p) == 0);
+    }
 }
 
 TEST_CASE("depth sort: degenerate scenes", "[depthsort][degenerate]") {
