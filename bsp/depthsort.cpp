@@ -3,6 +3,7 @@
 
 #include "bsp/internal/cutter.hpp"
 #include "bsp/internal/painter.hpp"
+#include "bsp/internal/view_depth.hpp"
 #include "core/predicates.hpp"
 #include "core/project.hpp"
 
@@ -32,11 +33,13 @@ struct Counts {
     std::array<long long, 5> passed{};
 };
 
-// A fragment as the sort sees it: its projection and the extents of the projected doubles.
+// A fragment as the sort sees it: its projection, the x and y extents of the projected doubles,
+// and bounds on the exact view depths of its exact vertices: dlo <= the nearest <= near_hi,
+// far_lo <= the farthest <= dhi.
 struct Item {
     ScreenFacet sf;
     bool visible = false, marked = false;
-    double xmin = 0, xmax = 0, ymin = 0, ymax = 0, zmin = 0, zmax = 0;
+    double xmin = 0, xmax = 0, ymin = 0, ymax = 0, dlo = 0, dhi = 0, near_hi = 0, far_lo = 0;
 };
 
 class DepthSort {
@@ -44,6 +47,7 @@ public:
     DepthSort(const DepthSortInput& in, const RenderContext& ctx)
         : in_(in), ctx_(ctx), verts_(in.base.vertices), vf_(in.base.vfilters),
           cut_(in.base.points, in.base.planes, in.base.filters, verts_, vf_), view_(BspView::of(ctx.camera())),
+          depth_(ctx.camera()),
           eye_side_(in.base.planes.size(), 2) {
         for (const bsp::Piece& p : in.pieces) cut_.add_piece(p);
         budget_ = 8 * cut_.frags.size() + 4096;
@@ -60,44 +64,75 @@ public:
         for (uint32_t f = 0; f < items_.size(); ++f)
             if (items_[f].visible) start.push_back(f);
         std::sort(start.begin(), start.end(), [&](uint32_t a, uint32_t b) { return before(a, b); });
+        // The fragments not drawn yet: the moved ones (marked, the last moved on top) and the
+        // others in sort order. The head P is the top moved one, else the first of the others.
         std::list<uint32_t> L(start.begin(), start.end());
+        std::vector<uint32_t> moved;
         std::vector<uint32_t> order;
         long long moves = 0;  // moves since the last fragment drawn or cut
-        while (!L.empty()) {
-            const uint32_t P = L.front();
-            auto it = std::next(L.begin());
-            bool clear = true;
-            for (; it != L.end(); ++it) {
-                const uint32_t Q = *it;
-                if (items_[Q].zmax <= items_[P].zmin) {
-                    ++c.passed[0];
-                    break;
-                }
+        while (!L.empty() || !moved.empty()) {
+            const bool p_moved = !moved.empty();
+            const uint32_t P = p_moved ? moved.back() : L.front();
+            // The first Q that P may obscure: the moved ones all tested (they are in no order),
+            // then the others in sort order until test 1 passes on the bounds (it then passes for
+            // every later one: they are sorted by the upper bound it compares).
+            bool found = false, q_moved = false;
+            size_t qi = 0;
+            std::list<uint32_t>::iterator it = L.begin();
+            auto fails = [&](uint32_t Q) {
                 ++c.pairs;
                 const int stage = obscures_not(P, Q);
                 if (stage >= 0) {
                     ++c.passed[stage];
-                    continue;
+                    return false;
                 }
                 ++c.failed;
-                clear = false;
-                break;
+                return true;
+            };
+            for (size_t k = moved.size() - (p_moved ? 1 : 0); k-- > 0 && !found;) {
+                if (depth_test(P, moved[k])) {
+                    ++c.passed[0];
+                    continue;
+                }
+                if (fails(moved[k])) found = q_moved = true, qi = k;
             }
-            if (clear) {
+            if (!found) {
+                if (!p_moved) ++it;
+                for (; it != L.end(); ++it) {
+                    if (const int t = depth_test(P, *it)) {
+                        ++c.passed[0];
+                        if (t == 2) break;
+                        continue;
+                    }
+                    if (fails(*it)) {
+                        found = true;
+                        break;
+                    }
+                }
+            }
+            auto erase_p = [&] {
+                if (p_moved) moved.pop_back();
+                else L.pop_front();
+            };
+            auto erase_q = [&] {
+                if (q_moved) moved.erase(moved.begin() + std::ptrdiff_t(qi));
+                else L.erase(it);
+            };
+            if (!found) {
                 order.push_back(P);
                 items_[P].marked = false;
-                L.pop_front();
+                erase_p();
                 moves = 0;
                 continue;
             }
-            const uint32_t Q = *it;
+            const uint32_t Q = q_moved ? moved[qi] : *it;
             const int32_t pp = cut_.frags[P].plane, qp = cut_.frags[Q].plane;
             const bool q_first = wholly(Q, pp, -eye_side(pp)) || wholly(P, qp, eye_side(qp));
             const bool p_cut = cuts(P, qp), q_cut = !p_cut && cuts(Q, pp);
             if (q_first && items_[Q].marked) ++c.cycles;
-            if (q_first && (!items_[Q].marked || (!p_cut && !q_cut && moves <= 2 * (long long)L.size() + 16))) {
-                L.erase(it);
-                L.push_front(Q);
+            if (q_first && (!items_[Q].marked || (!p_cut && !q_cut && moves <= 2 * (long long)(L.size() + moved.size()) + 16))) {
+                erase_q();
+                moved.push_back(Q);
                 items_[Q].marked = true;
                 ++c.swaps;
                 ++moves;
@@ -108,15 +143,16 @@ public:
                 ++c.splits;
                 const uint32_t victim = p_cut ? P : Q;
                 const auto [a, b] = split(victim, p_cut ? qp : pp);
-                if (p_cut) L.pop_front();
-                else L.erase(it);
+                if (p_cut) erase_p();
+                else erase_q();
                 for (uint32_t piece : {a, b})
-                    if (items_[piece].visible) insert(L, piece, !p_cut);
+                    if (items_[piece].visible) insert(L, piece);
                 continue;
             }
             ++c.unresolved;
             order.push_back(P);
-            L.pop_front();
+            items_[P].marked = false;
+            erase_p();
         }
         return order;
     }
@@ -125,15 +161,42 @@ public:
     size_t fragments() const { return cut_.frags.size(); }
 
 private:
-    // Sort order: farthest ndc depth first, then the fragment index.
-    bool before(uint32_t a, uint32_t b) const {
-        return items_[a].zmax != items_[b].zmax ? items_[a].zmax > items_[b].zmax : a < b;
+    // Test 1, Q nowhere farther than P's nearest point: 2 when the bounds show it (then for every
+    // Q with a smaller upper bound too), 1 when exact comparisons of the vertices do (Q touches
+    // P's nearest depth, e.g. at a shared vertex: the bounds overlap there; only input points
+    // are compared, a split vertex there fails the test), 0 when it fails.
+    int depth_test(uint32_t P, uint32_t Q) const {
+        const Item& p = items_[P];
+        const Item& q = items_[Q];
+        if (q.dhi <= p.dlo) return 2;
+        if (q.far_lo > p.near_hi) return 0;
+        const bsp::Cutter::Frag& FP = cut_.frags[P];
+        const bsp::Cutter::Frag& FQ = cut_.frags[Q];
+        const double inf = std::numeric_limits<double>::infinity();
+        for (uint32_t i = 0; i < FQ.count; ++i) {
+            const bsp::VertexFilter& vq = vf_[cut_.fv[FQ.first + i]];
+            double qlo = inf, qhi = -inf;
+            depth_.range(vq, qlo, qhi);
+            if (qhi <= p.dlo) continue;
+            for (uint32_t j = 0; j < FP.count; ++j) {
+                const bsp::VertexFilter& vp = vf_[cut_.fv[FP.first + j]];
+                double plo = inf, phi = -inf;
+                depth_.range(vp, plo, phi);
+                if (qhi <= plo) continue;
+                if (vq.r != Vec3(0) || vp.r != Vec3(0) || depth_.compare(vq.c, vp.c) > 0) return 0;
+            }
+        }
+        return 1;
     }
 
-    // Into the sorted list, after its head when `keep_head`.
-    void insert(std::list<uint32_t>& L, uint32_t f, bool keep_head) const {
+    // Sort order: the upper bound of the farthest view depth first, then the fragment index.
+    bool before(uint32_t a, uint32_t b) const {
+        return items_[a].dhi != items_[b].dhi ? items_[a].dhi > items_[b].dhi : a < b;
+    }
+
+    // Into the sorted list.
+    void insert(std::list<uint32_t>& L, uint32_t f) const {
         auto it = L.begin();
-        if (keep_head && it != L.end()) ++it;
         while (it != L.end() && before(*it, f)) ++it;
         L.insert(it, f);
     }
@@ -231,14 +294,20 @@ private:
         it.visible = project_facet(ctx_.camera(), rings, F.facet, scene.facets[F.facet].id, it.sf);
         if (!it.visible) return;
         const double inf = std::numeric_limits<double>::infinity();
-        it.xmin = it.ymin = it.zmin = inf;
-        it.xmax = it.ymax = it.zmax = -inf;
+        it.xmin = it.ymin = inf;
+        it.xmax = it.ymax = -inf;
         for (const ScreenRing& r : it.sf.rings)
             for (const ScreenVertex& v : r) {
                 it.xmin = std::min(it.xmin, v.p.x), it.xmax = std::max(it.xmax, v.p.x);
                 it.ymin = std::min(it.ymin, v.p.y), it.ymax = std::max(it.ymax, v.p.y);
-                it.zmin = std::min(it.zmin, v.p.z), it.zmax = std::max(it.zmax, v.p.z);
             }
+        it.dlo = it.near_hi = inf, it.dhi = it.far_lo = -inf;
+        for (uint32_t i = 0; i < F.count; ++i) {
+            double lo = inf, hi = -inf;
+            depth_.range(vf_[cut_.fv[F.first + i]], lo, hi);
+            it.dlo = std::min(it.dlo, lo), it.near_hi = std::min(it.near_hi, hi);
+            it.far_lo = std::max(it.far_lo, lo), it.dhi = std::max(it.dhi, hi);
+        }
     }
 
     // Cuts fragment f by plane p (exact) and projects both pieces.
@@ -262,6 +331,7 @@ private:
     std::vector<bsp::VertexFilter> vf_;
     bsp::Cutter cut_;
     BspView view_;
+    bsp::ViewDepth depth_;
     std::vector<int8_t> eye_side_;
     std::vector<Item> items_;
     std::vector<Vec3> rounded_;

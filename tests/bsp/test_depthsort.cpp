@@ -1,9 +1,10 @@
 // The depth sort (--algo depthsort, Newell, Newell & Sancha) against the z-buffer, sample by
 // sample at the pixel centres (a disagreement is forgiven only at an exact depth tie,
 // core/depth_tie.hpp): random concave facets with holes piercing each other (cut by each other's
-// planes), cyclic triples (swapped, marked, then cut), the shared degenerate scenes, piercing
-// quads, a closed torus, transparency and volume shadows.
+// planes), cyclic triples (swapped, marked, then cut), a chain of moves, the shared degenerate
+// scenes, piercing quads, a closed torus, transparency and volume shadows.
 #include "bsp/depthsort.hpp"
+#include "bsp/internal/view_depth.hpp"
 #include "degenerate_scenes.hpp"
 #include "scanline_testing.hpp"
 #include "shadowvol/shadowvol.hpp"
@@ -60,23 +61,7 @@ TEST_CASE("depth sort: cyclic overlaps are swapped, found cyclic and cut", "[dep
     const Scene s = degenerate::cyclic_slabs();
     for (const Camera& cam : {degenerate::grid_camera(s), camera_for(s, 200, 200)})
         CHECK(check_scene(s, cam)["splits"].get<long long>() > 0);
-    std::vector<SampleImage> alone;
-    const Camera cam = degenerate::grid_camera(s);
-    for (int k = 0; k < 3; ++k) {
-        Scene one;
-        one.facets.push_back(s.facets[k]);
-        one.facets[0].id = k;
-        alone.push_back(render(one, cam));
-    }
-    const SampleImage img = render(s, cam);
-    bool over[3][3] = {};
-    for (size_t p = 0; p < img.id.size(); ++p) {
-        int in[3], n = 0;
-        for (int k = 0; k < 3; ++k)
-            if (alone[k].id[p] >= 0) in[n++] = k;
-        if (n == 2) over[img.id[p]][img.id[p] == in[0] ? in[1] : in[0]] = true;
-    }
-    CHECK(((over[0][1] && over[1][2] && over[2][0]) || (over[1][0] && over[2][1] && over[0][2])));
+    CHECK(degenerate::slabs_seen_cyclically(s, [&](const Scene& x) { return render(x, degenerate::grid_camera(s)); }));
     // Five concave stars (triangulated into 13 pieces) whose pieces overlap cyclically with one
     // plane of a pair not cutting the other: moved to the head, marked, met again, then cut.
     const Scene r = random_scene(142, 5, 0);
@@ -86,41 +71,74 @@ TEST_CASE("depth sort: cyclic overlaps are swapped, found cyclic and cut", "[dep
     CHECK(st["splits"].get<long long>() > 0);
 }
 
+TEST_CASE("depth sort: the scan after moves tests every moved fragment", "[depthsort]") {
+    // Sorted farthest first: a long tilted A, B, D, C. A overlaps C in front of it: C moves to the
+    // head. C lies over D: D moves to the head. D's depths are all beyond C's, yet B (sorted
+    // before D, behind D where they overlap) must still be drawn first: the moved fragments are in
+    // no depth order, so the depth-extent test must not end the scan at C.
+    Scene s;
+    s.facets.push_back(planar_facet(0, {{{-2.5, 0.5}, {6, 1}, {-2.5, 1.5}}}, -0.125, 0, -1.3125));  // A
+    s.facets.push_back(degenerate::rect(1, -4, -4, -3, -2, -1.75));                                 // B
+    s.facets.push_back(degenerate::rect(2, -4, 0, -2, 2, -1.25));                                   // C
+    s.facets.push_back(degenerate::rect(3, -4, -3, -3, 1, -1.5));                                   // D
+    const Camera cam = degenerate::grid_camera(s);
+    const Stats st = check_scene(s, cam);
+    CHECK(st["swaps"].get<long long>() >= 3);
+    CHECK(st["splits"].get<long long>() == 0);
+    const SampleImage img = render(s, cam);
+    size_t d_over_b = 0;
+    for (int j = 0; j < 64; ++j)
+        for (int i = 0; i < 64; ++i) {
+            const double x = (i + 0.5) / 4 - 8, y = 8 - (j + 0.5) / 4;
+            if (x > -4 && x < -3 && y > -3 && y < -2) d_over_b += img.id[j * 64 + i] == 3;
+        }
+    CHECK(d_over_b == 16);
+}
+
+TEST_CASE("depth sort: view depths are bounded rigorously and compared exactly", "[depthsort]") {
+    // Test 1 and the sort key use these bounds; points a few ulps apart in depth are compared
+    // exactly (a shared vertex at the nearest depth of one fragment and the farthest of another).
+    const Scene s = random_scene(3, 4, 0);
+    const Camera cam = camera_for(s, 64, 48);
+    const bsp::ViewDepth d(cam);
+    using Q = CGAL::Gmpq;
+    auto exact = [&](const Vec3& p) { return Q(d.a) * Q(p.x) + Q(d.b) * Q(p.y) + Q(d.c) * Q(p.z) + Q(d.t); };
+    std::mt19937_64 g(7);
+    std::uniform_real_distribution<double> u(-3, 3);
+    for (int k = 0; k < 2000; ++k) {
+        const Vec3 p{u(g), u(g), u(g)};
+        Vec3 q = p;
+        q[k % 3] = std::nextafter(q[k % 3], k % 2 ? 10.0 : -10.0);  // one ulp away
+        double lo = INFINITY, hi = -INFINITY;
+        d.range(p, lo, hi);
+        CHECK(Q(lo) <= exact(p));
+        CHECK(exact(p) <= Q(hi));
+        const bsp::VertexFilter box{p, Vec3(1e-9, 2e-9, 0)};
+        double blo = INFINITY, bhi = -INFINITY;
+        d.range(box, blo, bhi);
+        CHECK(Q(blo) <= exact(p) - Q(std::fabs(d.a)) * Q(1e-9) - Q(std::fabs(d.b)) * Q(2e-9));
+        CHECK(exact(p) + Q(std::fabs(d.a)) * Q(1e-9) + Q(std::fabs(d.b)) * Q(2e-9) <= Q(bhi));
+        CHECK(d.compare(p, q) == CGAL::sign(exact(p) - exact(q)));
+        CHECK(d.compare(p, p) == 0);
+    }
+}
+
 TEST_CASE("depth sort: degenerate scenes", "[depthsort][degenerate]") {
     {
-        Scene s;
-        s.facets.push_back(planar_facet(0, {{{-6, -6}, {6, 6}, {0, 0}}}, 0, 0, -1));
-        s.facets.push_back(planar_facet(1, {{{-6, 2}, {-6, 2}, {-6, 2}}}, 0, 0, 1));
-        s.facets.push_back(planar_facet(2, {{{-5, -5}, {-5, -5}, {0, -5}, {5, -5}, {5, 0}, {5, 5}, {5, 5}, {-5, 5}}}, 0, 0, 0));
-        s.facets.push_back(planar_facet(3, {{{-4.25, -7}, {-4.25, 7}, {-4.25, 0}}}, 0, 0, 2));
-        s.facets.push_back(planar_facet(4, {{{-7, 6.3}, {7, 6.3}, {0, 6.3}}}, 0, 0, 2));
+        const Scene s = degenerate::zero_area_scene();
         const Camera cam = degenerate::grid_camera(s);
         check_scene(s, cam);
-        size_t square = 0;
-        for (int id : render(s, cam).id) square += id == 2;
-        CHECK(square == 40 * 40);
+        CHECK(degenerate::square_pixels(render(s, cam)) == 40 * 40);
     }
     {
-        Scene s;
-        for (const Facet& f : random_scene(7, 6, 2).facets) {
-            Facet a = f, b = f;
-            a.id = int(s.facets.size());
-            s.facets.push_back(a);
-            b.id = int(s.facets.size());
-            s.facets.push_back(b);
-        }
+        const Scene s = degenerate::duplicated(random_scene(7, 6, 2));
         check_scene(s, camera_for(s, 160, 120));
     }
     {
         const Scene s = degenerate::coplanar_and_t_junction();
         const Camera cam = degenerate::grid_camera(s);
         check_scene(s, cam);
-        const SampleImage img = render(s, cam);
-        for (int j = 0; j < 64; ++j)
-            for (int i = 0; i < 64; ++i) {
-                const double x = (i + 0.5) / 4 - 8, y = 8 - (j + 0.5) / 4;
-                if (x > 2 && x < 7 && y > -7 && y < 7) CHECK(img.id[j * 64 + i] >= 2);
-            }
+        CHECK(degenerate::t_junction_gaps(render(s, cam)) == 0);
     }
     {
         const Scene s = degenerate::eye_plane_scene();

@@ -1,13 +1,11 @@
-// The exact producers (--aa exact: the BSP front to back through the coverage accumulator, the
-// same accumulator by tiles with their own orders, and the scanline sweep) on degenerate scenes: zero-area facets, repeated and collinear
-// vertices, duplicated and coplanar facets, T-junctions, cyclic overlaps, facets crossing the eye
-// plane, huge and tiny coordinates. Their visible areas per pixel and facet must agree within
-// 1e-9 px^2, and on the small ones equal the exact rational oracle's (tests/oracle.hpp).
-#include "bsp/bsp.hpp"
-#include "bsp/tiles.hpp"
+// The exact producers (tests/exact_producers.hpp: the BSP, tiles, the scanline sweep, Warnock)
+// on degenerate scenes: zero-area facets, repeated and collinear vertices, duplicated and
+// coplanar facets, T-junctions, cyclic overlaps, facets crossing the eye plane, huge and tiny
+// coordinates. Their visible areas per pixel and facet must agree within 1e-9 px^2, and on the
+// small ones equal the exact rational oracle's (tests/oracle.hpp).
+#include "core/exact/convex_pieces.hpp"
 #include "degenerate_scenes.hpp"
-#include "exact_testing.hpp"
-#include "scanline/scanline.hpp"
+#include "exact_producers.hpp"
 #include "scanline_testing.hpp"
 
 #include <catch2/catch.hpp>
@@ -30,55 +28,6 @@ Camera ortho_square(const Scene& s, double h, int w) {
     spec.width = spec.height = w;
     spec.ortho = true;
     return make_camera(spec, s.bounds()).value();
-}
-
-// The producers on `scene` seen by `cam` (tiles of 8 pixels: window boundaries in every scene);
-// with `oracle`, the scanline map against the oracle too.
-// Facets listed in `tied` are world-space coplanar: which of them is seen where they overlap is a
-// tie (core/depth_tie.hpp), left to each algorithm's rule, so only their summed area is compared.
-void check_producers(const Scene& scene, const Camera& cam, bool oracle, const std::vector<int>& tied = {}) {
-    const RenderContext ctx(scene, cam, ShadingMode::flat);
-    Stats st;
-    auto tree = build_bsp(scene);
-    REQUIRE(tree.ok());
-    const VisibleMap bsp = bsp_exact_map(*tree, ctx, st);
-    const VisibleMap scan = scanline_exact_map(ctx, st);
-    auto merge = [&](std::map<oracle::AreaKey, double> m) {
-        std::map<oracle::AreaKey, double> out;
-        for (const auto& [k, v] : m) {
-            oracle::AreaKey key = k;
-            if (std::find(tied.begin(), tied.end(), key.second[0]) != tied.end()) key.second[0] = tied[0];
-            out[key] += v;
-        }
-        return out;
-    };
-    TilesOptions to;
-    to.tile = 8;
-    const VisibleMap til = tiles_exact_map(ctx, st, to);
-    const auto a = merge(map_by_key(bsp));
-    for (const auto& [name, map] : {std::pair<const char*, const VisibleMap*>{"scanline", &scan}, {"tiles", &til}}) {
-        const auto b = merge(map_by_key(*map));
-        std::map<oracle::AreaKey, std::pair<double, double>> all;
-        for (const auto& [k, v] : a) all[k].first = v;
-        for (const auto& [k, v] : b) all[k].second = v;
-        size_t bad = 0;
-        double covered = 0;
-        for (const auto& [k, v] : all) {
-            covered += v.first;
-            if (std::fabs(v.first - v.second) <= 1e-9) continue;
-            if (++bad > 5) break;
-            INFO("pixel " << k.first % cam.width << "," << k.first / cam.width << " facet " << k.second[0] << " bsp "
-                          << v.first << " " << name << " " << v.second);
-            CHECK(std::fabs(v.first - v.second) <= 1e-9);
-        }
-        CHECK(bad == 0);
-        CHECK(covered > 0);
-    }
-    if (!oracle || !tied.empty()) return;
-    const ProjectedScene proj = project_scene(ctx);
-    std::vector<ScreenFacet> facets;
-    for (int f : proj.opaque) facets.push_back(proj.facets[f]);
-    check_map_against_oracle(scan, facets, std::vector<bool>(facets.size(), false), cam.width, cam.height);
 }
 
 }  // namespace
@@ -108,13 +57,7 @@ TEST_CASE("exact producers: zero-area and repeated vertices in perspective", "[e
 }
 
 TEST_CASE("exact producers: duplicated facets", "[exact][degenerate]") {
-    Scene s;
-    for (const Facet& f : scantest::random_scene(7, 6, 2).facets)
-        for (int copy = 0; copy < 2; ++copy) {
-            Facet g = f;
-            g.id = int(s.facets.size());
-            s.facets.push_back(g);
-        }
+    const Scene s = degenerate::duplicated(scantest::random_scene(7, 6, 2));
     check_producers(s, scantest::camera_for(s, 80, 60), false);
 }
 
@@ -154,4 +97,41 @@ TEST_CASE("exact producers: huge and tiny coordinates", "[exact][degenerate]") {
         INFO("scale " << scale);
         check_producers(s, scantest::camera_for(s, 60, 45), false);
     }
+}
+
+// Regression: a band of a 40-segment sphere (its facets 1840 to 2299) seen from (0.4, 0.5, 4).
+// The BSP cuts a thin facet a few ulps from its apex: the two split vertices there round to
+// doubles one ulp apart in the wrong order, and the projected fragment crosses itself near the
+// apex. Decomposed as a concave ring (a constrained triangulation whose crossing point snapped
+// to a far vertex), it lost its whole body: 1e-5 px^2 of pixel (23, 7) went to a facet behind.
+// The fragments go in as the convex hull of their projection.
+TEST_CASE("exact producers: BSP fragments a few ulps from convex once projected", "[exact][degenerate]") {
+    const Scene sphere = gen::uv_sphere(40);
+    Scene s;
+    for (size_t f = 1840; f < 2300; ++f) {
+        s.facets.push_back(sphere.facets[f]);
+        s.facets.back().id = int(s.facets.size()) - 1;
+    }
+    CameraSpec spec;
+    spec.eye = {0.4, 0.5, 4};
+    spec.target = {0, 0, 0};
+    spec.up = {0, 1, 0};
+    spec.fov_deg = 40;
+    spec.width = 32;
+    spec.height = 24;
+    const Camera cam = make_camera(spec, s.bounds()).value();
+    // The scene still has such a fragment (the default tree).
+    const BspTree tree = build_bsp(s).value();
+    const RenderContext ctx(s, cam, ShadingMode::flat);
+    size_t crossing = 0;
+    for (const BspFragment& fr : tree.fragments) {
+        ScreenFacet sf;
+        if (!project_facet(cam, ctx.clip_rings(fr.facet, {fragment_ring(tree, fr)}), fr.facet, 0, sf)) continue;
+        Ring2 r;
+        for (const ScreenVertex& v : sf.rings[0]) r.push_back({v.p.x, v.p.y});
+        clean_ring(r);
+        crossing += r.size() >= 3 && !is_convex(r);
+    }
+    CHECK(crossing > 0);
+    check_producers(s, cam, false);
 }
