@@ -34,6 +34,8 @@ if(AVIS_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)
+
 find_package(CGAL REQUIRED)
 # CGAL's CMake modules ship a FindOpenMesh that shadows OpenMesh's own config: ask for CONFIG.
 find_package(OpenMesh CONFIG REQUIRED)
@@ -76,6 +78,7 @@ if(AVIS_PEERS_BUILT)
 endif()
 add_subdirectory(cli)
 add_subdirectory(bench)
+include(cmake/install.cmake)
 if(AVIS_FUZZ)
   add_subdirectory(fuzz)
 endif()

@@ -18,6 +18,7 @@ struct RenderArgs : CameraArgs {  // the camera flags, then the rest
     std::string shading = "phong";
     std::vector<std::string> lights;
     std::string alpha, ids, stats, shadow_mask;
+    std::string areas;  // --areas F.csv: the visible area of every facet id (--aa exact)
     std::string shadows = "none";  // none | volume | map
     double shadow_bias = ShadowOptions{}.bias;
     int shadow_map_size = ShadowOptions{}.map_size;

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
     render->add_option("--light", r.lights, "Point light X,Y,Z[,I] (repeatable; replaces the scene's lights)");
     render->add_option("--alpha", r.alpha, "Write the covered fraction per pixel (.pfm)");
     render->add_option("--ids", r.ids, "Write the facet id at each pixel centre, or -1 (.pfm)");
+    render->add_option("--areas", r.areas, "With --aa exact: write the exact visible area of every facet id (.csv)");
     render->add_option("--stats", r.stats, "Write what the run did and the time of each phase (.json)");
     render->add_option("--threads", r.threads, "Worker threads (0: all cores); the output does not depend on it")->capture_default_str();
     render->add_flag("-q,--quiet", r.quiet, "No progress bar, no camera line");

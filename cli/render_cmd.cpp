@@ -56,7 +56,8 @@ int cmd_render(const RenderArgs& a) {
     if (!shading) return fail(shading.error().what(), 2);
     for (const std::string& e : {check_output("-o", a.output, {"png", "pfm", "svg"}), check_output("--alpha", a.alpha, {"pfm"}),
                                  check_output("--ids", a.ids, {"pfm"}), check_output("--shadow-mask", a.shadow_mask, {"pfm"}),
-                                 check_output("--stats", a.stats, {"json"})})
+                                 check_output("--stats", a.stats, {"json"}),
+                                 check_output("--areas", a.areas, {"csv"})})
         if (!e.empty()) return fail(e, 2);
     auto shadow_opt = parse_shadow_options(a.shadows, a.shadow_bias, a.shadow_map_size);
     if (!shadow_opt) return fail(shadow_opt.error().what(), 2);
@@ -77,6 +78,8 @@ int cmd_render(const RenderArgs& a) {
     }
     const bool svg = extension(a.output) == "svg";
     if (svg && aa->mode != AAMode::exact) return fail("-o '" + a.output + "': SVG output is the exact VisibleMap: it needs --aa exact", 2);
+    if (!a.areas.empty() && aa->mode != AAMode::exact)
+        return fail("--areas '" + a.areas + "': the visible area per facet is the exact VisibleMap's: it needs --aa exact", 2);
 
     Stats stats;
     stats["avis_version"] = AVIS_VERSION;
@@ -159,6 +162,10 @@ int cmd_render(const RenderArgs& a) {
             PhaseTimer t(stats, "output");
             if (svg) {
                 const Status s = write_svg(view_name(a.output, v, nviews), map, *exact_ctx);
+                if (!s) return fail(s.error().what());
+            }
+            if (!a.areas.empty()) {
+                const Status s = write_file_atomic(view_name(a.areas, v, nviews), visible_area_csv(visible_area_by_id(map, scene)));
                 if (!s) return fail(s.error().what());
             }
             for (auto [path, img] : {std::pair{svg ? std::string() : a.output, &frame.color}, std::pair{a.alpha, &frame.alpha},

@@ -2,7 +2,9 @@
 # (exact/). Every .cpp under this folder belongs to it.
 file(GLOB_RECURSE AVIS_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(avis_core STATIC ${AVIS_CORE_SOURCES})
-target_include_directories(avis_core PUBLIC ${PROJECT_SOURCE_DIR})
+# Headers are included as "core/...", "bsp/...": the source tree, or include/avis when installed.
+target_include_directories(avis_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/avis>)
 target_link_libraries(avis_core PUBLIC CGAL::CGAL glm::glm nlohmann_json::nlohmann_json TBB::tbb
                                        OpenMeshCore PNG::PNG Threads::Threads)
 target_compile_definitions(avis_core PUBLIC AVIS_VERSION="${PROJECT_VERSION}" GLM_FORCE_CXX17)

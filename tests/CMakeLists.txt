@@ -40,3 +40,16 @@ foreach(src ${AVIS_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_dependencies(avis_test_suite ${name})
 endforeach()
+
+# The installed CMake package: cmake --install into a scratch prefix, examples/consumer built against
+# it and its visible areas compared with `avis render --areas` (tests/install/consumer.cmake). The
+# consumer links the libraries as built, so it takes the sanitizer flags of a sanitizer build.
+set(AVIS_CONSUMER_FLAGS "")
+if(AVIS_SANITIZE)
+  set(AVIS_CONSUMER_FLAGS "-fsanitize=address,undefined -fno-omit-frame-pointer")
+endif()
+add_test(NAME install:consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer "-DCXX_FLAGS=${AVIS_CONSUMER_FLAGS}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer.cmake)
+set_tests_properties(install:consumer PROPERTIES TIMEOUT 600)

@@ -16,6 +16,8 @@
 #include "core/exact/visible_map.hpp"
 
 #include <functional>
+#include <string>
+#include <vector>
 
 namespace avis {
 
@@ -37,5 +39,14 @@ struct ExactView {
 // RenderContext::set_shadows). The producer's and the split's stats go to `stats`. SVG output is
 // write_svg(view.map, ctx) (core/exact/svg.hpp).
 ExactView exact_view(const ExactProducer& producer, const RenderContext& ctx, const ExactOptions& opt, Stats& stats);
+
+// The visible area (px^2) of every facet id (0 .. the larger of max_id() and the input's face count
+// - 1, so a face dropped at loading is listed with 0): the areas of the map's regions whose
+// opaque facet has that id (the pieces of a triangulated face share its id), summed in map order.
+// Regions seen through transparent facets count for the opaque facet behind them.
+std::vector<double> visible_area_by_id(const VisibleMap& map, const Scene& scene);
+// The same as CSV (`avis render --areas`): the header "id,visible_area_px2", then one line per id,
+// the area printed with 17 significant digits (the double round-trips).
+std::string visible_area_csv(const std::vector<double>& area_by_id);
 
 }  // namespace avis

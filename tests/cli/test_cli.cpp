@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -143,4 +144,52 @@ TEST_CASE("exact coverage (--aa exact) with both exact producers, SVG output, an
                 "--cull-back-faces", tmpdir() / "e7.png");
     REQUIRE(run_avis(base + " --cull-back-faces -o " + (tmpdir() / "e8.png").string()).code == 0);
     REQUIRE(run_avis(base + " --algo bsp --cull-back-faces -o " + (tmpdir() / "e11.png").string()).code == 0);
+}
+
+TEST_CASE("--areas: the exact visible area of every facet id, the same from every exact producer", "[cli][exact]") {
+    const fs::path mesh = write("tetra_areas.off", kTetra);
+    const std::string base = "render " + mesh.string() + " --size 48x32 --eye -1.5,-1.2,-2 --target 0.25,0.25,0.25 --aa exact -q -o " +
+                             (tmpdir() / "areas.png").string();
+    const fs::path tiles = tmpdir() / "areas_tiles.csv", bsp = tmpdir() / "areas_bsp.csv", alpha = tmpdir() / "areas_alpha.pfm";
+    REQUIRE(run_avis(base + " --areas " + tiles.string() + " --alpha " + alpha.string()).code == 0);
+    REQUIRE(run_avis(base + " --algo bsp --areas " + bsp.string()).code == 0);
+    const auto read_csv = [](const fs::path& p) {
+        std::istringstream in(slurp(p));
+        std::string line;
+        std::getline(in, line);
+        CHECK(line == "id,visible_area_px2");
+        std::vector<double> a;
+        while (std::getline(in, line)) {
+            const size_t comma = line.find(',');
+            REQUIRE(comma != std::string::npos);
+            CHECK(std::stoi(line.substr(0, comma)) == int(a.size()));
+            a.push_back(std::stod(line.substr(comma + 1)));
+        }
+        return a;
+    };
+    const std::vector<double> t = read_csv(tiles), b = read_csv(bsp);
+    REQUIRE(t.size() == 4);
+    REQUIRE(b.size() == 4);
+    double total = 0;
+    int seen = 0;
+    for (size_t i = 0; i < t.size(); ++i) {
+        CHECK(std::abs(t[i] - b[i]) <= 1e-9);
+        total += t[i];
+        seen += t[i] > 0;
+    }
+    CHECK(seen == 3);  // from below, three faces of the tetrahedron are seen, the slanted one is hidden
+    CHECK(t[3] == 0);
+    // The areas add up to the covered area of the image (the alpha PFM, floats).
+    const std::string p = slurp(alpha);
+    const size_t header = std::string("Pf\n48 32\n-1.0\n").size();
+    double covered = 0;
+    for (size_t k = header; k + 4 <= p.size(); k += 4) {
+        float x;
+        std::memcpy(&x, p.data() + k, 4);
+        covered += x;
+    }
+    CHECK(std::abs(covered - total) < 1e-3);
+    check_fails("render " + mesh.string() + " --areas " + (tmpdir() / "a1.csv").string(), "--areas", tmpdir() / "a1.csv");
+    check_fails("render " + mesh.string() + " --aa exact --areas " + (tmpdir() / "a2.txt").string(), "--areas",
+                tmpdir() / "a2.txt");
 }
