@@ -15,7 +15,7 @@
 // its time ratio to them and its ids / alpha agreement with them.
 #include "cli/bench_peers.hpp"
 #include "cli/commands.hpp"
-#include "cli/parse.hpp"
+#include "api/parse.hpp"
 #include "cli/svg_plot.hpp"
 
 #include "core/exact/pipeline.hpp"

@@ -2,45 +2,46 @@
 // returns the process exit code and prints its own one-line errors.
 #pragma once
 
-#include "cli/algorithms.hpp"
-#include "cli/camera_args.hpp"
+#include "api/algorithms.hpp"
+#include "api/camera_args.hpp"
+#include "api/check.hpp"
+#include "api/render.hpp"
 
 #include <string>
 #include <vector>
 
+namespace CLI {
+class App;
+}
+
 namespace avis::cli {
 
-struct RenderArgs : CameraArgs {  // the camera flags, then the rest
+// The CLI is one front end over the libraries and api/ (flag parsing and checking, algorithms by
+// name), which the Python module shares.
+using namespace avis::api;
+
+// Registers the six camera flags of `app` into `c` (cli/camera_options.cpp).
+void add_camera_options(CLI::App& app, CameraArgs& c);
+
+struct RenderArgs : RenderSettings {  // the settings of the image (api/render.hpp), then the files
     std::string input;  // empty: the built-in demo scene
     std::string output = "out.png";
-    std::string algo;  // empty: default_algorithm (zbuffer; with --aa exact the fastest exact producer)
-    std::string aa = "none";
-    std::string shading = "phong";
-    std::vector<std::string> lights;
-    std::string alpha, ids, stats, shadow_mask;
+    std::string alpha, ids, stats, shadow_mask, depth;
     std::string areas;  // --areas F.csv: the visible area of every facet id (--aa exact)
-    std::string shadows = "none";  // none | volume | map
-    double shadow_bias = ShadowOptions{}.bias;
-    int shadow_map_size = ShadowOptions{}.map_size;
-    int threads = 0;
+    std::string layers;           // -o F.exr: comma-separated ids, depth, alpha, shadow
+    std::string exr_type = "half";  // -o F.exr: half | float colour
     bool quiet = false;
     int views = 0;  // > 0: that many views orbiting the target, output names numbered
-    AlgoOptions algo_options;
 };
 
-// `avis check INPUT`: every sample algorithm against the z-buffer at one sample per pixel.
-struct CheckArgs : CameraArgs {
+// `avis check INPUT`: every sample algorithm against the z-buffer at one sample per pixel
+// (api/check.hpp), then printed.
+struct CheckArgs : CheckSettings {
     std::string input;  // empty: the built-in demo scene
-    std::string algos;  // comma-separated subset of algorithm_names(); empty: all
     std::string json;   // also write the report here (.json)
-    int threads = 0;
     int max_print = 20;  // disagreements printed per algorithm
     bool print_ties = false;
-    bool no_exact = false;  // skip the exact coverage comparison
     bool quiet = false;
-    std::string shadows;    // none | volume | map; empty: check_cmd.cpp's default
-    std::vector<std::string> lights;  // --light X,Y,Z[,I]: replace the scene's lights
-    AlgoOptions algo_options;
 };
 
 // `avis bench`: algorithms x aa modes x scenes x sizes; JSON, CSV and SVG plots in `out`.

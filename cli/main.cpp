@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
     RenderArgs r;
     CLI::App* render = app.add_subcommand("render", "Render a mesh or scene file (no INPUT: the built-in demo)");
     render->add_option("input", r.input, "Mesh (.obj .off .ply .stl .om) or scene file (.json)");
-    render->add_option("-o,--output", r.output, "Output image: .png (8-bit sRGB) or .pfm (linear float)")->capture_default_str();
+    render->add_option("-o,--output", r.output, "Output image: .png (8-bit sRGB), .pfm (linear float), .exr (linear half or float, with --layers), .svg (--aa exact)")->capture_default_str();
     std::string algos;
     for (const auto& n : algorithm_names()) algos += (algos.empty() ? "" : "|") + n;
     render->add_option("--algo", r.algo,
@@ -30,6 +30,9 @@ int main(int argc, char** argv) {
     render->add_option("--light", r.lights, "Point light X,Y,Z[,I] (repeatable; replaces the scene's lights)");
     render->add_option("--alpha", r.alpha, "Write the covered fraction per pixel (.pfm)");
     render->add_option("--ids", r.ids, "Write the facet id at each pixel centre, or -1 (.pfm)");
+    render->add_option("--depth", r.depth, "Write the view-space depth of the nearest facet at each pixel centre, or inf (.pfm)");
+    render->add_option("--layers", r.layers, "With -o F.exr: also write these layers: ids,depth,alpha,shadow (id, Z, A, shadow)");
+    render->add_option("--exr-type", r.exr_type, "With -o F.exr: half | float colour channels")->capture_default_str();
     render->add_option("--areas", r.areas, "With --aa exact: write the exact visible area of every facet id (.csv)");
     render->add_option("--stats", r.stats, "Write what the run did and the time of each phase (.json)");
     render->add_option("--threads", r.threads, "Worker threads (0: all cores); the output does not depend on it")->capture_default_str();

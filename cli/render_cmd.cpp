@@ -1,10 +1,12 @@
 #include "cli/commands.hpp"
-#include "cli/parse.hpp"
+#include "api/parse.hpp"
 #include "cli/progress_bar.hpp"
 
+#include "api/render.hpp"
 #include "core/exact/pipeline.hpp"
 #include "core/io/io.hpp"
 #include "core/exact/svg.hpp"
+#include "core/io/exr.hpp"
 #include "core/render.hpp"
 #include "core/shading.hpp"
 
@@ -36,56 +38,45 @@ std::string view_name(const std::string& path, int v, int n) {
     return stem + num + (ext.empty() ? "" : "." + ext);
 }
 
-Result<ShadingMode> parse_shading(const std::string& s) {
-    if (s == "flat") return ShadingMode::flat;
-    if (s == "gouraud") return ShadingMode::gouraud;
-    if (s == "phong") return ShadingMode::phong;
-    return Error{"", 0, "--shading '" + s + "': expected flat, gouraud or phong"};
-}
-
 Status write_json(const std::string& path, const Stats& j) { return write_file_atomic(path, j.dump(2) + "\n"); }
 
 }  // namespace
 
 int cmd_render(const RenderArgs& a) {
     const auto t0 = std::chrono::steady_clock::now();
-    // 1. Every flag is checked before any work.
-    auto aa = AntiAlias::parse(a.aa);
-    if (!aa) return fail(aa.error().what(), 2);
-    auto shading = parse_shading(a.shading);
-    if (!shading) return fail(shading.error().what(), 2);
-    for (const std::string& e : {check_output("-o", a.output, {"png", "pfm", "svg"}), check_output("--alpha", a.alpha, {"pfm"}),
+    // 1. Every flag is checked before any work (api/render.cpp: the settings; here: the files).
+    auto plan = plan_render(a);
+    if (!plan) return fail(plan.error().what(), 2);
+    for (const std::string& e : {check_output("-o", a.output, {"png", "pfm", "exr", "svg"}), check_output("--alpha", a.alpha, {"pfm"}),
                                  check_output("--ids", a.ids, {"pfm"}), check_output("--shadow-mask", a.shadow_mask, {"pfm"}),
-                                 check_output("--stats", a.stats, {"json"}),
+                                 check_output("--depth", a.depth, {"pfm"}), check_output("--stats", a.stats, {"json"}),
                                  check_output("--areas", a.areas, {"csv"})})
         if (!e.empty()) return fail(e, 2);
-    auto shadow_opt = parse_shadow_options(a.shadows, a.shadow_bias, a.shadow_map_size);
-    if (!shadow_opt) return fail(shadow_opt.error().what(), 2);
-    if (!a.shadow_mask.empty() && shadow_opt->method == ShadowMethod::none)
+    if (!a.shadow_mask.empty() && plan->shadow.method == ShadowMethod::none)
         return fail("--shadow-mask '" + a.shadow_mask + "': needs --shadows volume or --shadows map", 2);
-    auto shadow_error = std::make_shared<std::optional<Error>>();
-    auto shadows = shadow_factory(*shadow_opt, shadow_error);
-    if (!shadows) return fail(shadows.error().what(), 2);
     if (a.views < 0 || a.views > 10000) return fail("--views must be in 0..10000", 2);
-    auto lights = parse_lights(a.lights);
-    if (!lights) return fail(lights.error().what(), 2);
-    auto view = parse_camera_flags(a);
-    if (!view) return fail(view.error().what(), 2);
-    const std::string algo = a.algo.empty() ? default_algorithm(aa->mode == AAMode::exact) : a.algo;
-    {
-        const Status s = check_algorithm(algo, a.algo_options, aa->mode == AAMode::exact);
-        if (!s) return fail(s.error().what(), 2);
+    const bool svg = extension(a.output) == "svg", exr = extension(a.output) == "exr";
+    bool layer_ids = false, layer_depth = false, layer_alpha = false, layer_shadow = false;
+    if (exr && !exr_supported()) return fail("-o '" + a.output + "': " + encode_exr({}).error().message, 2);
+    if (!a.layers.empty() && !exr) return fail("--layers '" + a.layers + "': layers go into an EXR file (-o F.exr)", 2);
+    if (a.exr_type != "half" && a.exr_type != "float") return fail("--exr-type '" + a.exr_type + "': expected half or float", 2);
+    for (const std::string& l : split_list(a.layers)) {
+        bool& b = l == "ids" ? layer_ids : l == "depth" ? layer_depth : l == "alpha" ? layer_alpha : layer_shadow;
+        if (l != "ids" && l != "depth" && l != "alpha" && l != "shadow")
+            return fail("--layers: unknown layer '" + l + "' (known: ids, depth, alpha, shadow)", 2);
+        b = true;
     }
-    const bool svg = extension(a.output) == "svg";
-    if (svg && aa->mode != AAMode::exact) return fail("-o '" + a.output + "': SVG output is the exact VisibleMap: it needs --aa exact", 2);
-    if (!a.areas.empty() && aa->mode != AAMode::exact)
+    if (layer_shadow && plan->shadow.method == ShadowMethod::none)
+        return fail("--layers shadow: needs --shadows volume or --shadows map", 2);
+    if (svg && !plan->exact()) return fail("-o '" + a.output + "': SVG output is the exact VisibleMap: it needs --aa exact", 2);
+    if (!a.areas.empty() && !plan->exact())
         return fail("--areas '" + a.areas + "': the visible area per facet is the exact VisibleMap's: it needs --aa exact", 2);
 
     Stats stats;
     stats["avis_version"] = AVIS_VERSION;
     stats["input"] = a.input.empty() ? "(demo scene)" : a.input;
-    stats["algorithm"] = algo;
-    stats["aa"] = aa->str();
+    stats["algorithm"] = plan->algo;
+    stats["aa"] = plan->aa.str();
     stats["shading"] = a.shading;
     stats["threads"] = a.threads;
     stats["shadows"] = a.shadows;
@@ -95,7 +86,7 @@ int cmd_render(const RenderArgs& a) {
     Scene scene;
     {
         PhaseTimer t(stats, "load");
-        auto s = load_scene(a.input, *lights, *shading != ShadingMode::flat);
+        auto s = load_for(*plan, a.input);
         if (!s) return fail(s.error().what());
         scene = std::move(*s);
     }
@@ -109,25 +100,19 @@ int cmd_render(const RenderArgs& a) {
     for (const std::string& w : scene.report.warnings)
         if (!a.quiet) std::fprintf(stderr, "avis: warning: %s\n", w.c_str());
 
-    // 3. The camera: flags, else the scene file's, else fitted to the bounding box.
-    bool fitted = false;
-    const CameraSpec spec = choose_camera(*view, scene, bounds, fitted);
-    if (fitted && !a.quiet) std::printf("camera: %s\n", spec.flags().c_str());
-
-    RenderOptions opt;
-    opt.aa = *aa;
-    opt.shading = *shading;
-    opt.threads = a.threads;
-    opt.shadows = *shadows;
-
-    // 4. View-independent preparation (e.g. the BSP tree), once for all views.
+    // 3. View-independent preparation (e.g. the BSP tree), once for all views.
     ProgressBar bar(!a.quiet);
     Stats algo_stats;
-    auto prepared = [&] {
+    auto renderer = [&] {
         PhaseTimer t(stats, "build");
-        return prepare_algorithm(algo, scene, a.algo_options, a.threads, algo_stats);
+        return Renderer::create(*plan, scene, algo_stats);
     }();
-    if (!prepared) return fail(prepared.error().what());
+    if (!renderer) return fail(renderer.error().what());
+
+    // 4. The camera: flags, else the scene file's, else fitted to the bounding box.
+    bool fitted = false;
+    const CameraSpec spec = renderer->camera(fitted);
+    if (fitted && !a.quiet) std::printf("camera: %s\n", spec.flags().c_str());
 
     const int nviews = a.views;
     for (int v = 0; v < std::max(1, nviews); ++v) {
@@ -136,40 +121,40 @@ int cmd_render(const RenderArgs& a) {
             const Mat4 rot = glm::rotate(Mat4(1.0), 2.0 * glm::pi<double>() * v / nviews, vs.up);
             vs.eye = vs.target + Vec3(rot * Vec4(vs.eye - vs.target, 0.0));
         }
-        auto cam = make_camera(vs, bounds);
-        if (!cam) return fail(cam.error().what(), 2);
-        Frame frame;
-        VisibleMap map;
-        std::optional<RenderContext> exact_ctx;
-        if (aa->mode == AAMode::exact) {  // core's exact pipeline: the VisibleMap, then its pixels
-            exact_ctx.emplace(scene, *cam, opt.shading);
-            Stats exact_stats;
-            if (opt.shadows) exact_ctx->set_shadows(opt.shadows(*exact_ctx, exact_stats));
-            ExactView ev = exact_view(prepared->exact, *exact_ctx, {true, opt.threads}, exact_stats);
-            map = std::move(ev.map);
-            frame = std::move(ev.frame);
-            frame.stats.update(exact_stats, true);
-        } else {
-            frame = render_samples(scene, *cam, opt, prepared->render);
-        }
-        if (*shadow_error) {
-            const Error& e = **shadow_error;
+        if (auto cam = make_camera(vs, bounds); !cam) return fail(cam.error().what(), 2);  // a flag error
+        auto view = renderer->render(vs, {true, !a.depth.empty() || layer_depth});
+        if (!view) {  // a shadow error (e.g. too many lights): the input's
+            const Error& e = view.error();
             return fail(e.file.empty() && !a.input.empty() ? a.input + ": " + e.what() : e.what());
         }
+        Frame& frame = view->frame;
 
         // 5. Output: every file through a temporary file and a rename.
         {
             PhaseTimer t(stats, "output");
             if (svg) {
-                const Status s = write_svg(view_name(a.output, v, nviews), map, *exact_ctx);
+                const Status s = write_svg(view_name(a.output, v, nviews), view->map, *view->ctx);
                 if (!s) return fail(s.error().what());
             }
             if (!a.areas.empty()) {
-                const Status s = write_file_atomic(view_name(a.areas, v, nviews), visible_area_csv(visible_area_by_id(map, scene)));
+                const Status s =
+                    write_file_atomic(view_name(a.areas, v, nviews), visible_area_csv(visible_area_by_id(view->map, scene)));
                 if (!s) return fail(s.error().what());
             }
-            for (auto [path, img] : {std::pair{svg ? std::string() : a.output, &frame.color}, std::pair{a.alpha, &frame.alpha},
-                                     std::pair{a.ids, &frame.ids}, std::pair{a.shadow_mask, &frame.shadow}}) {
+            if (exr) {
+                ExrImage e;
+                e.color = &frame.color;
+                e.alpha = layer_alpha ? &frame.alpha : nullptr;
+                e.depth = layer_depth ? &view->depth : nullptr;
+                e.ids = layer_ids ? &frame.ids : nullptr;
+                e.shadow = layer_shadow ? &frame.shadow : nullptr;
+                e.half = a.exr_type == "half";
+                const Status s = write_exr(view_name(a.output, v, nviews), e);
+                if (!s) return fail(s.error().what());
+            }
+            for (auto [path, img] : {std::pair{svg || exr ? std::string() : a.output, &frame.color}, std::pair{a.alpha, &frame.alpha},
+                                     std::pair{a.ids, &frame.ids}, std::pair{a.shadow_mask, &frame.shadow},
+                                     std::pair{a.depth, &view->depth}}) {
                 if (path.empty()) continue;
                 const Status s = write_image(view_name(path, v, nviews), *img);
                 if (!s) return fail(s.error().what());

@@ -1,12 +1,14 @@
 # `cmake --install build --prefix P`: the avis binary (P/bin), the libraries (P/lib), the public
 # headers of each library folder (P/include/avis/<folder>/, internal/ headers excluded) and the
 # CMake package (P/lib/cmake/avis): `find_package(avis CONFIG REQUIRED)` gives avis::core,
-# avis::bsp, avis::scanline, avis::shadowvol, avis::warnock and avis::avis (all of them).
+# avis::bsp, avis::scanline, avis::shadowvol, avis::warnock, avis::api and avis::avis (all of them).
 include(CMakePackageConfigHelpers)
 
-set(AVIS_LIBRARY_FOLDERS core bsp scanline shadowvol warnock)
+set(AVIS_LIBRARY_FOLDERS core bsp scanline shadowvol warnock api)
+# Position-independent code: the static libraries also go into shared objects (the Python module,
+# a consumer's plug-in).
 foreach(folder ${AVIS_LIBRARY_FOLDERS})
-  set_target_properties(avis_${folder} PROPERTIES EXPORT_NAME ${folder})
+  set_target_properties(avis_${folder} PROPERTIES EXPORT_NAME ${folder} POSITION_INDEPENDENT_CODE ON)
   add_library(avis::${folder} ALIAS avis_${folder})
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/avis/${folder}
           FILES_MATCHING PATTERN "*.hpp" PATTERN "internal" EXCLUDE)

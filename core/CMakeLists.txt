@@ -8,3 +8,7 @@ target_include_directories(avis_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_D
 target_link_libraries(avis_core PUBLIC CGAL::CGAL glm::glm nlohmann_json::nlohmann_json TBB::tbb
                                        OpenMeshCore PNG::PNG Threads::Threads)
 target_compile_definitions(avis_core PUBLIC AVIS_VERSION="${PROJECT_VERSION}" GLM_FORCE_CXX17)
+if(AVIS_EXR_BUILT)
+  target_link_libraries(avis_core PRIVATE OpenEXR::OpenEXR)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/io/exr.cpp PROPERTIES COMPILE_DEFINITIONS AVIS_HAVE_OPENEXR)
+endif()

@@ -14,12 +14,19 @@ file(GLOB_RECURSE AVIS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_
 if(NOT AVIS_PEERS_BUILT)
   list(FILTER AVIS_TESTS EXCLUDE REGEX "/tests/bench/")
 endif()
+# tests/exr/: the EXR output read back with the OpenEXR library, in a build that writes EXR.
+if(NOT AVIS_EXR_BUILT)
+  list(FILTER AVIS_TESTS EXCLUDE REGEX "/tests/exr/")
+endif()
 foreach(src ${AVIS_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} $<TARGET_OBJECTS:avis_catch_main>)
   target_link_libraries(${name} PRIVATE avis_test_support Catch2::Catch2)
   if(src MATCHES "/tests/bench/")
     target_link_libraries(${name} PRIVATE avis_peers)
+  endif()
+  if(src MATCHES "/tests/exr/")
+    target_link_libraries(${name} PRIVATE OpenEXR::OpenEXR)
   endif()
   target_compile_definitions(${name} PRIVATE AVIS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                              AVIS_BINARY="$<TARGET_FILE:avis>")
@@ -53,3 +60,21 @@ add_test(NAME install:consumer
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer "-DCXX_FLAGS=${AVIS_CONSUMER_FLAGS}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer.cmake)
 set_tests_properties(install:consumer PROPERTIES TIMEOUT 600)
+
+# The Python module (when built): tests/python/test_avis.py against the avis binary, with
+# PYTHONPATH set to the build tree's python/ (as the README says).
+if(AVIS_PYTHON_BUILT)
+  add_test(NAME python:test_avis COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_avis.py)
+  set_tests_properties(python:test_avis PROPERTIES TIMEOUT 600
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;AVIS_BINARY=$<TARGET_FILE:avis>;AVIS_README=${PROJECT_SOURCE_DIR}/README.md")
+  add_dependencies(avis_test_suite _avis)
+  # A sanitizer build's module needs the sanitizer runtimes loaded first (the interpreter is not
+  # instrumented): they are preloaded, and leak detection is off (the interpreter keeps its objects
+  # until exit by design); every other ASan and UBSan check stays on.
+  if(AVIS_SANITIZE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_rt OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan_rt OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set_property(TEST python:test_avis APPEND PROPERTY ENVIRONMENT "LD_PRELOAD=${asan_rt}:${ubsan_rt}"
+                 "ASAN_OPTIONS=detect_leaks=0:halt_on_error=1:abort_on_error=0")
+  endif()
+endif()

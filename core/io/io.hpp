@@ -32,6 +32,14 @@ Result<Scene> load_input(const std::string& path);
 void add_face(Scene& scene, int id, std::vector<Ring3> rings, int material = 0, int object = 0,
               std::vector<std::vector<Vec3>> normals = {}, std::vector<std::vector<Vec2>> uvs = {});
 
+// A mesh given as arrays (the Python module's vertices and faces), with the checks of a mesh file:
+// `points`, and the faces as one index array `indices` where face f is indices[face_start[f] ..
+// face_start[f + 1]) (face_start has one entry more than there are faces, starts at 0 and does not
+// decrease). Face f gets id f. Errors name `name` and the vertex or face: a coordinate that is
+// not finite, an index out of range, a face of fewer than 3 indices, counts beyond kMaxElements.
+Result<Scene> mesh_from_arrays(const std::string& name, const std::vector<Vec3>& points, const std::vector<int>& indices,
+                               const std::vector<size_t>& face_start);
+
 // Writes the scene's facets as an OFF (outer rings only; holes are bridged); for round trips.
 Status write_off(const Scene& scene, const std::string& path);
 

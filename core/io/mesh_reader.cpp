@@ -5,6 +5,7 @@
 #include "core/io/internal/scene_checks.hpp"
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -147,6 +148,42 @@ Result<Scene> load_mesh(const std::string& path) {
     Scene scene;
     add_soup(scene, *soup, 0, 0, 0, Mat4(1.0));
     scene.objects.push_back(Object{std::filesystem::path(path).stem().string(), Mat4(1.0), 0, scene.facets.size()});
+    finish_report(scene);
+    return scene;
+}
+
+Result<Scene> mesh_from_arrays(const std::string& name, const std::vector<Vec3>& points, const std::vector<int>& indices,
+                               const std::vector<size_t>& face_start) {
+    if (points.size() > kMaxElements) return Error{name, 0, "too many vertices (" + std::to_string(points.size()) + ")"};
+    if (face_start.empty() || face_start.front() != 0 || face_start.back() != indices.size())
+        return Error{name, 0, "face offsets must start at 0 and end at the number of indices"};
+    const size_t nf = face_start.size() - 1;
+    if (nf > kMaxElements || indices.size() > kMaxElements)
+        return Error{name, 0, "too many faces (" + std::to_string(nf) + ") or face indices (" + std::to_string(indices.size()) + ")"};
+    MeshSoup soup;
+    for (size_t i = 0; i < points.size(); ++i)
+        for (int c = 0; c < 3; ++c)
+            if (!std::isfinite(points[i][c]))
+                return Error{name, 0, "vertex " + std::to_string(i) + ": coordinate " + std::to_string(points[i][c]) + " is not finite"};
+    soup.points = points;
+    soup.faces.reserve(nf, indices.size());
+    for (size_t f = 0; f < nf; ++f) {
+        if (face_start[f + 1] < face_start[f]) return Error{name, 0, "face " + std::to_string(f) + ": offsets decrease"};
+        if (face_start[f + 1] - face_start[f] < 3)
+            return Error{name, 0, "face " + std::to_string(f) + ": " + std::to_string(face_start[f + 1] - face_start[f]) +
+                                      " vertices (a face needs at least 3)"};
+        for (size_t k = face_start[f]; k < face_start[f + 1]; ++k) {
+            const int v = indices[k];
+            if (v < 0 || size_t(v) >= points.size())
+                return Error{name, 0, "face " + std::to_string(f) + ": vertex index " + std::to_string(v) + " out of range [0, " +
+                                          std::to_string(points.size()) + ")"};
+            soup.faces.add(v);
+        }
+        soup.faces.end_face();
+    }
+    Scene scene;
+    add_soup(scene, soup, 0, 0, 0, Mat4(1.0));
+    scene.objects.push_back(Object{name, Mat4(1.0), 0, scene.facets.size()});
     finish_report(scene);
     return scene;
 }

@@ -146,7 +146,7 @@ TEST_CASE("exact coverage (--aa exact) with both exact producers, SVG output, an
     REQUIRE(run_avis(base + " --algo bsp --cull-back-faces -o " + (tmpdir() / "e11.png").string()).code == 0);
 }
 
-TEST_CASE("--areas: the exact visible area of every facet id, the same from every exact producer", "[cli][exact]") {
+TEST_CASE("exact visible area of every facet id (--areas), the same from every exact producer", "[cli][exact]") {
     const fs::path mesh = write("tetra_areas.off", kTetra);
     const std::string base = "render " + mesh.string() + " --size 48x32 --eye -1.5,-1.2,-2 --target 0.25,0.25,0.25 --aa exact -q -o " +
                              (tmpdir() / "areas.png").string();

@@ -1,4 +1,4 @@
-#include "cli/parse.hpp"
+#include "api/parse.hpp"
 
 #include "core/io/io.hpp"
 #include "core/shading.hpp"
@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <vector>
 
-namespace avis::cli {
+namespace avis::api {
 
 namespace {
 
@@ -123,4 +123,4 @@ Result<Scene> load_scene(const std::string& input, const std::vector<Light>& lig
     return s;
 }
 
-}  // namespace avis::cli
+}  // namespace avis::api

@@ -1,5 +1,5 @@
-#include "cli/algorithms.hpp"
-#include "cli/parse.hpp"
+#include "api/algorithms.hpp"
+#include "api/parse.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +14,7 @@
 #include "shadowvol/shadowvol.hpp"
 #include "warnock/warnock.hpp"
 
-namespace avis::cli {
+namespace avis::api {
 
 std::vector<std::string> algorithm_names() {
     std::vector<std::string> names{"zbuffer", "raycast"};
@@ -158,4 +158,4 @@ Result<ShadowFactory> shadow_factory(const ShadowOptions& opt, std::shared_ptr<s
     }};
 }
 
-}  // namespace avis::cli
+}  // namespace avis::api

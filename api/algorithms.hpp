@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace avis::cli {
+namespace avis::api {
 
 // Flags that only some algorithms read.
 struct AlgoOptions {
@@ -53,4 +53,4 @@ Result<ShadowOptions> parse_shadow_options(const std::string& method, double bia
 // null, and the caller must report `*error` after rendering. An error here: shadows not built in.
 Result<ShadowFactory> shadow_factory(const ShadowOptions& opt, std::shared_ptr<std::optional<Error>> error);
 
-}  // namespace avis::cli
+}  // namespace avis::api

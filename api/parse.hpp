@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace avis::cli {
+namespace avis::api {
 
 Result<Vec3> parse_vec3(const std::string& flag, const std::string& s);
 Result<std::pair<int, int>> parse_size(const std::string& flag, const std::string& s);
@@ -29,4 +29,4 @@ Result<Scene> load_input_or_demo(const std::string& input);
 // vertex normals (compute_vertex_normals) that Gouraud and Phong shading read.
 Result<Scene> load_scene(const std::string& input, const std::vector<Light>& lights, bool normals);
 
-}  // namespace avis::cli
+}  // namespace avis::api

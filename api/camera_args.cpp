@@ -1,21 +1,8 @@
-#include "cli/camera_args.hpp"
+#include "api/camera_args.hpp"
 
-#include "cli/parse.hpp"
+#include "api/parse.hpp"
 
-#include <CLI/CLI.hpp>
-
-namespace avis::cli {
-
-void add_camera_options(CLI::App& app, CameraArgs& c) {
-    app.add_option("--eye", c.eye, "Eye position X,Y,Z (default: fitted to the scene)");
-    app.add_option("--target", c.target, "Point looked at X,Y,Z (default: the scene's centre)");
-    app.add_option("--up", c.up, "Up vector X,Y,Z")->capture_default_str();
-    app.add_option("--fov", c.fov, "Vertical field of view in degrees")->capture_default_str()->each([&c](const std::string&) {
-        c.fov_set = true;
-    });
-    app.add_flag("--ortho", c.ortho, "Parallel projection of the same view");
-    app.add_option("--size", c.size, "Image size WxH (default: the scene file's, else 800x600)");
-}
+namespace avis::api {
 
 Result<CameraFlags> parse_camera_flags(const CameraArgs& c) {
     CameraFlags f;
@@ -75,4 +62,4 @@ CameraSpec choose_camera(const CameraFlags& f, const Scene& scene, const Bounds&
     return spec;
 }
 
-}  // namespace avis::cli
+}  // namespace avis::api

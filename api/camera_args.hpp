@@ -1,5 +1,5 @@
-// The pinned camera flags (README, "The command line"), shared by every command that renders a
-// view: `--eye --target --up --fov --ortho --size`. Parsed before any work; the camera is chosen
+// The pinned camera flags (README, "The command line"), shared by every front end that renders a
+// view (the CLI's commands, the Python module): `--eye --target --up --fov --ortho --size`. Parsed before any work; the camera is chosen
 // once the scene is loaded: the flags, else the scene file's camera, else one fitted to the
 // scene's bounding box.
 #pragma once
@@ -12,11 +12,7 @@
 #include <string>
 #include <utility>
 
-namespace CLI {
-class App;
-}
-
-namespace avis::cli {
+namespace avis::api {
 
 // The flags as given on the command line.
 struct CameraArgs {
@@ -26,9 +22,6 @@ struct CameraArgs {
     bool ortho = false;
     std::string size;  // empty: the scene file's, or 800x600
 };
-
-// Registers the six camera flags of `app` into `c`.
-void add_camera_options(CLI::App& app, CameraArgs& c);
 
 // The flags parsed and validated (errors name the flag).
 struct CameraFlags {
@@ -45,4 +38,4 @@ Result<CameraFlags> parse_camera_flags(const CameraArgs& c);
 // or 800x600. `fitted` says whether the last case was taken (the CLI then prints the flags).
 CameraSpec choose_camera(const CameraFlags& f, const Scene& scene, const Bounds& bounds, bool& fitted);
 
-}  // namespace avis::cli
+}  // namespace avis::api
