@@ -32,6 +32,7 @@ struct RenderArgs : RenderSettings {  // the settings of the image (api/render.h
     std::string exr_type = "half";  // -o F.exr: half | float colour
     bool quiet = false;
     int views = 0;  // > 0: that many views orbiting the target, output names numbered
+    bool demo = false;  // the demo's defaults were applied: say what was done and how to render a mesh
 };
 
 // `avis check INPUT`: every sample algorithm against the z-buffer at one sample per pixel

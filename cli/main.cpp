@@ -112,6 +112,13 @@ int main(int argc, char** argv) {
         return fail(e.what(), 2);
     }
     if (render->parsed()) {
+        // The demo scene shows what avis is for: exact coverage and exact shadows, unless the flags
+        // choose the antialiasing, the shadows or the algorithm.
+        if (r.input.empty() && !render->count("--aa") && !render->count("--algo")) {
+            r.aa = "exact";
+            if (!render->count("--shadows")) r.shadows = "volume";
+            r.demo = true;
+        }
         if (r.threads < 0) return fail("--threads must be >= 0", 2);
         std::unique_ptr<tbb::global_control> gc;
         if (r.threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, r.threads);

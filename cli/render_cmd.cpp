@@ -185,6 +185,11 @@ int cmd_render(const RenderArgs& a) {
     stats["pixels"] = (long long)spec.width * spec.height * std::max(1, nviews);
     stats["views"] = std::max(1, nviews);
     stats["time"]["total"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (a.demo && !a.quiet)
+        std::printf("avis: rendered the built-in demo scene to %s (%dx%d, exact coverage%s, %.2f s); render a mesh with: "
+                    "avis render MESH.off -o mesh.png --aa exact --shadows volume\n",
+                    a.output.c_str(), spec.width, spec.height, plan->shadow.method == ShadowMethod::volume ? " and exact shadows" : "",
+                    stats["time"]["total"].get<double>());
     if (!a.stats.empty()) {
         const Status s = write_json(a.stats, stats);
         if (!s) return fail(s.error().what());

@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -192,4 +193,43 @@ TEST_CASE("exact visible area of every facet id (--areas), the same from every e
     check_fails("render " + mesh.string() + " --areas " + (tmpdir() / "a1.csv").string(), "--areas", tmpdir() / "a1.csv");
     check_fails("render " + mesh.string() + " --aa exact --areas " + (tmpdir() / "a2.txt").string(), "--areas",
                 tmpdir() / "a2.txt");
+}
+
+TEST_CASE("avis render with no arguments: the demo with exact coverage and exact shadows, and one line saying so", "[cli][demo]") {
+    const fs::path d = tmpdir() / "demo_cwd";
+    fs::create_directories(d);
+    const fs::path out = d / "stdout.txt";
+    const std::string cmd = "cd " + d.string() + " && " + std::string(AVIS_BINARY) + " render >" + out.string() + " 2>&1 </dev/null";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    CHECK(fs::exists(d / "out.png"));
+    const std::string text = slurp(out);
+    CHECK(std::count(text.begin(), text.end(), '\n') == 1);
+    CHECK(text.find("demo scene") != std::string::npos);
+    CHECK(text.find("exact coverage and exact shadows") != std::string::npos);
+    CHECK(text.find("avis render MESH") != std::string::npos);
+    // The same defaults: fractional coverage (exact, not one sample per pixel) and a shadow mask.
+    const fs::path alpha = tmpdir() / "demo_alpha.pfm", mask = tmpdir() / "demo_mask.pfm";
+    const Run r = run_avis("render -q --size 80x60 -o " + (tmpdir() / "demo.png").string() + " --alpha " + alpha.string() +
+                           " --shadow-mask " + mask.string());
+    REQUIRE(r.code == 0);
+    CHECK(r.out.empty());
+    auto count = [](const fs::path& p, bool fractional) {
+        const std::string s = slurp(p);
+        const size_t header = std::string("Pf\n80 60\n-1.0\n").size();
+        size_t n = 0;
+        for (size_t k = header; k + 4 <= s.size(); k += 4) {
+            float x;
+            std::memcpy(&x, s.data() + k, 4);
+            n += fractional ? (x > 0 && x < 1) : x > 0;
+        }
+        return n;
+    };
+    CHECK(count(alpha, true) > 20);
+    CHECK(count(mask, false) > 20);
+    // Flags that choose otherwise are kept: one sample per pixel, no shadows.
+    const fs::path a1 = tmpdir() / "demo_alpha1.pfm";
+    REQUIRE(run_avis("render -q --aa none --size 80x60 -o " + (tmpdir() / "d1.png").string() + " --alpha " + a1.string()).code == 0);
+    CHECK(count(a1, true) == 0);
+    check_fails("render -q --aa none --shadow-mask " + (tmpdir() / "d2.pfm").string() + " -o " + (tmpdir() / "d2.png").string(),
+                "--shadow-mask", tmpdir() / "d2.png");
 }

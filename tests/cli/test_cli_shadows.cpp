@@ -66,7 +66,7 @@ TEST_CASE("shadow flags are checked before any work", "[cli][shadows]") {
     Run r = run_avis("render --shadows sometimes -o " + out.string());
     CHECK(r.code == 2);
     CHECK(r.err.find("--shadows 'sometimes'") != std::string::npos);
-    r = run_avis("render --shadow-mask " + (tmpdir() / "m.pfm").string() + " -o " + out.string());
+    r = run_avis("render --shadows none --shadow-mask " + (tmpdir() / "m.pfm").string() + " -o " + out.string());
     CHECK(r.code == 2);
     CHECK(r.err.find("needs --shadows") != std::string::npos);
     r = run_avis("render --shadows map --shadow-bias nan -o " + out.string());
