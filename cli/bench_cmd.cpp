@@ -1,6 +1,6 @@
 // `avis bench`: the matrix algorithms x antialiasing modes x scenes x image sizes, timed
 // in one run so that ratios between algorithms are taken on the same machine at the same moment.
-// Scenes: libcgal-demo's meshes (--data DIR, else /tmp/cgaldata/data/meshes when present) and the
+// Scenes: libcgal-demo's meshes (--data DIR, else cli/cgal_data.hpp's cache of the package's meshes) and the
 // generated scenes of core/generators.hpp at rising sizes (or the --scenes given: KIND:N or mesh
 // files). Writes bench.json (with the machine, build and versions of core/machine.hpp, and the
 // log-log slopes of the first two plots per algorithm), bench.csv and three SVG plots: time against
@@ -14,6 +14,7 @@
 // they did ("embree 4x4", "llvmpipe msaa 4") beside the avis mode they compare with, and every row gets
 // its time ratio to them and its ids / alpha agreement with them.
 #include "cli/bench_peers.hpp"
+#include "cli/cgal_data.hpp"
 #include "cli/commands.hpp"
 #include "api/parse.hpp"
 #include "cli/svg_plot.hpp"
@@ -161,7 +162,11 @@ int cmd_bench(const BenchArgs& a) {
             }
     }
     std::string data = a.data;
-    if (data.empty() && a.scenes.empty() && fs::is_directory("/tmp/cgaldata/data/meshes")) data = "/tmp/cgaldata/data/meshes";
+    if (data.empty() && a.scenes.empty()) {  // libcgal-demo's meshes, from the cache (unpacked there once)
+        auto dir = cgal_meshes_dir(a.quiet);
+        if (!dir) return fail(dir.error().what());
+        data = *dir;
+    }
     if (!data.empty()) {
         if (!fs::is_directory(data)) return fail("--data '" + data + "': no such directory", 2);
         std::vector<fs::path> files;

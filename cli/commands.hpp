@@ -47,7 +47,7 @@ struct CheckArgs : CheckSettings {
 
 // `avis bench`: algorithms x aa modes x scenes x sizes; JSON, CSV and SVG plots in `out`.
 struct BenchArgs {
-    std::string data;  // mesh directory; empty: /tmp/cgaldata/data/meshes when present
+    std::string data;  // mesh directory; empty: libcgal-demo's (cli/cgal_data.hpp)
     std::string out = "bench-out";
     std::string algos, aa, sizes;  // comma-separated; empty: all algorithms, the default modes/sizes
     std::string shadows;           // comma-separated none|volume|map; empty: none,volume (when built)

@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
 
     BenchArgs bn;
     CLI::App* bench = app.add_subcommand("bench", "Benchmark every algorithm x aa mode x scene x size (JSON, CSV, SVG plots)");
-    bench->add_option("--data", bn.data, "Directory of meshes (default: /tmp/cgaldata/data/meshes when present)");
+    bench->add_option("--data", bn.data, "Directory of meshes (default: libcgal-demo's, unpacked once into $XDG_CACHE_HOME/avis/cgal-data)");
     bench->add_option("--out", bn.out, "Output directory")->capture_default_str();
     bench->add_flag("--quick", bn.quick, "A small matrix that runs in about a minute");
     bench->add_option("--algos", bn.algos, "Comma-separated algorithms (default: all; zbuffer always runs)");

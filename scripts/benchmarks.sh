@@ -9,7 +9,7 @@
 #   QUICK=1 bash scripts/benchmarks.sh    # smaller sizes and fewer repeats: a few minutes
 #
 # BUILD_DIR (default build-bench), OUT (raw results, default $BUILD_DIR/results), DATA (the
-# libcgal-demo meshes, default /tmp/cgaldata/data/meshes, unpacked from libcgal-demo when missing),
+# libcgal-demo meshes, default scripts/cgal_data.sh's: unpacked once into ~/.cache/avis/cgal-data),
 # THREADS (default 1: every renderer, avis and peers, on one thread), DOC (default docs/BENCHMARKS.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,7 +17,7 @@ cd "$(dirname "$0")/.."
 QUICK=${QUICK:-0}
 BUILD_DIR=${BUILD_DIR:-build-bench}
 OUT=${OUT:-$BUILD_DIR/results}
-DATA=${DATA:-/tmp/cgaldata/data/meshes}
+DATA=${DATA:-}
 THREADS=${THREADS:-1}
 DOC=${DOC:-docs/BENCHMARKS.md}
 
@@ -26,12 +26,8 @@ packages=(build-essential cmake pkg-config libcgal-dev libgmp-dev libmpfr-dev li
           libembree-dev libosmesa6-dev python3 time)
 source scripts/install_missing.sh
 install_missing "${packages[@]}"
-if [ ! -f "$DATA/bunny00.off" ]; then
-  root=$(dirname "$(dirname "$DATA")")  # DATA is <root>/data/meshes
-  mkdir -p "$root"
-  tar xzf /usr/share/doc/libcgal-dev/data.tar.gz -C "$root"
-  [ -f "$DATA/bunny00.off" ] || { echo "benchmarks: no bunny00.off in $DATA after unpacking libcgal-demo" >&2; exit 1; }
-fi
+[ -n "$DATA" ] || DATA=$(bash scripts/cgal_data.sh)
+[ -f "$DATA/bunny00.off" ] || { echo "benchmarks: no bunny00.off in $DATA" >&2; exit 1; }
 
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DAVIS_BENCH_PEERS=ON -DAVIS_TESTS=OFF >/dev/null
 cmake --build "$BUILD_DIR" -j"$(nproc)" --target avis peers_bench shadow_bench bsp_bench exact_bench

@@ -2,16 +2,14 @@
 # The real corpus: `avis check` on every mesh of libcgal-demo's data set (every algorithm against
 # the z-buffer at one sample per pixel, exact depth ties told apart), then a table: how many meshes
 # render with every algorithm, disagreements, the slowest, the largest.
-#   bash scripts/corpus.sh [DATA_DIR]     default /tmp/cgaldata/data/meshes (extracted if missing)
+#   bash scripts/corpus.sh [DATA_DIR]     default libcgal-demo's meshes (scripts/cgal_data.sh: unpacked once
+#                                         into ${XDG_CACHE_HOME:-~/.cache}/avis/cgal-data, where avis bench looks)
 #   AVIS=path/to/avis  SIZE=WxH (default 200x150)  TIMEOUT=seconds per mesh (default 600)
 #   OUT=dir (default corpus-out: one check JSON per mesh, corpus.csv, summary.md)
 #   CHECK_ARGS="..." extra flags for avis check (e.g. --no-exact: ids only, no exact coverage)
 set -uo pipefail
 cd "$(dirname "$0")/.."
-data="${1:-/tmp/cgaldata/data/meshes}"
-if [ ! -d "$data" ] && [ "$data" = /tmp/cgaldata/data/meshes ]; then
-  mkdir -p /tmp/cgaldata && tar xzf /usr/share/doc/libcgal-dev/data.tar.gz -C /tmp/cgaldata
-fi
+data="${1:-$(bash scripts/cgal_data.sh)}"
 avis="${AVIS:-build/cli/avis}"
 size="${SIZE:-200x150}"
 out="${OUT:-corpus-out}"

@@ -12,7 +12,7 @@
 # exceeds MAX_SAMPLES are skipped (8x8 at 2048^2 is 268M samples, about 10 GB of sample buffers).
 set -euo pipefail
 AVIS=${AVIS:-build/cli/avis}
-DATA=${DATA:-/tmp/cgaldata/data/meshes}
+DATA=${DATA:-$(bash scripts/cgal_data.sh)}
 MESHES=${MESHES:-"bunny00 armadillo ChineseDragon-10kv"}
 SIZES=${SIZES:-"256 512 1024 2048"}
 NS=${NS:-"1 2 4 8"}
