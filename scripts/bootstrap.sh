@@ -1,15 +1,35 @@
 #!/usr/bin/env bash
-# Set-up on a fresh Debian 12 machine (as root): installs the Debian packages avis needs that
-# are missing, then configures and builds avis in ./build (Release). Safe to run again.
+# Set-up on a fresh Debian 12 machine (as root): installs the Debian packages that are missing, then
+# configures and builds avis in ./build (Release). Safe to run again.
+#   bash scripts/bootstrap.sh           what rendering needs: the libraries' packages, and the
+#                                       `avis` binary only (the README's first command)
+#   bash scripts/bootstrap.sh --tests   everything the test suite needs too (Catch2, pybind11,
+#                                       NumPy, OpenEXR), and every target: the tests, the Python
+#                                       module, the benchmarks (the README's second command, CI)
 #   BUILD_DIR=dir    build somewhere else          CMAKE_ARGS="..."  extra configure flags
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-packages=(build-essential cmake pkg-config libcgal-dev libgmp-dev libmpfr-dev libboost-dev libopenmesh-dev
-          libglm-dev catch2 libtbb-dev libcli11-dev nlohmann-json3-dev libpng-dev libcgal-demo)
+tests=0
+case "${1:-}" in
+  "") ;;
+  --tests) tests=1 ;;
+  *) echo "bootstrap: unknown argument '$1' (expected nothing or --tests)" >&2; exit 2 ;;
+esac
+
+packages=(build-essential cmake libcgal-dev libgmp-dev libmpfr-dev libboost-dev libopenmesh-dev libglm-dev
+          libtbb-dev libcli11-dev nlohmann-json3-dev libpng-dev)
+if [ "$tests" = 1 ]; then
+  packages+=(catch2 python3 python3-dev python3-pybind11 python3-numpy libopenexr-dev)
+fi
 source scripts/install_missing.sh
 install_missing "${packages[@]}"
 
 build="${BUILD_DIR:-build}"
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release ${CMAKE_ARGS:-} >/dev/null
-cmake --build "$build" -j"$(nproc)"
+if [ "$tests" = 1 ]; then
+  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DAVIS_TESTS=ON ${CMAKE_ARGS:-} >/dev/null
+  cmake --build "$build" -j"$(nproc)"
+else
+  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DAVIS_TESTS=OFF ${CMAKE_ARGS:-} >/dev/null
+  cmake --build "$build" -j"$(nproc)" --target avis
+fi

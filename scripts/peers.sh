@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-packages=(libembree-dev libosmesa6-dev)
+packages=(pkg-config libembree-dev libosmesa6-dev)
 source scripts/install_missing.sh
 install_missing "${packages[@]}"
 
