@@ -124,7 +124,7 @@ TEST_CASE("EXR flag errors leave no file", "[exr][cli][bad]") {
     } cases[] = {
         {"-o " + (d / "x.png").string() + " --layers ids", "--layers"},
         {"-o " + (d / "x.exr").string() + " --layers ids,colour", "unknown layer 'colour'"},
-        {"-o " + (d / "x.exr").string() + " --layers shadow", "--shadows"},
+        {"-o " + (d / "x.exr").string() + " --shadows none --layers shadow", "--shadows"},
         {"-o " + (d / "x.exr").string() + " --exr-type double", "--exr-type"},
     };
     for (const Case& k : cases) {
