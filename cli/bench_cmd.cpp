@@ -164,8 +164,8 @@ int cmd_bench(const BenchArgs& a) {
     std::string data = a.data;
     if (data.empty() && a.scenes.empty()) {  // libcgal-demo's meshes, from the cache (unpacked there once)
         auto dir = cgal_meshes_dir(a.quiet);
-        if (!dir) return fail(dir.error().what());
-        data = *dir;
+        if (dir) data = *dir;
+        else std::fprintf(stderr, "avis: warning: %s: generated scenes only\n", dir.error().what().c_str());
     }
     if (!data.empty()) {
         if (!fs::is_directory(data)) return fail("--data '" + data + "': no such directory", 2);
