@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
     RenderArgs r;
     CLI::App* render = app.add_subcommand("render", "Render a mesh or scene file (no INPUT: the built-in demo)");
     render->add_option("input", r.input, "Mesh (.obj .off .ply .stl .om) or scene file (.json)");
-    render->add_option("-o,--output", r.output, "Output image: .png (8-bit sRGB) or .pfm (linear float)")->capture_default_str();
+    render->add_option("-o,--output", r.output, "Output image: .png (8-bit sRGB), .pfm (linear float), .exr (linear half or float, with --layers), .svg (--aa exact)")->capture_default_str();
     std::string algos;
     for (const auto& n : algorithm_names()) algos += (algos.empty() ? "" : "|") + n;
     render->add_option("--algo", r.algo,
@@ -30,6 +30,10 @@ int main(int argc, char** argv) {
     render->add_option("--light", r.lights, "Point light X,Y,Z[,I] (repeatable; replaces the scene's lights)");
     render->add_option("--alpha", r.alpha, "Write the covered fraction per pixel (.pfm)");
     render->add_option("--ids", r.ids, "Write the facet id at each pixel centre, or -1 (.pfm)");
+    render->add_option("--depth", r.depth, "Write the view-space depth of the nearest facet at each pixel centre, or inf (.pfm)");
+    render->add_option("--layers", r.layers, "With -o F.exr: also write these layers: ids,depth,alpha,shadow (id, Z, A, shadow)");
+    render->add_option("--exr-type", r.exr_type, "With -o F.exr: half | float colour channels")->capture_default_str();
+    render->add_option("--areas", r.areas, "With --aa exact: write the exact visible area of every facet id (.csv)");
     render->add_option("--stats", r.stats, "Write what the run did and the time of each phase (.json)");
     render->add_option("--threads", r.threads, "Worker threads (0: all cores); the output does not depend on it")->capture_default_str();
     render->add_flag("-q,--quiet", r.quiet, "No progress bar, no camera line");
@@ -69,7 +73,7 @@ int main(int argc, char** argv) {
 
     BenchArgs bn;
     CLI::App* bench = app.add_subcommand("bench", "Benchmark every algorithm x aa mode x scene x size (JSON, CSV, SVG plots)");
-    bench->add_option("--data", bn.data, "Directory of meshes (default: /tmp/cgaldata/data/meshes when present)");
+    bench->add_option("--data", bn.data, "Directory of meshes (default: libcgal-demo's, unpacked once into $XDG_CACHE_HOME/avis/cgal-data)");
     bench->add_option("--out", bn.out, "Output directory")->capture_default_str();
     bench->add_flag("--quick", bn.quick, "A small matrix that runs in about a minute");
     bench->add_option("--algos", bn.algos, "Comma-separated algorithms (default: all; zbuffer always runs)");
@@ -108,6 +112,13 @@ int main(int argc, char** argv) {
         return fail(e.what(), 2);
     }
     if (render->parsed()) {
+        // The demo scene shows what avis is for: exact coverage and exact shadows, unless the flags
+        // choose the antialiasing, the shadows or the algorithm.
+        if (r.input.empty() && !render->count("--aa") && !render->count("--algo")) {
+            r.aa = "exact";
+            if (!render->count("--shadows")) r.shadows = "volume";
+            r.demo = true;
+        }
         if (r.threads < 0) return fail("--threads must be >= 0", 2);
         std::unique_ptr<tbb::global_control> gc;
         if (r.threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, r.threads);

@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -11,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -143,4 +145,91 @@ TEST_CASE("exact coverage (--aa exact) with both exact producers, SVG output, an
                 "--cull-back-faces", tmpdir() / "e7.png");
     REQUIRE(run_avis(base + " --cull-back-faces -o " + (tmpdir() / "e8.png").string()).code == 0);
     REQUIRE(run_avis(base + " --algo bsp --cull-back-faces -o " + (tmpdir() / "e11.png").string()).code == 0);
+}
+
+TEST_CASE("exact visible area of every facet id (--areas), the same from every exact producer", "[cli][exact]") {
+    const fs::path mesh = write("tetra_areas.off", kTetra);
+    const std::string base = "render " + mesh.string() + " --size 48x32 --eye -1.5,-1.2,-2 --target 0.25,0.25,0.25 --aa exact -q -o " +
+                             (tmpdir() / "areas.png").string();
+    const fs::path tiles = tmpdir() / "areas_tiles.csv", bsp = tmpdir() / "areas_bsp.csv", alpha = tmpdir() / "areas_alpha.pfm";
+    REQUIRE(run_avis(base + " --areas " + tiles.string() + " --alpha " + alpha.string()).code == 0);
+    REQUIRE(run_avis(base + " --algo bsp --areas " + bsp.string()).code == 0);
+    const auto read_csv = [](const fs::path& p) {
+        std::istringstream in(slurp(p));
+        std::string line;
+        std::getline(in, line);
+        CHECK(line == "id,visible_area_px2");
+        std::vector<double> a;
+        while (std::getline(in, line)) {
+            const size_t comma = line.find(',');
+            REQUIRE(comma != std::string::npos);
+            CHECK(std::stoi(line.substr(0, comma)) == int(a.size()));
+            a.push_back(std::stod(line.substr(comma + 1)));
+        }
+        return a;
+    };
+    const std::vector<double> t = read_csv(tiles), b = read_csv(bsp);
+    REQUIRE(t.size() == 4);
+    REQUIRE(b.size() == 4);
+    double total = 0;
+    int seen = 0;
+    for (size_t i = 0; i < t.size(); ++i) {
+        CHECK(std::abs(t[i] - b[i]) <= 1e-9);
+        total += t[i];
+        seen += t[i] > 0;
+    }
+    CHECK(seen == 3);  // from below, three faces of the tetrahedron are seen, the slanted one is hidden
+    CHECK(t[3] == 0);
+    // The areas add up to the covered area of the image (the alpha PFM, floats).
+    const std::string p = slurp(alpha);
+    const size_t header = std::string("Pf\n48 32\n-1.0\n").size();
+    double covered = 0;
+    for (size_t k = header; k + 4 <= p.size(); k += 4) {
+        float x;
+        std::memcpy(&x, p.data() + k, 4);
+        covered += x;
+    }
+    CHECK(std::abs(covered - total) < 1e-3);
+    check_fails("render " + mesh.string() + " --areas " + (tmpdir() / "a1.csv").string(), "--areas", tmpdir() / "a1.csv");
+    check_fails("render " + mesh.string() + " --aa exact --areas " + (tmpdir() / "a2.txt").string(), "--areas",
+                tmpdir() / "a2.txt");
+}
+
+TEST_CASE("avis render with no arguments: the demo with exact coverage and exact shadows, and one line saying so", "[cli][demo]") {
+    const fs::path d = tmpdir() / "demo_cwd";
+    fs::create_directories(d);
+    const fs::path out = d / "stdout.txt";
+    const std::string cmd = "cd " + d.string() + " && " + std::string(AVIS_BINARY) + " render >" + out.string() + " 2>&1 </dev/null";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    CHECK(fs::exists(d / "out.png"));
+    const std::string text = slurp(out);
+    CHECK(std::count(text.begin(), text.end(), '\n') == 1);
+    CHECK(text.find("demo scene") != std::string::npos);
+    CHECK(text.find("exact coverage and exact shadows") != std::string::npos);
+    CHECK(text.find("avis render MESH") != std::string::npos);
+    // The same defaults: fractional coverage (exact, not one sample per pixel) and a shadow mask.
+    const fs::path alpha = tmpdir() / "demo_alpha.pfm", mask = tmpdir() / "demo_mask.pfm";
+    const Run r = run_avis("render -q --size 80x60 -o " + (tmpdir() / "demo.png").string() + " --alpha " + alpha.string() +
+                           " --shadow-mask " + mask.string());
+    REQUIRE(r.code == 0);
+    CHECK(r.out.empty());
+    auto count = [](const fs::path& p, bool fractional) {
+        const std::string s = slurp(p);
+        const size_t header = std::string("Pf\n80 60\n-1.0\n").size();
+        size_t n = 0;
+        for (size_t k = header; k + 4 <= s.size(); k += 4) {
+            float x;
+            std::memcpy(&x, s.data() + k, 4);
+            n += fractional ? (x > 0 && x < 1) : x > 0;
+        }
+        return n;
+    };
+    CHECK(count(alpha, true) > 20);
+    CHECK(count(mask, false) > 20);
+    // Flags that choose otherwise are kept: one sample per pixel, no shadows.
+    const fs::path a1 = tmpdir() / "demo_alpha1.pfm";
+    REQUIRE(run_avis("render -q --aa none --size 80x60 -o " + (tmpdir() / "d1.png").string() + " --alpha " + a1.string()).code == 0);
+    CHECK(count(a1, true) == 0);
+    check_fails("render -q --aa none --shadow-mask " + (tmpdir() / "d2.pfm").string() + " -o " + (tmpdir() / "d2.png").string(),
+                "--shadow-mask", tmpdir() / "d2.png");
 }
