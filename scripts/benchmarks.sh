@@ -91,7 +91,10 @@ done
 #    beside the exact BSP.
 FAMILY_SIZE=512x512
 [ "$QUICK" = 1 ] && FAMILY_SIZE=320x240
-for m in $PEER_MESHES; do
+# Meshes from 5k to 75k facets (rows sorted by facets: time against facets).
+FAMILY_MESHES="elephant fandisk ChineseDragon-10kv bunny00"
+[ "$QUICK" = 1 ] || FAMILY_MESHES="elephant fandisk ChineseDragon-10kv armadillo bunny00"
+for m in $FAMILY_MESHES; do
   for a in zbuffer warnock depthsort; do
     run "family_${m}_${a}.txt" "$B/cli/avis" render "$DATA/$m.off" --size "$FAMILY_SIZE" --algo "$a" --threads "$THREADS" \
         --stats "$OUT/family_${m}_${a}.json" -o "$OUT/family.png" --quiet
@@ -382,7 +385,8 @@ if fam:
               "`--stats`, loading included); windows / px: `warnock.windows_per_pixel`; splits / piece: "
               "`depthsort.splits_per_piece` (with swaps and cycles found).\n\n" % ("320x240" if quick else "512x512", out))
     t = []
-    for m in fam:
+    facets = lambda m: (load("family_%s_zbuffer.json" % m) or {}).get("scene", {}).get("facets", 0)
+    for m in sorted(fam, key=facets):
         def js(a):
             return load("family_%s_%s.json" % (m, a)) or {}
         z, w, d, et, eb, ew = js("zbuffer"), js("warnock"), js("depthsort"), js("exact_tiles"), js("exact_bsp"), js("exact_warnock")
