@@ -211,6 +211,11 @@ std::vector<char> needs_exact(const BspTree& t) {
         cons.push_back(v);
         const Vec3& r = t.vfilters[v].r;
         if (!(r.x < 1e300 && r.y < 1e300 && r.z < 1e300)) ex[v] = 1;  // unbounded (or NaN)
+        // A wide box (an ill-conditioned construction: nearly parallel planes, a segment nearly in
+        // the plane) has a centre far from the exact point: it is rounded exactly too.
+        const Vec3& c = t.vfilters[v].c;
+        const double size = std::max({std::abs(c.x), std::abs(c.y), std::abs(c.z), 1e-300});
+        if (std::max({r.x, r.y, r.z}) > 0x1p-44 * size) ex[v] = 1;
     }
     auto lo = [&](uint32_t v) { return t.vfilters[v].c - t.vfilters[v].r; };
     auto hi = [&](uint32_t v) { return t.vfilters[v].c + t.vfilters[v].r; };
