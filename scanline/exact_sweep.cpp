@@ -513,8 +513,16 @@ struct Builder {
             // decision at the one-ulp apex of a gap, where a mesh edge shared by facets 65
             // and 72 meets it, fell on the far side of that edge, and facet 65 was kept in
             // front for the sub-strips below: 3e-4 px^2 where facet 72 is.)
+            // Nor when a side of the gap is a piercing segment: its ends are rounded from the exact
+            // line where two depth planes meet, so a point near the gap's apex may lie on the
+            // far side of that line although it is inside the gap, and the order it gives would
+            // be kept where the gap widens below. (mask_cone.off at 200x150: the decision at the
+            // apex where two piercing segments cross gave facet 1024 in front of 167 for the next
+            // sub-strip: 1.3e-3 px^2.) Such a gap is decided again in every sub-strip, at its
+            // middle.
             const Vec2 pm(xm, ym);
-            g.decided = exact::orient2d(s.a, s.b, pm) * exact::orient2d(t.a, t.b, pm) < 0 &&
+            g.decided = s.facet >= 0 && t.facet >= 0 &&
+                        exact::orient2d(s.a, s.b, pm) * exact::orient2d(t.a, t.b, pm) < 0 &&
                         std::all_of(g.cover.begin(), g.cover.end(),
                                     [&](int f) { return strictly_inside(b.facets[f], pm); });
         }

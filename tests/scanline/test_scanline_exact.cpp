@@ -184,32 +184,48 @@ TEST_CASE("regression: a decision at a gap's apex on a mesh edge is not kept", "
     CHECK(a72 > 0.1);
 }
 
-TEST_CASE("regression: the bones fold against the oracle", "[scanline][exact][regression]") {
-    const std::vector<ScreenFacet> facets = bones_fold_facets();
-    const VisibleMap m = scanline_visible_map(facets, std::vector<bool>(facets.size(), false), 64, 48);
-    // The oracle on the same facets translated by (-38, -32), exactly (Sterbenz), on an 8 x 8
-    // raster: exact rational arithmetic gives the same visibility, at a fraction of the cost of
-    // the whole 64 x 48 grid (the sweep itself must see the original coordinates).
+// The sweep of `facets` on the W x H raster against the oracle on the same facets translated by
+// (-dx, -dy), exactly (Sterbenz), on a w x h raster that holds them: exact rational arithmetic
+// gives the same visibility, at a fraction of the cost of the whole grid (the sweep itself must
+// see the original coordinates). Returns the number of (pixel, facet) keys compared.
+static size_t check_window_against_oracle(const std::vector<ScreenFacet>& facets, int W, int H, int dx, int dy, int w, int h) {
+    const VisibleMap m = scanline_visible_map(facets, std::vector<bool>(facets.size(), false), W, H);
     std::vector<ScreenFacet> moved = facets;
     for (ScreenFacet& f : moved)
         for (ScreenRing& r : f.rings)
-            for (ScreenVertex& v : r) v.p.x -= 38, v.p.y -= 32;
-    const auto want = oracle::by_key(oracle::visible_pieces(moved, std::vector<bool>(moved.size(), false), 8, 8));
+            for (ScreenVertex& v : r) v.p.x -= dx, v.p.y -= dy;
+    const auto want = oracle::by_key(oracle::visible_pieces(moved, std::vector<bool>(moved.size(), false), w, h));
     std::map<oracle::AreaKey, std::pair<double, double>> all;
     for (const auto& [k, a] : want) all[k].first = a;
     for (const auto& [k, a] : map_by_key(m)) {
-        const int i = int(k.first % 64) - 38, j = int(k.first / 64) - 32;
-        REQUIRE((i >= 0 && i < 8 && j >= 0 && j < 8));
-        all[{size_t(j) * 8 + size_t(i), k.second}].second += a;
+        const int i = int(k.first % size_t(W)) - dx, j = int(k.first / size_t(W)) - dy;
+        REQUIRE((i >= 0 && i < w && j >= 0 && j < h));
+        all[{size_t(j) * size_t(w) + size_t(i), k.second}].second += a;
     }
     size_t bad = 0;
     for (const auto& [k, a] : all) {
         if (std::fabs(a.first - a.second) <= 1e-9) continue;
         ++bad;
-        INFO("pixel " << k.first % 8 + 38 << "," << k.first / 8 + 32 << " facet " << k.second[0] << " oracle " << a.first
-                      << " sweep " << a.second);
+        INFO("pixel " << k.first % size_t(w) + size_t(dx) << "," << k.first / size_t(w) + size_t(dy) << " facet "
+                      << k.second[0] << " oracle " << a.first << " sweep " << a.second);
         CHECK(std::fabs(a.first - a.second) <= 1e-9);
     }
     CHECK(bad == 0);
-    CHECK(all.size() > 20);
+    return all.size();
+}
+
+TEST_CASE("regression: the bones fold against the oracle", "[scanline][exact][regression]") {
+    CHECK(check_window_against_oracle(bones_fold_facets(), 64, 48, 38, 32, 8, 8) > 20);
+}
+
+TEST_CASE("regression: a decision beside a piercing segment is not kept", "[scanline][exact][regression]") {
+    // Three facets of mask_cone.off projected at 200 x 150: 0 and 1 share an edge, 2 pierces both.
+    // In row 71 two piercing segments cross; the gap decided at their crossing (an apex one ulp
+    // wide, its point on the far side of the exact line where the depth planes of 0 and 2 meet)
+    // was kept for the sub-strip below: 2 in front of 0 over 1.3e-3 px^2 of pixel (95, 71).
+    const std::vector<ScreenFacet> facets = {
+        literal_facet(0, {{92.550803618434912, 72.416144889911166, 0.58098116460691374}, {92.155186680244341, 80.953074177065631, -0.17324592984836812}, {96.74090643315445, 68.490201259850309, 0.050990504526156735}}),
+        literal_facet(1, {{94.002001700810524, 85.076379786141402, -0.32245990959875659}, {96.74090643315445, 68.490201259850309, 0.050990504526156735}, {92.155186680244341, 80.953074177065631, -0.17324592984836812}}),
+        literal_facet(2, {{94.472596971191052, 71.324077524592397, -0.046519334244876719}, {95.810553224269341, 71.738112534162383, -0.10340838999636423}, {95.86030834379315, 72.24020289774802, 0.046639211327878273}})};
+    CHECK(check_window_against_oracle(facets, 200, 150, 88, 64, 12, 24) > 20);
 }
