@@ -4,6 +4,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 
@@ -11,10 +12,12 @@ namespace avis {
 
 namespace {
 
+// The shortest decimal that reads back as the same double, so that a printed camera line
+// reproduces the view bit for bit.
 std::string fmt(double v) {
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%.9g", v);
-    return buf;
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
 }
 std::string fmt(const Vec3& v) { return fmt(v.x) + "," + fmt(v.y) + "," + fmt(v.z); }
 
