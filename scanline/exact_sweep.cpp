@@ -34,6 +34,7 @@ struct DepthPlane {
     Q a, b, c;
     double da = 0, db = 0, dc = 0;
     bool ok = false;
+    Vec3 through[3];  // the projected vertices it passes through exactly
 };
 
 // The plane through three projected vertices chosen to be well conditioned (core's depth_triple),
@@ -42,6 +43,7 @@ DepthPlane depth_plane(const ScreenFacet& f) {
     DepthPlane d;
     Vec3 p, q, r;
     if (!depth_triple(f, p, q, r)) return d;  // all collinear: covers nothing
+    d.through[0] = p, d.through[1] = q, d.through[2] = r;
     const Q ux = Q(q.x) - Q(p.x), uy = Q(q.y) - Q(p.y), uz = Q(q.z) - Q(p.z);
     const Q vx = Q(r.x) - Q(p.x), vy = Q(r.y) - Q(p.y), vz = Q(r.z) - Q(p.z);
     const Q A = uy * vz - uz * vy, B = uz * vx - ux * vz, C = ux * vy - uy * vx;
@@ -83,6 +85,15 @@ int depth_sign(const DepthPlane& f, const DepthPlane& g, double x, double y) {
     const Q X(x), Y(y);
     const Q e = (f.a - g.a) * X + (f.b - g.b) * Y + (f.c - g.c);
     return CGAL::sign(e);
+}
+
+bool passes_through(const DepthPlane& d, const Vec3& v) { return v == d.through[0] || v == d.through[1] || v == d.through[2]; }
+
+// Sign of z_f - z_g at projected vertex v: 0 without arithmetic when both planes pass through v
+// (a vertex shared by two facets of a mesh, where the filter cannot decide).
+int vertex_depth_sign(const DepthPlane& f, const DepthPlane& g, const Vec3& v) {
+    if (passes_through(f, v) && passes_through(g, v)) return 0;
+    return depth_sign(f, g, v.x, v.y);
 }
 
 // A segment across (part of) a strip, top (smaller y) first. Edges toggle their facet's parity;
@@ -179,27 +190,12 @@ struct Builder {
         bool pos = false, neg = false;
         for (const ScreenRing& r : facets[f].rings)
             for (const ScreenVertex& v : r) {
-                const int sg = depth_sign(planes[f], planes[g], v.p.x, v.p.y);
+                const int sg = vertex_depth_sign(planes[f], planes[g], v.p);
                 pos |= sg > 0;
                 neg |= sg < 0;
                 if (pos && neg) return true;
             }
         return false;
-    }
-
-    // One pixel row [j, j+1], in stages: the facets' edges inside it (collect_edges), the
-    // segments where the depth order of two facets changes (add_piercing_segments), the event
-    // heights (add_crossing_events), then the sweep of the sub-strips between consecutive events
-    // (StripSweep).
-    void strip(int j, const std::vector<int>& cand) {
-        StripInput in;
-        in.y0 = j, in.y1 = j + 1;
-        collect_edges(cand, in);
-        if (in.segs.empty()) return;
-        in.ys = {in.y0, in.y1};
-        add_piercing_segments(in);
-        add_crossing_events(in);
-        StripSweep(*this, in, j).sweep();
     }
 
     struct StripInput {
@@ -213,29 +209,114 @@ struct Builder {
         std::vector<double> ys;  // the event heights, y0 and y1 included, sorted
     };
 
+    // One pixel row [j, j+1], in stages: the facets' edges inside it (collect_edges), the
+    // segments where the depth order of two facets changes (add_piercing_segments), the event
+    // heights (add_crossing_events), then the sweep of the sub-strips between consecutive events
+    // (StripSweep). A crowded row is swept in column blocks (sweep_blocks).
+    void strip(int j, const std::vector<int>& cand) {
+        StripInput in;
+        in.y0 = j, in.y1 = j + 1;
+        collect_edges(cand, in);
+        if (in.segs.empty()) return;
+        if (in.segs.size() > kBlockSegments) {
+            std::vector<int> all(in.active.size());
+            for (size_t k = 0; k < all.size(); ++k) all[k] = int(k);
+            const int x0 = std::max(0, int(std::floor(*std::min_element(in.xlo.begin(), in.xlo.end()))));
+            const int x1 = std::min(W, int(std::floor(*std::max_element(in.xhi.begin(), in.xhi.end()))) + 1);
+            if (x1 - x0 >= 2) return sweep_blocks(j, in, all, x0, x1);
+        }
+        sweep_strip(j, in);
+    }
+
+    void sweep_strip(int j, StripInput& in) {
+        in.ys = {in.y0, in.y1};
+        add_piercing_segments(in);
+        add_crossing_events(in);
+        StripSweep(*this, in, j).sweep();
+    }
+
+    // Every event of a strip costs a pass over its live segments, and crossings of segments far
+    // apart are events too: on a row crowded with edges (deep scenes, small facets) the strip is
+    // cut into column blocks [x0, x1] by halving until a block holds few facets, and each block
+    // is swept alone on its facets clipped to it (Sutherland-Hodgman against x >= x0 and x <= x1,
+    // ring by ring: the even-odd region inside the block is kept, the wall edges included). A
+    // clip point is a function of the edge and the wall only, so facets sharing an edge share it.
+    static constexpr size_t kBlockSegments = 48;
+    void sweep_blocks(int j, const StripInput& row, const std::vector<int>& facets_in, int x0, int x1) {
+        std::vector<int> here;
+        for (int k : facets_in)
+            if (row.xlo[k] < x1 && row.xhi[k] > x0) here.push_back(k);
+        if (here.empty()) return;
+        if (x1 - x0 >= 2 && 3 * here.size() > kBlockSegments) {
+            const int xm = x0 + (x1 - x0) / 2;
+            sweep_blocks(j, row, here, x0, xm);
+            sweep_blocks(j, row, here, xm, x1);
+            return;
+        }
+        StripInput in;
+        in.y0 = row.y0, in.y1 = row.y1;
+        std::vector<std::vector<Vec2>> rings;
+        for (int k : here) {
+            const int f = row.active[k];
+            rings.clear();
+            for (const ScreenRing& r : facets[f].rings) {
+                std::vector<Vec2> ring;
+                for (const ScreenVertex& v : r) ring.push_back({v.p.x, v.p.y});
+                ring = clip_x(clip_x(ring, double(x0), true), double(x1), false);
+                if (ring.size() >= 3) rings.push_back(std::move(ring));
+            }
+            add_facet_edges(f, rings, in);
+        }
+        if (!in.segs.empty()) sweep_strip(j, in);
+    }
+
+    // Ring clipped to x >= c (keep_ge) or x <= c.
+    static std::vector<Vec2> clip_x(const std::vector<Vec2>& ring, double c, bool keep_ge) {
+        std::vector<Vec2> out;
+        const size_t n = ring.size();
+        for (size_t e = 0; e < n; ++e) {
+            const Vec2 &p = ring[e], &q = ring[(e + 1) % n];
+            const bool pin = keep_ge ? p.x >= c : p.x <= c, qin = keep_ge ? q.x >= c : q.x <= c;
+            if (pin) out.push_back(p);
+            if (pin != qin) {
+                // Canonical direction (top to bottom, then left to right) for a shared result.
+                const Vec2 &u = (p.y < q.y || (p.y == q.y && p.x < q.x)) ? p : q, &w = (&u == &p) ? q : p;
+                out.push_back({c, u.y + (w.y - u.y) * ((c - u.x) / (w.x - u.x))});
+            }
+        }
+        return out;
+    }
+
+
     // The edges of the candidate facets that cross the strip, and each facet's x extent there.
     void collect_edges(const std::vector<int>& cand, StripInput& in) const {
+        for (int f : cand) add_facet_edges(f, facets[f].rings, in);
+    }
+
+    static Vec2 xy(const ScreenVertex& v) { return {v.p.x, v.p.y}; }
+    static Vec2 xy(const Vec2& v) { return v; }
+
+    // The edges of facet f (its rings, or its rings clipped to a block) that cross the strip.
+    template <class Rings> void add_facet_edges(int f, const Rings& rings, StripInput& in) const {
+        if (!planes[f].ok) return;  // all vertices collinear in projection: covers nothing
         const double y0 = in.y0, y1 = in.y1;
         std::vector<Seg>& segs = in.segs;
-        for (int f : cand) {
-            if (!planes[f].ok) continue;  // all vertices collinear in projection: covers nothing
-            double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-            bool any = false;
-            for (const ScreenRing& r : facets[f].rings)
-                for (size_t k = 0; k < r.size(); ++k) {
-                    Vec2 a(r[k].p.x, r[k].p.y), b(r[(k + 1) % r.size()].p.x, r[(k + 1) % r.size()].p.y);
-                    if (b.y < a.y) std::swap(a, b);
-                    if (a.y == b.y && a.y > y0 && a.y < y1 && a.x != b.x) in.level.push_back(a.y);
-                    if (!(a.y < b.y) || b.y <= y0 || a.y >= y1) continue;
-                    segs.push_back({a, b, f});
-                    any = true;
-                    lo = std::min({lo, x_at(segs.back(), std::max(a.y, y0)), x_at(segs.back(), std::min(b.y, y1))});
-                    hi = std::max({hi, x_at(segs.back(), std::max(a.y, y0)), x_at(segs.back(), std::min(b.y, y1))});
-                }
-            if (any) {
-                in.xlo.push_back(lo), in.xhi.push_back(hi);
-                in.active.push_back(f);
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        bool any = false;
+        for (const auto& r : rings)
+            for (size_t k = 0; k < r.size(); ++k) {
+                Vec2 a = xy(r[k]), b = xy(r[(k + 1) % r.size()]);
+                if (b.y < a.y) std::swap(a, b);
+                if (a.y == b.y && a.y > y0 && a.y < y1 && a.x != b.x) in.level.push_back(a.y);
+                if (!(a.y < b.y) || b.y <= y0 || a.y >= y1) continue;
+                segs.push_back({a, b, f});
+                any = true;
+                lo = std::min({lo, x_at(segs.back(), std::max(a.y, y0)), x_at(segs.back(), std::min(b.y, y1))});
+                hi = std::max({hi, x_at(segs.back(), std::max(a.y, y0)), x_at(segs.back(), std::min(b.y, y1))});
             }
+        if (any) {
+            in.xlo.push_back(lo), in.xhi.push_back(hi);
+            in.active.push_back(f);
         }
     }
 
@@ -256,10 +337,12 @@ struct Builder {
                 const double bx0 = std::max(xlo[p], xlo[q]), bx1 = std::min(xhi[p], xhi[q]);
                 if (!(bx0 < bx1)) continue;
                 ++pairs;
+                // Neighbours first: their shared vertices decide without arithmetic, where the
+                // box's corners on a shared edge would need exact rationals.
+                if (!crosses_interior(f, g) || !crosses_interior(g, f)) continue;
                 const int s0 = depth_sign(planes[f], planes[g], bx0, y0), s1 = depth_sign(planes[f], planes[g], bx1, y0);
                 const int s2 = depth_sign(planes[f], planes[g], bx0, y1), s3 = depth_sign(planes[f], planes[g], bx1, y1);
                 if (s0 == s1 && s1 == s2 && s2 == s3 && s0 != 0) continue;
-                if (!crosses_interior(f, g) || !crosses_interior(g, f)) continue;
                 const Q A = planes[f].a - planes[g].a, B = planes[f].b - planes[g].b, C = planes[f].c - planes[g].c;
                 if (CGAL::sign(A) == 0) {
                     if (CGAL::sign(B) == 0) continue;  // parallel or coplanar: a constant order
