@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 #include "core/backface.hpp"
 #include "core/raycast.hpp"
@@ -10,6 +11,7 @@
 #include "scanline/scanline.hpp"
 #include "bsp/bsp.hpp"
 #include "bsp/depthsort.hpp"
+#include "bsp/shadow_fragments.hpp"
 #include "bsp/tiles.hpp"
 #include "shadowvol/shadowvol.hpp"
 #include "warnock/warnock.hpp"
@@ -150,6 +152,39 @@ Result<ShadowOptions> parse_shadow_options(const std::string& method, double bia
 
 Result<ShadowFactory> shadow_factory(const ShadowOptions& opt, std::shared_ptr<std::optional<Error>> error) {
     if (opt.method == ShadowMethod::none) return ShadowFactory{};
+    if (opt.method == ShadowMethod::object) {
+        // The fragments depend on the scene and the lights only: computed for the first view and
+        // reused by every later view of the same scene and lights.
+        struct Cache {
+            std::mutex m;
+            const Scene* scene = nullptr;
+            std::shared_ptr<const ShadowFragments> frag;
+        };
+        auto cache = std::make_shared<Cache>();
+        return ShadowFactory{[cache, error](const RenderContext& ctx, Stats& stats) -> ShadowsPtr {
+            std::shared_ptr<const ShadowFragments> frag;
+            {
+                std::lock_guard<std::mutex> lock(cache->m);
+                if (cache->scene != &ctx.scene() || !cache->frag || !same_lights(*cache->frag, ctx.lights())) {
+                    if (ctx.lights().size() > size_t(kMaxShadowLights)) {
+                        if (!*error)
+                            *error = Error{"", 0, "shadows: " + std::to_string(ctx.lights().size()) + " lights, at most " +
+                                                      std::to_string(kMaxShadowLights) + " can cast shadows"};
+                        return nullptr;
+                    }
+                    auto f = shadow_fragments(ctx.scene(), ctx.lights());
+                    if (!f) {
+                        if (!*error) *error = f.error();
+                        return nullptr;
+                    }
+                    cache->scene = &ctx.scene();
+                    cache->frag = *f;
+                }
+                frag = cache->frag;
+            }
+            return make_fragment_shadows(ctx, frag, stats);
+        }};
+    }
     return ShadowFactory{[opt, error](const RenderContext& ctx, Stats& stats) -> ShadowsPtr {
         auto s = make_shadows(ctx, opt, stats);
         if (s) return *s;

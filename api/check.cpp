@@ -233,7 +233,10 @@ Stats check_json(const CheckReport& rep, const std::string& input) {
     j["facets"] = rep.facets;
     j["reference"] = {{"name", "zbuffer"}, {"seconds", rep.reference.seconds}};
     j["tie_rule"] = "core/depth_tie.hpp: exact ndc depth on the projected facets' planes, rational arithmetic";
-    j["shadows"] = rep.shadows ? (rep.shadow_method == ShadowMethod::map ? "map" : "volume") : "none";
+    j["shadows"] = !rep.shadows                                  ? "none"
+                   : rep.shadow_method == ShadowMethod::map    ? "map"
+                   : rep.shadow_method == ShadowMethod::object ? "object"
+                                                               : "volume";
     if (rep.shadows) j["shadow_stats"] = rep.shadow_stats;
     j["algorithms"] = Stats::array();
     for (const AlgoResult& r : rep.results) {

@@ -28,7 +28,7 @@ struct RenderSettings : CameraArgs {
     std::string aa = "none";
     std::string shading = "phong";
     std::vector<std::string> lights;  // --light X,Y,Z[,I]: replace the scene's lights
-    std::string shadows = "none";     // none | volume | map
+    std::string shadows = "none";     // none | volume | map | object
     double shadow_bias = ShadowOptions{}.bias;
     int shadow_map_size = ShadowOptions{}.map_size;
     int threads = 0;

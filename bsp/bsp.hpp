@@ -21,7 +21,9 @@ namespace avis {
 
 namespace bsp {
 // The oriented plane through input points a, b, c (indices into BspTree::points): a point x is in
-// front when ((b - a) x (c - a)) . (x - a) > 0.
+// front when ((b - a) x (c - a)) . (x - a) > 0. c < 0: the plane through a and b parallel to the
+// direction points[-1 - c] (normal (b - a) x d), used only by the shadow-volume tree of a
+// directional light (bsp/shadow_fragments.hpp).
 struct Plane {
     int32_t a, b, c;
 };

@@ -45,6 +45,22 @@ template <class NT> NT eval(const Vec3& a, const Vec3& b, const Vec3& c, const V
 
 template <class NT> NT det3(const V3<NT>& r0, const V3<NT>& r1, const V3<NT>& r2) { return dot(r0, cross(r1, r2)); }
 
+// The normal of plane P: (b - a) x (c - a), or for a plane through a and b parallel to a direction
+// (P.c < 0: the vector pts[-1 - P.c]) (b - a) x d, of the same degree.
+template <class NT> V3<NT> pnormal(const std::vector<Vec3>& pts, const Plane& P) {
+    const V3<NT> A = pt<NT>(pts[P.a]);
+    const V3<NT> u = sub(pt<NT>(pts[P.b]), A);
+    return cross(u, P.c >= 0 ? sub(pt<NT>(pts[P.c]), A) : pt<NT>(pts[-1 - P.c]));
+}
+template <class NT> NT peval(const std::vector<Vec3>& pts, const Plane& P, const Vec3& x) {
+    return dot(pnormal<NT>(pts, P), sub(pt<NT>(x), pt<NT>(pts[P.a])));
+}
+template <class NT> Coeffs<NT> pcoeffs(const std::vector<Vec3>& pts, const Plane& P) {
+    V3<NT> n = pnormal<NT>(pts, P);
+    NT d = -dot(n, pt<NT>(pts[P.a]));
+    return {n, d};
+}
+
 // det of the 4x4 matrix with rows (n_i, d_i), by expansion along the last column.
 template <class NT> NT det4(const Coeffs<NT>& r0, const Coeffs<NT>& r1, const Coeffs<NT>& r2, const Coeffs<NT>& r3) {
     return r1.d * det3(r0.n, r2.n, r3.n) - r0.d * det3(r1.n, r2.n, r3.n) - r2.d * det3(r0.n, r1.n, r3.n) +
@@ -90,12 +106,30 @@ bool collinear_points(const Vec3& a, const Vec3& b, const Vec3& c) {
     return sgn(n.x) == 0 && sgn(n.y) == 0 && sgn(n.z) == 0;
 }
 
+namespace {
+PlaneFilter filter_of(const V3<IA>& n);
+}
+
 PlaneFilter plane_filter(const Vec3& a, const Vec3& b, const Vec3& c) {
     V3<IA> n;
     {
         CGAL::Protect_FPU_rounding<true> guard;
         n = normal<IA>(a, b, c);
     }
+    return filter_of(n);
+}
+
+PlaneFilter plane_filter_direction(const Vec3& a, const Vec3& b, const Vec3& d) {
+    V3<IA> n;
+    {
+        CGAL::Protect_FPU_rounding<true> guard;
+        n = cross(sub(pt<IA>(b), pt<IA>(a)), pt<IA>(d));
+    }
+    return filter_of(n);
+}
+
+namespace {
+PlaneFilter filter_of(const V3<IA>& n) {
     // Midpoints and widths in round-to-nearest; the width is inflated so it bounds the error.
     auto mid = [](const IA& x) { return 0.5 * x.inf() + 0.5 * x.sup(); };
     auto rad = [](const IA& x) { return (x.sup() - x.inf()) * (1 + 4 * kEps); };
@@ -107,6 +141,7 @@ PlaneFilter plane_filter(const Vec3& a, const Vec3& b, const Vec3& c) {
     }
     return f;
 }
+}  // namespace
 
 int Kernel::side(const Vec3& x, int32_t p) const {
     const Plane& P = planes_[p];
@@ -114,26 +149,24 @@ int Kernel::side(const Vec3& x, int32_t p) const {
     if (x == a) return 0;
     const int s = filtered_side(filters_[p], a, x, Vec3(0));
     if (s != 2) return s;
-    return sgn(eval<EX>(a, pts_[P.b], pts_[P.c], x));
+    return sgn(peval<EX>(pts_, P, x));
 }
 
 int Kernel::side_edge(const Vertex& v, int32_t r) const {
     const Plane& P = planes_[v.c];
     const Plane& R = planes_[r];
     const Vec3 &a = pts_[v.a], &b = pts_[v.b];
-    const Vec3 &p0 = pts_[P.a], &p1 = pts_[P.b], &p2 = pts_[P.c];
-    const Vec3 &r0 = pts_[R.a], &r1 = pts_[R.b], &r2 = pts_[R.c];
     // x = (beta a - alpha b) / (beta - alpha) with alpha = P(a), beta = P(b); R is affine, so
     // R(x) = (beta R(a) - alpha R(b)) / (beta - alpha).
     {
         CGAL::Protect_FPU_rounding<true> guard;
-        const IA alpha = eval<IA>(p0, p1, p2, a), beta = eval<IA>(p0, p1, p2, b);
-        const IA ra = eval<IA>(r0, r1, r2, a), rb = eval<IA>(r0, r1, r2, b);
+        const IA alpha = peval<IA>(pts_, P, a), beta = peval<IA>(pts_, P, b);
+        const IA ra = peval<IA>(pts_, R, a), rb = peval<IA>(pts_, R, b);
         const int s1 = sgn(beta * ra - alpha * rb), s2 = sgn(beta - alpha);
         if (s1 != 2 && s2 != 2) return s1 * s2;
     }
-    const EX alpha = eval<EX>(p0, p1, p2, a), beta = eval<EX>(p0, p1, p2, b);
-    const EX ra = eval<EX>(r0, r1, r2, a), rb = eval<EX>(r0, r1, r2, b);
+    const EX alpha = peval<EX>(pts_, P, a), beta = peval<EX>(pts_, P, b);
+    const EX ra = peval<EX>(pts_, R, a), rb = peval<EX>(pts_, R, b);
     return sgn(beta * ra - alpha * rb) * sgn(beta - alpha);
 }
 
@@ -141,8 +174,7 @@ int Kernel::side_triple(const Vertex& v, int32_t r) const {
     // R(x) det[nS; nP; nQ] = det[S; P; Q; R] for x the point of S, P, Q.
     auto co = [&](auto tag, int32_t i) {
         using NT = decltype(tag);
-        const Plane& P = planes_[i];
-        return coeffs<NT>(pts_[P.a], pts_[P.b], pts_[P.c]);
+        return pcoeffs<NT>(pts_, planes_[i]);
     };
     {
         CGAL::Protect_FPU_rounding<true> guard;
@@ -152,6 +184,20 @@ int Kernel::side_triple(const Vertex& v, int32_t r) const {
     }
     const auto S = co(EX(), v.a), P = co(EX(), v.b), Q = co(EX(), v.c), R = co(EX(), r);
     return sgn(det4(S, P, Q, R)) * sgn(det3(S.n, P.n, Q.n));
+}
+
+namespace {
+bool has(const Plane& P, int32_t x) { return P.a == x || P.b == x || P.c == x; }
+}  // namespace
+
+// True when two distinct defining points (or a point and a direction) are shared by P, Q and R:
+// then, if P and Q meet in a line, R holds it.
+bool Kernel::v_line_in(const Plane& P, const Plane& Q, const Plane& R) {
+    const int32_t x[3] = {P.a, P.b, P.c};
+    int n = 0;
+    for (int i = 0; i < 3; ++i)
+        if (has(Q, x[i]) && has(R, x[i])) ++n;
+    return n >= 2;
 }
 
 int Kernel::side(uint32_t vi, int32_t p) const {
@@ -167,9 +213,17 @@ int Kernel::side(uint32_t vi, int32_t p) const {
             if (v.c == p) return 0;
             if ((v.a == P.a || v.a == P.b || v.a == P.c) && (v.b == P.a || v.b == P.b || v.b == P.c)) return 0;
             break;
-        case Vertex::triple:
+        case Vertex::triple: {
             if (v.a == p || v.b == p || v.c == p) return 0;
+            // Two of the vertex's planes through the same two defining points (or a point and a
+            // direction) meet in their line; a plane through both holds the vertex too (the
+            // shadow volumes' planes through the light and a shared mesh vertex).
+            const Plane* V[3] = {&planes_[v.a], &planes_[v.b], &planes_[v.c]};
+            for (int i = 0; i < 3; ++i)
+                for (int j = i + 1; j < 3; ++j)
+                    if (v_line_in(*V[i], *V[j], P)) return 0;
             break;
+        }
     }
     const VertexFilter& vf = vfilters_[vi];
     const int s = filtered_side(filters_[p], pts_[P.a], vf.c, vf.r);
@@ -181,20 +235,20 @@ int Kernel::side_direction(const Vec3& d, int32_t p) const {
     const Plane& P = planes_[p];
     {
         CGAL::Protect_FPU_rounding<true> guard;
-        const int s = sgn(dot(normal<IA>(pts_[P.a], pts_[P.b], pts_[P.c]), pt<IA>(d)));
+        const int s = sgn(dot(pnormal<IA>(pts_, P), pt<IA>(d)));
         if (s != 2) return s;
     }
-    return sgn(dot(normal<EX>(pts_[P.a], pts_[P.b], pts_[P.c]), pt<EX>(d)));
+    return sgn(dot(pnormal<EX>(pts_, P), pt<EX>(d)));
 }
 
 int Kernel::orientation(int32_t p, int32_t q) const {
     const Plane &P = planes_[p], &Q = planes_[q];
     {
         CGAL::Protect_FPU_rounding<true> guard;
-        const int s = sgn(dot(normal<IA>(pts_[P.a], pts_[P.b], pts_[P.c]), normal<IA>(pts_[Q.a], pts_[Q.b], pts_[Q.c])));
+        const int s = sgn(dot(pnormal<IA>(pts_, P), pnormal<IA>(pts_, Q)));
         if (s != 2) return s;
     }
-    return sgn(dot(normal<EX>(pts_[P.a], pts_[P.b], pts_[P.c]), normal<EX>(pts_[Q.a], pts_[Q.b], pts_[Q.c])));
+    return sgn(dot(pnormal<EX>(pts_, P), pnormal<EX>(pts_, Q)));
 }
 
 // A constructed vertex as numerators over a common denominator, in number type NT: Mpzf (exact),
@@ -215,14 +269,13 @@ Homogeneous<NT> homogeneous(const std::vector<Vec3>& pts, const std::vector<Plan
     if (v.kind == Vertex::edge) {
         const Plane& P = planes[v.c];
         const Vec3 &a = pts[v.a], &b = pts[v.b];
-        const NT alpha = eval<NT>(pts[P.a], pts[P.b], pts[P.c], a);
-        const NT beta = eval<NT>(pts[P.a], pts[P.b], pts[P.c], b);
+        const NT alpha = peval<NT>(pts, P, a);
+        const NT beta = peval<NT>(pts, P, b);
         return {times(beta, a.x) - times(alpha, b.x), times(beta, a.y) - times(alpha, b.y),
                 times(beta, a.z) - times(alpha, b.z), beta - alpha};
     }
     auto co = [&](int32_t i) {
-        const Plane& P = planes[i];
-        return coeffs<NT>(pts[P.a], pts[P.b], pts[P.c]);
+        return pcoeffs<NT>(pts, planes[i]);
     };
     const Coeffs<NT> S = co(v.a), P = co(v.b), Q = co(v.c);
     // Cramer on [nS; nP; nQ] x = -(dS, dP, dQ).

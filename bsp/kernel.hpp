@@ -1,9 +1,10 @@
 // The plane-based exact kernel of the BSP (Bernstein & Fussell 2009, "Fast, exact, linear booleans";
 // Nehring-Wirxel, Trettner & Kobbelt 2021, "Fast exact booleans for iterated CSG using
-// octree-embedded BSPs"). Every plane is the plane of three input points; every vertex is an
-// input point, the intersection of an input segment's line with a plane, or the intersection of
-// three planes. No vertex is ever built from another constructed vertex, so the degree of every
-// predicate is bounded (at most 9 in the input coordinates) whatever the depth of the tree.
+// octree-embedded BSPs"). Every plane is the plane of three input points (or of two input points
+// and an input direction: a directional light's shadow volumes); every vertex is an input point,
+// the intersection of an input segment's line with a plane, or the intersection of three planes.
+// No vertex is ever built from another constructed vertex, so the degree of every predicate is
+// bounded (at most 9 in the input coordinates) whatever the depth of the tree.
 //
 // Predicates are filtered: a static double filter for input points, interval arithmetic for
 // constructed vertices, and exact evaluation (CGAL::Mpzf, a ring type: no division is needed)
@@ -51,6 +52,7 @@ public:
     VertexFilter box(const Vertex& v) const;
 
 private:
+    static bool v_line_in(const Plane& P, const Plane& Q, const Plane& R);
     int side_edge(const Vertex& v, int32_t p) const;
     int side_triple(const Vertex& v, int32_t p) const;
 
@@ -89,5 +91,7 @@ inline int direction_side(const Vec3& a, const Vec3& b, const Vec3& c, const Vec
 }
 // The filter data of the plane through a, b, c.
 PlaneFilter plane_filter(const Vec3& a, const Vec3& b, const Vec3& c);
+// The filter data of the plane through a, b parallel to direction d (normal (b - a) x d).
+PlaneFilter plane_filter_direction(const Vec3& a, const Vec3& b, const Vec3& d);
 
 }  // namespace avis::bsp

@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
                      "--aa exact --algo bsp: skip the back faces of closed, outward objects seen from outside "
                      "(exact facing; assumes the surfaces do not intersect themselves)");
     render->add_option("--views", r.views, "Render N views orbiting the target from one prepared scene (out-000.png, ...)");
-    render->add_option("--shadows", r.shadows, "Cast shadows: none | volume (shadow volumes, exact with --aa exact) | map")
+    render->add_option("--shadows", r.shadows, "Cast shadows: none | volume (shadow volumes, exact with --aa exact) | map | object (lit and shadowed fragments per light in object space, once per scene)")
         ->capture_default_str();
     render->add_option("--shadow-bias", r.shadow_bias, "Shadow map depth bias (fraction of the light's depth range)")
         ->capture_default_str();
@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
     check->add_option("--light", c.lights, "Point light X,Y,Z[,I] (repeatable; replaces the scene's lights)");
     check->add_option("--shadows", c.shadows,
                       "Also compare shadow masks (per sample, and shadowed area per pixel between the exact "
-                      "producers): none | volume | map (default: volume when built)");
+                      "producers): none | volume | map | object (default: volume when built)");
     check->add_flag("-q,--quiet", c.quiet, "No camera line");
     check->add_option("--bsp-heuristic", c.algo_options.bsp_heuristic, "BSP partition choice");
     check->add_option("--seed", c.algo_options.seed, "Seed of the randomised heuristics")->capture_default_str();

@@ -11,7 +11,8 @@ Result<ShadowMethod> ShadowOptions::parse(const std::string& s) {
     if (s == "none") return ShadowMethod::none;
     if (s == "volume") return ShadowMethod::volume;
     if (s == "map") return ShadowMethod::map;
-    return Error{"", 0, "--shadows '" + s + "': expected none, volume or map"};
+    if (s == "object") return ShadowMethod::object;
+    return Error{"", 0, "--shadows '" + s + "': expected none, volume, map or object"};
 }
 
 bool shadow_counts(const Scene& scene, const ShadowPolygon& p, int receiver, double z, double depth) {

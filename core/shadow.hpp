@@ -26,13 +26,14 @@ class RenderContext;
 struct ProjectedScene;
 struct VisibleMap;
 
-enum class ShadowMethod { none, volume, map };
+// object: lit and shadowed fragments per light in object space (bsp/shadow_fragments.hpp).
+enum class ShadowMethod { none, volume, map, object };
 
 struct ShadowOptions {
     ShadowMethod method = ShadowMethod::none;
     double bias = 1e-3;  // shadow map: depth bias, as a fraction of the light frustum's depth range
     int map_size = 2048;  // shadow map: resolution per side
-    static Result<ShadowMethod> parse(const std::string& s);  // none | volume | map
+    static Result<ShadowMethod> parse(const std::string& s);  // none | volume | map | object
 };
 
 // At most this many lights can cast shadows (one bit each in a mask).
