@@ -5,12 +5,25 @@
 // above and beside the fitted camera. One sample per pixel; times are the best of --repeat runs;
 // ratios (time / time without shadows, same algorithm) are within this one run. Prints JSON with
 // the machine and build; --csv FILE adds a table.
+// The exact section (--exact-sizes): per mesh and size, the exact render (tiles producer ->
+// render_exact) without shadows, and with the object-space fragments of one light
+// (bsp/shadow_fragments.hpp): the light pass once (independent of the view), then per view the
+// fragments' split; ratios to the render without shadows, with and without the light pass; with
+// --exact-volume also the counter's exact split (slow on open meshes) and the largest difference of
+// shadowed area per pixel between the two. The light-pass section (--light-pass-facets): the light
+// pass of a bumpy sphere of N facets on a floor, time and fragments per piece.
 //
 //   shadow_bench [--meshes DIR] [--size 512] [--map-sizes 256,512,1024,2048,4096] [--repeat N]
 //                [--threads N] [--csv FILE] [--quick] [--only MESH_SUBSTRING] [--no-bsp] [--no-floor]
+//                [--exact-sizes 512,2048] [--exact-volume] [--light-pass-facets 1000,10000,100000]
+//                [--no-samples]
 #include "bench_common.hpp"
 
+#include "bsp/shadow_fragments.hpp"
+#include "bsp/tiles.hpp"
+#include "core/generators.hpp"
 #include "core/zbuffer.hpp"
+#include "core/exact/exact_render.hpp"
 #include "shadowvol/shadowvol.hpp"
 #include "scanline/scanline.hpp"
 
@@ -56,13 +69,104 @@ size_t differ(const SampleImage& a, const SampleImage& b) {
     return n;
 }
 
+// Shadowed area of light 0 per pixel of a split map.
+std::vector<double> shadowed_area(const VisibleMap& m) {
+    std::vector<double> out(m.pixel_count(), 0.0);
+    for (size_t p = 0; p < m.pixel_count(); ++p)
+        for (uint32_t r = m.begin(p); r < m.end(p); ++r)
+            if (m.regions[r].facet >= 0 && (m.regions[r].shadow & 1u)) out[p] += m.area(p, m.regions[r]);
+    return out;
+}
+
+// The exact section: per size, the exact render without shadows, with the object-space fragments
+// (light pass once, split per view) and optionally with the counter's exact split.
+nlohmann::ordered_json exact_runs(const Scene& scene, const std::vector<int>& sizes, bool volume, int repeat, int threads) {
+    nlohmann::ordered_json out;
+    TilesOptions to;
+    to.threads = threads;
+    const auto t0 = Clock::now();
+    auto frag = shadow_fragments(scene, scene.lights);
+    const double light_pass = since(t0);
+    if (!frag) {
+        std::fprintf(stderr, "shadow_bench: %s\n", frag.error().what().c_str());
+        return out;
+    }
+    out["light_pass_seconds"] = light_pass;
+    out["fragments"] = fragment_stats(**frag);
+    for (int size : sizes) {
+        const Camera cam = *make_camera(fit_camera(scene.bounds(), size, size, 40, false), scene.bounds());
+        double none = 1e300, split = 1e300, vol = 1e300, split_only = 1e300;
+        VisibleMap obj_map, vol_map;
+        for (int k = 0; k < repeat; ++k) {
+            {  // no shadows
+                Stats st;
+                const auto t = Clock::now();
+                RenderContext ctx(scene, cam, ShadingMode::phong);
+                const VisibleMap m = tiles_exact_map(ctx, st, to);
+                (void)render_exact(m, ctx, threads);
+                none = std::min(none, since(t));
+            }
+            {  // object-space fragments (computed above, once for every view)
+                Stats st;
+                const auto t = Clock::now();
+                RenderContext ctx(scene, cam, ShadingMode::phong);
+                ctx.set_shadows(make_fragment_shadows(ctx, *frag, st));
+                const VisibleMap m = tiles_exact_map(ctx, st, to);
+                const auto ts = Clock::now();
+                obj_map = ctx.shadows()->split(m, ctx, st);
+                split_only = std::min(split_only, since(ts));
+                (void)render_exact(obj_map, ctx, threads);
+                split = std::min(split, since(t));
+            }
+            if (volume) {
+                Stats st;
+                const auto t = Clock::now();
+                RenderContext ctx(scene, cam, ShadingMode::phong);
+                ShadowOptions opt;
+                opt.method = ShadowMethod::volume;
+                ctx.set_shadows(*make_shadows(ctx, opt, st));
+                const VisibleMap m = tiles_exact_map(ctx, st, to);
+                vol_map = ctx.shadows()->split(m, ctx, st);
+                (void)render_exact(vol_map, ctx, threads);
+                vol = std::min(vol, since(t));
+            }
+        }
+        nlohmann::ordered_json r;
+        r["size"] = size;
+        r["no_shadows_seconds"] = none;
+        r["object_view_seconds"] = split;
+        r["object_split_seconds"] = split_only;
+        r["ratio_per_view"] = split / none;
+        r["ratio_with_light_pass"] = (split + light_pass) / none;
+        size_t shadowed_regions = 0;
+        for (const VisibleRegion& g : obj_map.regions) shadowed_regions += g.facet >= 0 && g.shadow != 0;
+        r["regions"] = obj_map.regions.size();
+        r["shadowed_regions"] = shadowed_regions;
+        std::fprintf(stderr, "exact %5d: none %8.3f s  object %8.3f s (split %.3f s) x%.2f per view, x%.2f with the light pass %.3f s",
+                     size, none, split, split_only, split / none, (split + light_pass) / none, light_pass);
+        if (volume) {
+            r["volume_seconds"] = vol;
+            r["volume_ratio"] = vol / none;
+            const std::vector<double> a = shadowed_area(obj_map), b = shadowed_area(vol_map);
+            double worst = 0;
+            for (size_t p = 0; p < a.size(); ++p) worst = std::max(worst, std::abs(a[p] - b[p]));
+            r["max_shadowed_area_difference_px2"] = worst;
+            std::fprintf(stderr, "  volume %8.3f s x%.2f  max difference %.3g px^2", vol, vol / none, worst);
+        }
+        std::fprintf(stderr, "\n");
+        out["runs"].push_back(r);
+    }
+    return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     CommonArgs args;
     int size = 512;
     std::vector<int> map_sizes{256, 512, 1024, 2048, 4096};
-    bool floor = true;
+    bool floor = true, exact_volume = false, samples = true;
+    std::vector<int> exact_sizes, light_pass_facets;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
@@ -70,9 +174,14 @@ int main(int argc, char** argv) {
         if (a == "--size") size = std::max(16, std::atoi(next().c_str()));
         else if (a == "--map-sizes") map_sizes = parse_list(next());
         else if (a == "--no-floor") floor = false;
+        else if (a == "--exact-sizes") exact_sizes = parse_list(next());
+        else if (a == "--exact-volume") exact_volume = true;
+        else if (a == "--light-pass-facets") light_pass_facets = parse_list(next());
+        else if (a == "--no-samples") samples = false;
         else {
             std::fprintf(stderr, "usage: shadow_bench [--meshes DIR] [--size N] [--map-sizes 256,1024] [--repeat N] "
-                                 "[--threads N] [--csv FILE] [--quick] [--only MESH] [--no-bsp] [--no-floor]\n");
+                                 "[--threads N] [--csv FILE] [--quick] [--only MESH] [--no-bsp] [--no-floor] [--exact-sizes 512,2048] "
+                                 "[--exact-volume] [--light-pass-facets 1000,10000] [--no-samples]\n");
             return 2;
         }
     }
@@ -109,6 +218,11 @@ int main(int argc, char** argv) {
             int map_size;
         };
         std::vector<Run> runs;
+        if (!exact_sizes.empty()) mj["exact"] = exact_runs(scene, exact_sizes, exact_volume, repeat, threads);
+        if (!samples) {
+            out["meshes"].push_back(mj);
+            continue;
+        }
         for (const Algo& a : algos) {
             runs.push_back({a.name, "none", 0});
             runs.push_back({a.name, "volume", 0});
@@ -167,6 +281,23 @@ int main(int argc, char** argv) {
                          r.method.c_str(), r.map_size, best, ratio, d);
         }
         out["meshes"].push_back(mj);
+    }
+    for (int n : light_pass_facets) {
+        Scene sc = gen::bumpy_sphere(n);
+        stage(sc, true);
+        const auto t = Clock::now();
+        auto f = shadow_fragments(sc, sc.lights);
+        const double sec = since(t);
+        if (!f) {
+            std::fprintf(stderr, "shadow_bench: %s\n", f.error().what().c_str());
+            return 1;
+        }
+        nlohmann::ordered_json lj = fragment_stats(**f);
+        lj["facets"] = sc.facets.size();
+        lj["seconds"] = sec;
+        std::fprintf(stderr, "light pass bumpy:%-8d %8zu facets %8.3f s  %.3f fragments per piece\n", n, sc.facets.size(), sec,
+                     lj["fragments_per_piece"].get<double>());
+        out["light_pass"].push_back(lj);
     }
     std::cout << out.dump(2) << "\n";
     if (!args.csv.empty()) std::ofstream(args.csv) << table.str();

@@ -67,56 +67,31 @@ public:
         return true;
     }
 
-    // Filters piece `p` down the tree. With `planes` (its volume): attaches them at the "out"
-    // leaves it reaches. Without: calls visit(fragment, in_shadow) for the fragments of p at the
-    // leaves, a split undone where both sides of it ended in the same state (a cut that separates
-    // nothing adds no fragment).
+    // Pass 1: filters piece `p` down the tree from the root; with `planes` (its volume), attaches
+    // them at the "out" leaves it reaches. Fragments at "in" leaves are shadowed for good (the tree
+    // only grows at "out" leaves); those at "out" leaves keep their slot for pass 2. Returns the
+    // piece's root record.
+    uint32_t insert(const Piece& p, const std::vector<std::pair<int32_t, int>>* planes) {
+        const uint32_t r = uint32_t(rec_.size());
+        rec_.push_back({cut_.add_piece(p), -1, -1, kPending, -1, 0});
+        descend(r, -1, 0, planes, kPending);
+        return r;
+    }
+
+    // Pass 2, once every piece is inserted: every fragment left at an "out" leaf continues from its
+    // slot (its cell is unchanged, only the subtree grown there is new), to a final state.
+    void finish() {
+        const size_t n = rec_.size();
+        for (size_t r = 0; r < n; ++r)
+            if (rec_[r].state == kPending) descend(uint32_t(r), rec_[r].node, rec_[r].side, nullptr, kLit);
+    }
+
+    // Calls visit(fragment, in_shadow) for the fragments of the piece of root record `root` after
+    // finish(), a split undone where both sides of it ended in the same state (a cut that
+    // separates nothing adds no fragment).
     template <class Visit>
-    void filter(const Piece& p, const std::vector<std::pair<int32_t, int>>* planes, Visit&& visit) {
-        stack_.clear();
-        rec_.clear();
-        rec_.push_back({cut_.add_piece(p), -1, -1, kMixed});
-        stack_.push_back({0, -1, 0});
-        while (!stack_.empty()) {
-            const Item it = stack_.back();
-            stack_.pop_back();
-            const uint32_t frag = rec_[it.rec].frag;
-            const int32_t at = it.node < 0 ? root_ : nodes_[it.node].child[it.side];
-            ++visits_;
-            if (at == kIn) {
-                rec_[it.rec].state = kShadowed;
-                continue;
-            }
-            if (at == kOut) {
-                rec_[it.rec].state = kLit;
-                if (planes) attach(it.node, it.side, *planes);
-                continue;
-            }
-            const SvNode nd = nodes_[at];
-            const int c = classify(frag, nd.plane, nd.in);
-            if (c != 0) {
-                stack_.push_back({it.rec, at, c > 0 ? 0 : 1});
-                continue;
-            }
-            const auto [front, back] = cut_.split(frag, nd.plane);
-            const int32_t in = int32_t(rec_.size()), out = in + 1;
-            rec_[it.rec].c0 = in;
-            rec_[it.rec].c1 = out;
-            rec_.push_back({nd.in > 0 ? front : back, -1, -1, kMixed});
-            rec_.push_back({nd.in > 0 ? back : front, -1, -1, kMixed});
-            stack_.push_back({uint32_t(out), at, 1});
-            stack_.push_back({uint32_t(in), at, 0});
-        }
-        if (planes) return;
-        // Children come after their parent: resolve states backwards, then emit the uniform
-        // records nearest the root.
-        for (size_t r = rec_.size(); r-- > 0;) {
-            Rec& x = rec_[r];
-            if (x.c0 < 0) continue;
-            const int s0 = rec_[size_t(x.c0)].state, s1 = rec_[size_t(x.c1)].state;
-            x.state = s0 == s1 ? s0 : kMixed;
-        }
-        emit_.assign(1, 0);
+    void fragments(uint32_t root, Visit&& visit) {
+        emit_.assign(1, root);
         while (!emit_.empty()) {
             const Rec x = rec_[emit_.back()];
             emit_.pop_back();
@@ -129,22 +104,83 @@ public:
         }
     }
 
+    // After finish(): the state of every split record from its children's (children come after
+    // their parent, so backwards).
+    void resolve() {
+        for (size_t r = rec_.size(); r-- > 0;) {
+            Rec& x = rec_[r];
+            if (x.c0 < 0) continue;
+            const int s0 = rec_[size_t(x.c0)].state, s1 = rec_[size_t(x.c1)].state;
+            x.state = s0 == s1 ? s0 : kMixed;
+        }
+    }
+
+    // A piece that casts nothing, for pass 2 from the root.
+    uint32_t add_receiver(const Piece& p) {
+        rec_.push_back({cut_.add_piece(p), -1, -1, kPending, -1, 0});
+        return uint32_t(rec_.size() - 1);
+    }
+
     size_t visits() const { return visits_; }
     Cutter& cutter() { return cut_; }
     size_t nodes() const { return nodes_.size(); }
 
 private:
-    static constexpr int kLit = 0, kShadowed = 1, kMixed = 2;
+    static constexpr int kLit = 0, kShadowed = 1, kMixed = 2, kPending = 3;
+
+    // Filters the fragment of record `rec` from slot (node, side) (node -1: the root); a
+    // fragment at an "out" leaf gets state `out` (kPending keeps the slot).
+    void descend(uint32_t rec, int32_t node, int side, const std::vector<std::pair<int32_t, int>>* planes, int out) {
+        stack_.clear();
+        stack_.push_back({rec, node, side});
+        while (!stack_.empty()) {
+            const Item it = stack_.back();
+            stack_.pop_back();
+            const uint32_t frag = rec_[it.rec].frag;
+            const int32_t at = it.node < 0 ? root_ : nodes_[it.node].child[it.side];
+            ++visits_;
+            if (at == kIn) {
+                rec_[it.rec].state = kShadowed;
+                continue;
+            }
+            if (at == kOut) {
+                Rec& x = rec_[it.rec];
+                x.state = out;
+                x.node = it.node;
+                x.side = it.side;
+                if (planes) attach(it.node, it.side, *planes);
+                continue;
+            }
+            const SvNode nd = nodes_[at];
+            const int c = classify(frag, nd.plane, nd.in);
+            if (c != 0) {
+                stack_.push_back({it.rec, at, c > 0 ? 0 : 1});
+                continue;
+            }
+            const auto [front, back] = cut_.split(frag, nd.plane);
+            const int32_t in = int32_t(rec_.size()), o = in + 1;
+            rec_[it.rec].c0 = in;
+            rec_[it.rec].c1 = o;
+            rec_[it.rec].state = kMixed;
+            rec_.push_back({nd.in > 0 ? front : back, -1, -1, kMixed, -1, 0});
+            rec_.push_back({nd.in > 0 ? back : front, -1, -1, kMixed, -1, 0});
+            stack_.push_back({uint32_t(o), at, 1});
+            stack_.push_back({uint32_t(in), at, 0});
+        }
+    }
+
     struct Item {
         uint32_t rec;
         int32_t node;  // parent node, -1: the root slot
         int side;
     };
-    // A fragment of the piece being filtered: split into c0 (inside) and c1, or at a leaf.
+    // A fragment of a piece: split into c0 (inside) and c1, or at a leaf (node, side: its slot).
     struct Rec {
         uint32_t frag;
         int32_t c0, c1;
         int state;
+        int32_t node;
+        int side;
     };
 
     int32_t add_plane(int32_t a, int32_t b, int32_t c) {
@@ -233,23 +269,27 @@ Result<LightFragments> light_fragments(const Scene& scene, const Light& light) {
     for (size_t b = 0; b < order.size(); b += kBlock)
         std::shuffle(order.begin() + b, order.begin() + std::min(order.size(), b + kBlock), rng);
     std::vector<std::pair<int32_t, int>> planes;
+    std::vector<uint32_t> root(pieces.size());
     for (uint32_t k : order)
         if (tree.volume(pieces[k], planes)) {
             ++out.casters;
-            tree.filter(pieces[k], &planes, [](uint32_t, bool) {});
+            root[k] = tree.insert(pieces[k], &planes);
+        } else {
+            root[k] = tree.add_receiver(pieces[k]);
         }
     out.nodes = tree.nodes();
     out.insert_visits = tree.visits();
+    tree.finish();
+    tree.resolve();
 
-    // Every piece through the complete tree.
     struct Leaf {
         int facet;
         uint32_t frag;
         bool shadowed;
     };
     std::vector<Leaf> leaves;
-    for (const Piece& p : pieces)
-        tree.filter(p, nullptr, [&](uint32_t f, bool in) { leaves.push_back({p.facet, f, in}); });
+    for (size_t k = 0; k < pieces.size(); ++k)
+        tree.fragments(root[k], [&](uint32_t f, bool in) { leaves.push_back({pieces[k].facet, f, in}); });
     std::stable_sort(leaves.begin(), leaves.end(), [](const Leaf& a, const Leaf& b) { return a.facet < b.facet; });
 
     // Doubles: the filter box's centre when it is narrow, else rounded from the exact value.

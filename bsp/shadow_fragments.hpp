@@ -12,8 +12,10 @@
 // polygon plane is crossed once, into its far side, which is an "in" leaf: so the part of G's volume
 // inside a cell equals the volume of the part of G in that cell, and the tree is the union of
 // every inserted volume whatever the order (pieces are inserted nearest the light first, Chin and
-// Feiner's order, which keeps the tree small). Every piece is then filtered through the complete
-// tree: its fragments reaching "in" leaves are shadowed, the others lit. Every plane is the plane of
+// Feiner's order, shuffled within blocks, which keeps the tree small and balanced). A fragment at an
+// "in" leaf is shadowed for good (the tree only grows at "out" leaves); once every piece is in, each
+// fragment left at an "out" leaf continues from that leaf's slot through what grew there, to an
+// "in" (shadowed) or "out" (lit) leaf. A split whose two sides end in the same state is undone. Every plane is the plane of
 // three input points (the light among them), every vertex an input point, an edge vertex or a
 // triple vertex: the predicates are the BSP's, exact with filters, and no epsilon is used.
 //
