@@ -2,12 +2,15 @@
 
 #include "api/parse.hpp"
 
+#include "bsp/tiles.hpp"
+#include "core/zbuffer.hpp"
 #include "core/exact/pipeline.hpp"
 #include "core/samples.hpp"
 #include "core/shading.hpp"
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <memory>
 #include <optional>
 
@@ -65,7 +68,7 @@ bool CheckReport::pass() const {
         if (!r.error.empty() || r.real > 0 || r.shadow_differing > 0) return false;
     for (const CoverageResult& c : coverage)
         if (c.differing > 0) return false;
-    return true;
+    return shadow_methods.area_differing == 0;
 }
 
 Result<CheckPlan> plan_check(const CheckSettings& s) {
@@ -206,6 +209,68 @@ Result<CheckReport> run_check(const CheckPlan& plan, const Scene& scene, const s
         }
         coverage.push_back(std::move(c));
     }
+    if (shadows && !exact_maps.empty() &&
+        (plan.shadow.method == ShadowMethod::volume || plan.shadow.method == ShadowMethod::object)) {
+        const auto t0 = std::chrono::steady_clock::now();
+        ShadowMethodsResult& m = rep.shadow_methods;
+        m.ran = true;
+        Stats st;
+        auto other = [&](ShadowMethod method) -> ShadowsPtr {
+            ShadowOptions o = plan.shadow;
+            o.method = method;
+            auto err = std::make_shared<std::optional<Error>>();
+            auto f = shadow_factory(o, err);
+            return f && *f ? (*f)(ctx, st) : nullptr;
+        };
+        const ShadowsPtr vol = plan.shadow.method == ShadowMethod::volume ? nullptr : other(ShadowMethod::volume);
+        const ShadowsPtr obj = plan.shadow.method == ShadowMethod::object ? nullptr : other(ShadowMethod::object);
+        const ShadowsPtr map = other(ShadowMethod::map);
+        const Shadows& V = vol ? *vol : *ctx.shadows();
+        const Shadows& O = obj ? *obj : *ctx.shadows();
+        const VisibleMap exact = tiles_exact_map(ctx, st);
+        const VisibleMap a = V.split(exact, ctx, st), b = O.split(exact, ctx, st);
+        const int L = int(std::min<size_t>(ctx.lights().size(), kMaxShadowLights));
+        // Shadowed area per (pixel, light, facet); both maps come from the same regions.
+        auto areas = [&](const VisibleMap& vm) {
+            std::vector<std::map<std::pair<int, int>, double>> out(vm.pixel_count());
+            for (size_t p = 0; p < vm.pixel_count(); ++p)
+                for (uint32_t r = vm.begin(p); r < vm.end(p); ++r) {
+                    const VisibleRegion& g = vm.regions[r];
+                    if (g.facet < 0) continue;
+                    for (int j = 0; j < L; ++j) out[p][{j, g.id}] += (g.shadow >> j & 1u) ? vm.area(p, g) : 0.0;
+                }
+            return out;
+        };
+        const auto pa = areas(a), pb = areas(b);
+        for (size_t p = 0; p < pa.size(); ++p)
+            for (const auto& [key, va] : pa[p]) {
+                const auto it = pb[p].find(key);
+                const double vb = it == pb[p].end() ? 0.0 : it->second;
+                const double d = std::abs(va - vb);
+                m.area_max_diff = std::max(m.area_max_diff, d);
+                if (!(d <= kCoverageTolerance)) {
+                    ++m.area_differing;
+                    if (m.list.size() < kListed)
+                        m.list.push_back({int(p % exact.width), int(p / exact.width), key.second, false, true, va, vb});
+                }
+            }
+        // Samples: the z-buffer's light-0 mask with each method (the reference run used the plan's).
+        auto mask = [&](const ShadowsPtr& s) {
+            RenderContext c(scene, *cam, ShadingMode::flat);
+            c.set_shadows(s);
+            return render_zbuffer(c, st, plan.settings.threads);
+        };
+        const SampleImage iv = vol ? mask(vol) : *zb, io = obj ? mask(obj) : *zb;
+        auto differ = [&](const SampleImage& x, const SampleImage& y) {
+            size_t n = 0;
+            for (size_t k = 0; k < x.shadow.size() && k < y.shadow.size(); ++k)
+                n += x.id[k] >= 0 && (x.shadow[k] > 0) != (y.shadow[k] > 0);
+            return n;
+        };
+        m.samples_volume_vs_object = differ(iv, io);
+        if (map) m.samples_map_vs_object = differ(mask(map), io);
+        m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
     rep.width = zb->width;
     rep.height = zb->height;
     rep.shadows = shadows;
@@ -238,6 +303,18 @@ Stats check_json(const CheckReport& rep, const std::string& input) {
                    : rep.shadow_method == ShadowMethod::object ? "object"
                                                                : "volume";
     if (rep.shadows) j["shadow_stats"] = rep.shadow_stats;
+    if (rep.shadow_methods.ran) {
+        const ShadowMethodsResult& m = rep.shadow_methods;
+        Stats e;
+        e["exact_area_differing"] = m.area_differing;
+        e["exact_area_max_difference"] = m.area_max_diff;
+        e["samples_volume_vs_object"] = m.samples_volume_vs_object;
+        e["samples_map_vs_object"] = m.samples_map_vs_object;
+        e["seconds"] = m.seconds;
+        for (const CoverageDiff& d : m.list)
+            e["listed"].push_back({{"x", d.x}, {"y", d.y}, {"id", d.id}, {"volume_area", d.a}, {"object_area", d.b}});
+        j["shadow_methods"] = e;
+    }
     j["algorithms"] = Stats::array();
     for (const AlgoResult& r : rep.results) {
         Stats e{{"name", r.name}};

@@ -82,6 +82,20 @@ struct CoverageResult {
 
 constexpr double kCoverageTolerance = 1e-9;  // per pixel and facet, in pixels (px^2)
 
+// The shadow methods against each other (with --shadows volume or object, and an exact producer):
+// the exact map of the tiles producer split by the counter's polygons and by the object-space
+// fragments, shadowed area per pixel, facet and light compared to kCoverageTolerance (a failure
+// beyond it); and the z-buffer's light-0 mask per sample with the counter, the fragments and the
+// shadow map (counted, not a failure: they differ on boundaries and the map by its resolution).
+struct ShadowMethodsResult {
+    bool ran = false;
+    size_t area_differing = 0;  // (pixel, facet, light) beyond the tolerance
+    double area_max_diff = 0;
+    std::vector<CoverageDiff> list;
+    size_t samples_volume_vs_object = 0, samples_map_vs_object = 0;
+    double seconds = 0;
+};
+
 // What a check found.
 struct CheckReport {
     CameraSpec spec;
@@ -95,6 +109,7 @@ struct CheckReport {
     std::string exact_reference;    // the first exact producer, the others are compared with it
     double exact_reference_seconds = 0;
     std::vector<CoverageResult> coverage;
+    ShadowMethodsResult shadow_methods;
     bool has_exact = false;
     bool pass() const;
 };

@@ -6,8 +6,8 @@
 // log-log slopes of the first two plots per algorithm), bench.csv and three SVG plots: time against
 // facets, time against pixels, and error against time per antialiasing mode (error: mean absolute
 // difference of the linear colour and of the alpha from a reference frame, the z-buffer at
-// ssaa:8, at the first image size). Shadows are one more dimension (--shadows, default none and
-// volume): a scene without lights gets one point light beside the camera (35 degrees about the up
+// ssaa:8, at the first image size). Shadows are one more dimension (--shadows, default none,
+// volume and object, the last with its light pass in every row): a scene without lights gets one point light beside the camera (35 degrees about the up
 // axis, raised) so that its shadows are visible, for every run alike; each row with shadows also
 // gets its time ratio to the same run without them. With --peers (a build with bench/peers), Embree
 // and llvmpipe run on the same scenes and cameras (cli/bench_peers.hpp): their rows are named by what
@@ -107,9 +107,9 @@ int cmd_bench(const BenchArgs& a) {
     if (!algo_list) return fail(algo_list.error().what(), 2);
     std::vector<std::string> algos = std::move(*algo_list);
     if (std::find(algos.begin(), algos.end(), "zbuffer") == algos.end()) algos.insert(algos.begin(), "zbuffer");
-    std::vector<std::pair<std::string, ShadowFactory>> shadow_modes;
+    std::vector<std::pair<std::string, ShadowOptions>> shadow_modes;
     auto shadow_error = std::make_shared<std::optional<Error>>();
-    for (const std::string& s : split_list(a.shadows.empty() ? "none,volume" : a.shadows)) {
+    for (const std::string& s : split_list(a.shadows.empty() ? "none,volume,object" : a.shadows)) {
         auto m = ShadowOptions::parse(s);
         if (!m) return fail(m.error().what(), 2);
         ShadowOptions so;
@@ -119,7 +119,7 @@ int cmd_bench(const BenchArgs& a) {
             if (!a.shadows.empty()) return fail(f.error().what(), 2);
             continue;  // the default, in a build without shadows
         }
-        shadow_modes.push_back({s, *f});
+        shadow_modes.push_back({s, so});
     }
     if (a.peers && !BenchPeers::available()) return fail("--peers: " + BenchPeers::missing(), 2);
     std::error_code ec;
@@ -261,10 +261,13 @@ int cmd_bench(const BenchArgs& a) {
                     ref = render_samples(bs.scene, *cam, ro, zb->render);
                 }
                 for (const AntiAlias& aa : aas)
-                    for (const auto& [shadow_name, shadows] : shadow_modes) {
+                    for (const auto& [shadow_name, shadow_opt] : shadow_modes) {
                         if (si > 0 && aa.str() != aas.front().str()) continue;  // the first mode at every size
                         if (aa.mode == AAMode::exact && !prepared->exact) continue;  // no exact producer
                         if (aa.mode != AAMode::exact && !prepared->render) continue;  // an exact producer only
+                        // A factory per run: the object method's light pass (once per scene and
+                        // lights in a render) is paid by every row, as by a render of one view.
+                        ShadowFactory shadows = *shadow_factory(shadow_opt, shadow_error);
                         RenderOptions ro = base;
                         ro.aa = aa;
                         ro.shadows = shadows;

@@ -87,6 +87,19 @@ int cmd_check(const CheckArgs& a) {
             std::printf("  %-12s %10.3f %zu differing, max difference %.3g px^2\n", c.name.c_str(), c.seconds, c.differing,
                         c.max_diff);
     }
+    if (rep.shadow_methods.ran) {
+        const ShadowMethodsResult& m = rep.shadow_methods;
+        failed = failed || m.area_differing > 0;
+        int printed = 0;
+        for (const CoverageDiff& d : m.list) {
+            if (printed++ >= a.max_print) break;
+            std::printf("shadow methods: pixel (%d, %d): facet id %d: shadowed %.17g px^2 by the volumes, %.17g px^2 by the fragments\n",
+                        d.x, d.y, d.id, d.a, d.b);
+        }
+        std::printf("shadow methods (%.3f s): exact shadowed area volume vs object: %zu differing, max difference %.3g px^2; "
+                    "z-buffer samples differing from object: volume %zu, map %zu\n",
+                    m.seconds, m.area_differing, m.area_max_diff, m.samples_volume_vs_object, m.samples_map_vs_object);
+    }
     std::printf("check: %s (%zu facets, %dx%d samples)\n", failed ? "FAIL" : "pass", rep.facets, rep.width, rep.height);
     if (!a.json.empty()) {
         const Status s = write_file_atomic(a.json, check_json(rep, a.input).dump(2) + "\n");

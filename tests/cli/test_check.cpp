@@ -146,6 +146,25 @@ TEST_CASE("avis check: a scene where every algorithm agrees exits 0", "[check][c
     CHECK(d.code == 0);
 }
 
+TEST_CASE("avis check --shadows object: the shadow methods against each other", "[check][cli][shadow]") {
+    // The octahedron over a floor quad, one light: the fragments' and the counter's exact shadowed
+    // areas agree, and the samples' masks are compared too.
+    const std::string scene = std::string("OFF\n10 9 0\n1 1 0\n-1 1 0\n0 2 0\n0 0 0\n0 1 1\n0 1 -1\n") +
+                              "-3 -0.5 -3\n-3 -0.5 3\n3 -0.5 3\n3 -0.5 -3\n"
+                              "3 0 2 4\n3 2 1 4\n3 1 3 4\n3 3 0 4\n3 2 0 5\n3 1 2 5\n3 3 1 5\n3 0 3 5\n4 6 7 8 9\n";
+    const fs::path off = write("octa_floor.off", scene), json = tmpdir() / "octa_floor.json";
+    const Run r = run_avis("check " + off.string() + " --size 48x36 --shadows object --light 0.5,5,0.25 -q --json " + json.string());
+    INFO(r.out << r.err);
+    CHECK(r.code == 0);
+    CHECK(r.out.find("shadow methods") != std::string::npos);
+    const auto j = nlohmann::json::parse(slurp(json));
+    CHECK(j["shadows"] == "object");
+    REQUIRE(j.contains("shadow_methods"));
+    CHECK(j["shadow_methods"]["exact_area_differing"] == 0);
+    CHECK(j["shadow_methods"]["exact_area_max_difference"].get<double>() <= 1e-9);
+    CHECK(j["shadow_stats"]["shadows"]["fragments"]["shadowed_fragments"].get<int>() > 0);
+}
+
 TEST_CASE("avis check: duplicate coplanar facets are exact ties, reported, exit 0", "[check][cli]") {
     const fs::path off = write("dup.off", kDup), json = tmpdir() / "dup.json";
     const Run r = run_avis("check " + off.string() + " --size 64x48 --print-ties --json " + json.string());
