@@ -259,6 +259,19 @@ private:
                     next_.push_back(std::move(pc));
                     continue;
                 }
+                // Outside one edge line (every vertex on its outer side or on it): no cut at all,
+                // so edges that cross the piece before that one do not split it for nothing.
+                bool out = false;
+                for (size_t e = 0; e < sf.v.size() && !out; ++e) {
+                    const Vec2& a = sf.v[e];
+                    const Vec2& b = sf.v[e + 1 == sf.v.size() ? 0 : e + 1];
+                    out = true;
+                    for (size_t q = 0; q < pc.v.size() && out; ++q) out = orient(a, b, pc.v[q].p) <= 0;
+                }
+                if (out) {
+                    next_.push_back(std::move(pc));
+                    continue;
+                }
                 bool alive = true;
                 for (size_t e = 0; e < sf.v.size() && alive; ++e) {
                     const Vec2& a = sf.v[e];
