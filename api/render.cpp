@@ -26,6 +26,9 @@ Result<RenderPlan> plan_render(const RenderSettings& s) {
     auto shading = parse_shading(s.shading);
     if (!shading) return shading.error();
     p.shading = *shading;
+    auto filter = parse_texture_filter(s.texture_filter);
+    if (!filter) return filter.error();
+    p.texture_filter = *filter;
     auto shadow = parse_shadow_options(s.shadows, s.shadow_bias, s.shadow_map_size);
     if (!shadow) return shadow.error();
     p.shadow = *shadow;
@@ -79,10 +82,12 @@ Result<RenderedView> Renderer::render(const CameraSpec& spec, const ViewRequest&
     RenderOptions opt;
     opt.aa = plan_.aa;
     opt.shading = plan_.shading;
+    opt.texture_filter = plan_.texture_filter;
     opt.threads = plan_.threads;
     opt.shadows = shadows_;
     if (plan_.exact()) {  // core's exact pipeline: the VisibleMap, then its pixels
         v.ctx = std::make_unique<RenderContext>(*scene_, *v.camera, opt.shading);
+        v.ctx->set_texture_filter(opt.texture_filter);
         Stats exact_stats;
         if (opt.shadows) v.ctx->set_shadows(opt.shadows(*v.ctx, exact_stats));
         ExactView ev = exact_view(prepared_.exact, *v.ctx, {request.frame, opt.threads}, exact_stats);

@@ -27,6 +27,7 @@ struct RenderSettings : CameraArgs {
     std::string algo;  // empty: default_algorithm (zbuffer; with --aa exact the fastest exact producer)
     std::string aa = "none";
     std::string shading = "phong";
+    std::string texture_filter = "mipmap";  // none | bilinear | mipmap | ripmap | sat | exact
     std::vector<std::string> lights;  // --light X,Y,Z[,I]: replace the scene's lights
     std::string shadows = "none";     // none | volume | map
     double shadow_bias = ShadowOptions{}.bias;
@@ -40,6 +41,7 @@ struct RenderPlan {
     std::string algo;  // the algorithm to run (the default resolved)
     AntiAlias aa;
     ShadingMode shading = ShadingMode::phong;
+    TextureFilter texture_filter = TextureFilter::mipmap;
     ShadowOptions shadow;
     std::vector<Light> lights;
     CameraFlags camera;

@@ -110,7 +110,7 @@ void paint_in_order(const RenderContext& ctx, const std::vector<ScreenFacet>& sc
             const double kt = scene.materials[facet.material].kt;
             fill(sf, cam.width, std::max(r0, y0[i]), std::min(r1, y1[i]), [&](int x, int y, double, const Attr& a) {
                 const size_t s = size_t(y) * cam.width + x;
-                const Vec3 c = ctx.color(sf.facet, a, !mask.empty() && winner[s] == sf.facet ? mask[s] : 0u);
+                const Vec3 c = ctx.shade(sf.facet, a, Vec2(x + 0.5, y + 0.5), !mask.empty() && winner[s] == sf.facet ? mask[s] : 0u);
                 img.color[s] = kt < 1 ? kt * c + (1 - kt) * img.color[s] : c;
                 img.cover[s] = 1.f;
                 img.id[s] = sf.id;

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
                            "; with --aa exact: " + default_algorithm(true) + ")");
     render->add_option("--aa", r.aa, "Antialiasing: none | ssaa:N | bartlett:N | exact")->capture_default_str();
     render->add_option("--shading", r.shading, "flat | gouraud | phong")->capture_default_str();
+    render->add_option("--texture-filter", r.texture_filter, "none | bilinear | mipmap | ripmap | sat | exact")->capture_default_str();
     add_camera_options(*render, r);
     render->add_option("--light", r.lights, "Point light X,Y,Z[,I] (repeatable; replaces the scene's lights)");
     render->add_option("--alpha", r.alpha, "Write the covered fraction per pixel (.pfm)");

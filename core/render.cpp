@@ -136,6 +136,7 @@ Frame render_samples(const Scene& scene, const Camera& cam, const RenderOptions&
     SampleImage whole;  // the whole grid, filtered once its context (and projection) is released
     {
         RenderContext ctx(scene, sc, opt.shading);
+        ctx.set_texture_filter(opt.texture_filter);
         if (opt.shadows) ctx.set_shadows(opt.shadows(ctx, fr.stats));
         // Bands of sample rows: whole pixel rows (a multiple of n) starting on row blocks (a
         // multiple of kRowBlock), about half as many samples as the 1-spp grid each.

@@ -31,6 +31,7 @@ using ShadowFactory = std::function<ShadowsPtr(const RenderContext& ctx, Stats& 
 
 struct RenderOptions {
     ShadingMode shading = ShadingMode::phong;
+    TextureFilter texture_filter = TextureFilter::mipmap;  // for textured facets (core/texture.hpp)
     AntiAlias aa;
     int threads = 0;  // 0: all cores; the output is the same for any value
     ShadowFactory shadows;

@@ -63,10 +63,10 @@ long long shade_visible(const RenderContext& ctx, const ProjectedScene& proj, co
         img.shadow.assign(winner.size(), 0.f);
         for (size_t k = 0; k < winner.size(); ++k) img.shadow[k] = winner[k] >= 0 && ((*shadow)[k] & 1u) ? 1.f : 0.f;
     }
-    // Flat shading needs no attributes: every sample is shaded from its winner alone. Otherwise
+    // Flat shading without textures needs no attributes: every sample is shaded from its winner alone. Otherwise
     // the facets that won a sample are filled again for their interpolated attributes (the
     // others, hidden everywhere, are skipped).
-    const bool flat = ctx.mode() == ShadingMode::flat;
+    const bool flat = ctx.mode() == ShadingMode::flat && !ctx.textured();
     std::vector<char> won;
     if (!flat) {
         won.assign(proj.facets.size(), 0);
@@ -94,7 +94,7 @@ long long shade_visible(const RenderContext& ctx, const ProjectedScene& proj, co
                 fill(proj.facets[f], W, y0, y1, [&](int i, int j, double, const Attr& a) {
                     const size_t k = size_t(j - row0) * W + i;
                     if (winner[k] != f) return;
-                    img.color[k] = ctx.color(f, a, shadow ? (*shadow)[k] : 0u);
+                    img.color[k] = ctx.shade(f, a, Vec2(i + 0.5, j + 0.5), shadow ? (*shadow)[k] : 0u);
                     img.id[k] = id;
                     img.cover[k] = 1;
                 });
@@ -106,7 +106,7 @@ long long shade_visible(const RenderContext& ctx, const ProjectedScene& proj, co
             if (!proj.in_rows(f, y0, y1)) continue;
             fill(proj.facets[f], W, y0, y1, [&](int i, int j, double z, const Attr& a) {
                 const size_t k = size_t(j - row0) * W + i;
-                if (z < depth[k]) list.push_back({k, z, f, ctx.color(f, a)});
+                if (z < depth[k]) list.push_back({k, z, f, ctx.shade(f, a, Vec2(i + 0.5, j + 0.5))});
             });
         }
         std::sort(list.begin(), list.end(), [](const Layer& a, const Layer& b) {

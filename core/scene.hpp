@@ -3,6 +3,7 @@
 
 #include "core/camera.hpp"
 #include "core/geometry.hpp"
+#include "core/texture.hpp"
 
 #include <optional>
 #include <string>
@@ -16,6 +17,7 @@ struct Material {
     std::string name = "default";
     Vec3 color{0.8, 0.8, 0.8};
     double ka = 0.15, kd = 0.75, ks = 0.25, n = 32, kt = 1;
+    int texture = -1;  // index into Scene::textures: multiplies `color` on facets with uv; -1: none
     bool transparent() const { return kt < 1; }
 };
 
@@ -64,6 +66,7 @@ struct SceneReport {
 struct Scene {
     std::vector<Facet> facets;
     std::vector<Material> materials{Material{}};
+    std::vector<TexturePtr> textures;  // the materials' textures (core/texture.hpp)
     std::vector<Light> lights;       // empty: the renderer puts a headlight at the eye
     Vec3 ambient{1.0};               // Ia
     Vec3 background{0.0};

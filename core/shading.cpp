@@ -51,6 +51,52 @@ int dominant_axis(const Vec3& n) {
 }
 Vec2 drop(const Vec3& p, int axis) { return axis == 0 ? Vec2(p.y, p.z) : axis == 1 ? Vec2(p.z, p.x) : Vec2(p.x, p.y); }
 
+// The projective map raster -> (u, v) of a facet with uv: the affine uv of its plane through three
+// well-spread vertices of the outer ring (the first, the farthest from it, the farthest from their
+// line), composed with the inverse of the plane's projection to homogeneous raster coordinates.
+UvMap facet_uv_map(const Facet& f, const Camera& cam) {
+    UvMap m;
+    if (f.rings.empty() || f.uvs.empty() || f.rings[0].size() < 3) return m;
+    const Ring3& r = f.rings[0];
+    size_t b = 0, c = 0;
+    double db = 0, dc = 0;
+    for (size_t i = 1; i < r.size(); ++i)
+        if (const double d = glm::length(r[i] - r[0]); d > db) db = d, b = i;
+    for (size_t i = 1; i < r.size(); ++i)
+        if (const double d = glm::length(glm::cross(r[b] - r[0], r[i] - r[0])); d > dc) dc = d, c = i;
+    if (b == 0 || c == 0 || b == c) return m;
+    // Clip-space images of the plane's frame (E1, E2 directions, P0 point), then homogeneous raster.
+    auto raster_h = [&](const Vec4& k) {
+        return Vec3((k.x + k.w) * 0.5 * cam.width, (k.w - k.y) * 0.5 * cam.height, k.w);
+    };
+    const glm::dmat3 R(raster_h(cam.viewproj * Vec4(r[b] - r[0], 0.0)), raster_h(cam.viewproj * Vec4(r[c] - r[0], 0.0)),
+                       raster_h(cam.viewproj * Vec4(r[0], 1.0)));
+    if (!(std::abs(glm::determinant(R)) > 0)) return m;
+    const std::vector<Vec2>& uv = f.uvs[0];
+    const glm::dmat3 A(Vec3(uv[b] - uv[0], 0.0), Vec3(uv[c] - uv[0], 0.0), Vec3(uv[0], 1.0));
+    const glm::dmat3 M = A * glm::inverse(R);
+    for (int i = 0; i < 3; ++i) m.m[i] = Vec3(M[0][i], M[1][i], M[2][i]);
+    m.valid = std::isfinite(M[0][0] + M[1][1] + M[2][2] + M[0][2] + M[1][2] + M[2][0] + M[2][1] + M[0][1] + M[1][0]);
+    return m;
+}
+
+// The square of side 1 around a sample, clipped to where the plane's Q is at least a sixteenth of
+// its value at the sample: near the vanishing line the square's preimage would be unbounded.
+Ring2 sample_square(const UvMap& map, const Vec2& at) {
+    Ring2 sq{at + Vec2(-0.5, -0.5), at + Vec2(0.5, -0.5), at + Vec2(0.5, 0.5), at + Vec2(-0.5, 0.5)};
+    const double qmin = map.q(at) / 16;
+    Ring2 out;
+    for (size_t i = 0; i < 4; ++i) {
+        const Vec2& a = sq[i];
+        const Vec2& b = sq[(i + 1) % 4];
+        const double la = map.q(a) - qmin, lb = map.q(b) - qmin;
+        if (la >= 0) out.push_back(a);
+        if ((la >= 0) != (lb >= 0)) out.push_back(a + (b - a) * (la / (la - lb)));
+    }
+    return out;
+}
+
+
 }  // namespace
 
 RenderContext::RenderContext(const Scene& scene, const Camera& cam, ShadingMode mode) : scene_(scene), cam_(cam), mode_(mode) {
@@ -69,8 +115,13 @@ RenderContext::RenderContext(const Scene& scene, const Camera& cam, ShadingMode 
         flat_.resize(n);
         flat_at_.resize(n);
     }
+    uvmap_.resize(n);
     for (size_t i = 0; i < n; ++i) {
         const Facet& f = scene.facets[i];
+        if (texture(int(i))) {
+            uvmap_[i] = facet_uv_map(f, cam);
+            textured_ = true;
+        }
         normal_[i] = facet_normal(f);
         const Vec3& p0 = f.rings.empty() || f.rings[0].empty() ? Vec3(0) : f.rings[0][0];
         side_[i] = glm::dot(normal_[i], cam.to_eye(p0)) >= 0 ? 1.0 : -1.0;
@@ -87,6 +138,46 @@ RenderContext::RenderContext(const Scene& scene, const Camera& cam, ShadingMode 
 const Material& RenderContext::material(int facet) const {
     const int m = scene_.facets[facet].material;
     return scene_.materials[m >= 0 && size_t(m) < scene_.materials.size() ? m : 0];
+}
+
+const Texture* RenderContext::texture(int facet) const {
+    const Facet& f = scene_.facets[size_t(facet)];
+    const int t = material(facet).texture;
+    if (f.uvs.empty() || t < 0 || size_t(t) >= scene_.textures.size()) return nullptr;
+    return scene_.textures[size_t(t)].get();
+}
+
+Vec3 RenderContext::texture_color(int facet, const Vec2& uv, const Vec2& at) const {
+    const Texture* t = texture(facet);
+    if (!t) return Vec3(1);
+    const UvMap& m = uvmap_[size_t(facet)];
+    if (filter_ == TextureFilter::exact) return m.valid ? t->exact_mean(m, sample_square(m, at)) : t->nearest(uv);
+    return t->sample(filter_, uv, m.jacobian(at));
+}
+
+Vec3 RenderContext::texture_color(int facet, const Vec2& uv, const Vec2& at, const Ring2& piece) const {
+    const Texture* t = texture(facet);
+    if (!t) return Vec3(1);
+    const UvMap& m = uvmap_[size_t(facet)];
+    if (!m.valid || piece.size() < 3) return t->sample(filter_, uv, {});
+    if (filter_ == TextureFilter::exact) return t->exact_mean(m, piece);
+    if (filter_ == TextureFilter::sat) {
+        Vec2 lo(INFINITY), hi(-INFINITY);
+        for (const Vec2& p : piece) {
+            const Vec2 q = m.uv(p);
+            lo = glm::min(lo, q), hi = glm::max(hi, q);
+        }
+        const double w = t->width(), h = t->height();
+        const double cs = (lo.x + hi.x) * 0.5 * w, ct = (lo.y + hi.y) * 0.5 * h;
+        const double hs = std::max(0.5, (hi.x - lo.x) * 0.5 * w), ht = std::max(0.5, (hi.y - lo.y) * 0.5 * h);
+        return t->box_mean(cs - hs, cs + hs, ct - ht, ct + ht);
+    }
+    return t->sample(filter_, uv, m.jacobian(at));
+}
+
+Vec3 RenderContext::shade(int facet, const Attr& a, const Vec2& at, uint32_t shadowed) const {
+    if (!textured_ || !texture(facet)) return color(facet, a, shadowed);
+    return color(facet, a, shadowed, texture_color(facet, a.uv, at));
 }
 
 Attr RenderContext::vertex_attr(int facet, size_t ring, size_t i) const {
@@ -206,6 +297,25 @@ Attr RenderContext::attr_at(int facet, const Vec2& raster) const {
     const double den = glm::dot(n, q - p);
     const double t = den != 0 ? glm::dot(n, v0 - p) / den : 0.0;
     return interpolate(facet, p + (q - p) * t);
+}
+
+Vec3 RenderContext::color(int facet, const Attr& a, uint32_t shadowed, const Vec3& texel) const {
+    if (texel == Vec3(1)) return color(facet, a, shadowed);
+    Material m = material(facet);
+    m.color *= texel;
+    switch (mode_) {
+        case ShadingMode::flat: {
+            const Vec3& c = flat_at_[facet];
+            return illuminate(lights_, scene_.ambient, m, c, normal_[facet] * side_[facet], cam_.to_eye(c), shadowed);
+        }
+        case ShadingMode::gouraud: return color(facet, a, shadowed) * texel;
+        case ShadingMode::phong: {
+            const double l = glm::length(a.normal);
+            const Vec3 n = l > 0 ? a.normal / l : normal_[facet] * side_[facet];
+            return illuminate(lights_, scene_.ambient, m, a.world, n, cam_.to_eye(a.world), shadowed);
+        }
+    }
+    return Vec3(0);
 }
 
 Vec3 RenderContext::color(int facet, const Attr& a, uint32_t shadowed) const {

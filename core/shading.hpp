@@ -8,6 +8,7 @@
 #include "core/project.hpp"
 #include "core/scene.hpp"
 #include "core/shadow.hpp"
+#include "core/texture.hpp"
 
 #include <cstdint>
 #include <memory>
@@ -54,6 +55,31 @@ public:
     // evaluated at the sample (position, interpolated normal) and subtracted, never going below
     // the ambient term.
     Vec3 color(int facet, const Attr& a, uint32_t shadowed = 0) const;
+    // The same with the material's colour multiplied by `texel` (a texture's colour there). Flat
+    // and Phong light the textured colour exactly; Gouraud multiplies its interpolated intensity
+    // (the specular term included) by the texel.
+    Vec3 color(int facet, const Attr& a, uint32_t shadowed, const Vec3& texel) const;
+    // The colour of the sample of facet `facet` at raster point `at` (of this context's sample
+    // grid) with attributes `a`: color() with the facet's texture filtered there (its footprint is
+    // the sample's square; the exact filter averages the texture over that square). Every
+    // sample-based algorithm shades through this.
+    Vec3 shade(int facet, const Attr& a, const Vec2& at, uint32_t shadowed = 0) const;
+
+    // Texture mapping (core/texture.hpp). The filter of textured facets (default mipmap).
+    void set_texture_filter(TextureFilter f) { filter_ = f; }
+    TextureFilter texture_filter() const { return filter_; }
+    bool textured() const { return textured_; }  // some facet has a texture and uv
+    // The facet's texture (null when its material has none or the facet has no uv) and the
+    // projective map from raster points to its (u, v) (exact for uv affine on the facet's plane,
+    // as on triangles: built from three well-spread vertices of the outer ring).
+    const Texture* texture(int facet) const;
+    const UvMap& uv_map(int facet) const { return uvmap_[size_t(facet)]; }
+    // The facet's texture colour at a sample at raster point `at` with texture coordinates `uv`.
+    Vec3 texture_color(int facet, const Vec2& uv, const Vec2& at) const;
+    // The same over an exact visible piece (raster ring `piece` in one pixel, `uv` at its
+    // centroid `at`): exact integrates the texture over the piece, sat takes the box of the
+    // piece's preimage, mipmap and ripmap take the pixel's footprint at the centroid.
+    Vec3 texture_color(int facet, const Vec2& uv, const Vec2& at, const Ring2& piece) const;
 
     // The shadows the visibility algorithms and color() consult (none by default). Built for
     // this context's camera by shadowvol/ (RenderOptions::shadows).
@@ -94,6 +120,9 @@ private:
     std::vector<Vec3> flat_;         // flat intensity per facet (flat mode)
     std::vector<Vec3> flat_at_;      // the point it is evaluated at (the outer ring's vertex mean)
     ShadowsPtr shadows_;
+    TextureFilter filter_ = TextureFilter::mipmap;
+    bool textured_ = false;
+    std::vector<UvMap> uvmap_;       // per facet; valid only on textured facets
     Mat4 inv_viewproj_{1.0};
     int row_begin_ = 0, row_end_ = -1;
     mutable std::shared_ptr<const ProjectedScene> projected_;

@@ -4,22 +4,29 @@
 namespace avis {
 
 namespace {
-Vec3 facet_color(const RenderContext& ctx, int facet, const Vec2& at, uint32_t shadow) {
-    if (ctx.mode() == ShadingMode::flat) return ctx.color(facet, Attr{}, shadow);
-    return ctx.color(facet, ctx.attr_at(facet, at), shadow);
+// The facet's shading at the region's centroid `at`, with its texture over the region `piece`.
+Vec3 facet_color(const RenderContext& ctx, int facet, const Vec2& at, const Ring2& piece, uint32_t shadow) {
+    const bool tex = ctx.texture(facet) != nullptr;
+    if (ctx.mode() == ShadingMode::flat && !tex) return ctx.color(facet, Attr{}, shadow);
+    const Attr a = ctx.attr_at(facet, at);
+    return tex ? ctx.color(facet, a, shadow, ctx.texture_color(facet, a.uv, at, piece)) : ctx.color(facet, a, shadow);
 }
 }  // namespace
 
 Vec3 region_color(const VisibleMap& map, size_t pixel, const VisibleRegion& r, const RenderContext& ctx) {
     const Scene& scene = ctx.scene();
-    // Flat shading needs no point of the region (one colour per facet and shadow mask).
-    const Vec2 c = ctx.mode() == ShadingMode::flat ? Vec2(0) : map.centroid(pixel, r);
-    Vec3 col = r.facet >= 0 ? facet_color(ctx, r.facet, c, r.shadow) : scene.background;
+    // Flat shading without textures needs no point of the region (one colour per facet and shadow mask).
+    const bool point = ctx.mode() != ShadingMode::flat || ctx.textured();
+    const Vec2 c = point ? map.centroid(pixel, r) : Vec2(0);
+    thread_local Ring2 piece;
+    piece.clear();
+    if (ctx.textured()) map.ring(pixel, r, piece);
+    Vec3 col = r.facet >= 0 ? facet_color(ctx, r.facet, c, piece, r.shadow) : scene.background;
     // Back to front over the layers: I = Kt Ir + (1 - Kt) I_behind.
     for (uint32_t l = r.layer_count; l-- > 0;) {
         const int f = map.layers[r.layer_first + l].facet;
         const double kt = ctx.material(f).kt;
-        col = kt * facet_color(ctx, f, c, 0) + (1 - kt) * col;
+        col = kt * facet_color(ctx, f, c, piece, 0) + (1 - kt) * col;
     }
     return col;
 }

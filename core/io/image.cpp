@@ -18,6 +18,47 @@ double srgb_encode(double v) {
     return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
 }
 
+double srgb_decode(double v) {
+    if (!(v > 0)) return 0;
+    if (v >= 1) return 1;
+    return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+}
+
+Result<TexturePtr> load_texture(const std::string& path, bool linear, TextureWrap wrap) {
+    png_image img{};
+    img.version = PNG_IMAGE_VERSION;
+    if (!png_image_begin_read_from_file(&img, path.c_str())) {
+        const std::string why = img.message[0] ? img.message : "unreadable";
+        png_image_free(&img);
+        std::FILE* f = std::fopen(path.c_str(), "rb");
+        if (!f) return Error{path, 0, std::string("cannot open texture: ") + std::strerror(errno)};
+        std::fclose(f);
+        return Error{path, 0, "not a readable PNG texture: " + why};
+    }
+    if (img.width == 0 || img.height == 0 || size_t(img.width) * img.height > (size_t(1) << 26)) {
+        png_image_free(&img);
+        return Error{path, 0, "texture of " + std::to_string(img.width) + " x " + std::to_string(img.height) +
+                                  " texels (at most 2^26)"};
+    }
+    img.format = PNG_FORMAT_RGB;
+    std::vector<unsigned char> px(PNG_IMAGE_SIZE(img));
+    if (!png_image_finish_read(&img, nullptr, px.data(), 0, nullptr)) {
+        const std::string why = img.message;
+        png_image_free(&img);
+        return Error{path, 0, "cannot decode PNG texture: " + why};
+    }
+    const int w = int(img.width), h = int(img.height);
+    double lut[256];
+    for (int i = 0; i < 256; ++i) lut[i] = linear ? i / 255.0 : srgb_decode(i / 255.0);
+    std::vector<Vec3> texels(size_t(w) * h);
+    for (int j = 0; j < h; ++j)
+        for (int i = 0; i < w; ++i) {
+            const unsigned char* p = &px[(size_t(h - 1 - j) * w + i) * 3];
+            texels[size_t(j) * w + i] = Vec3(lut[p[0]], lut[p[1]], lut[p[2]]);
+        }
+    return TexturePtr(std::make_shared<Texture>(path, w, h, std::move(texels), wrap));
+}
+
 Status write_file_atomic(const std::string& path, const std::string& bytes) {
     const std::string tmp = path + ".tmp" + std::to_string(::getpid());
     std::FILE* f = std::fopen(tmp.c_str(), "wb");

@@ -6,6 +6,7 @@
 #include "core/memory.hpp"
 #include "core/error.hpp"
 #include "core/geometry.hpp"
+#include "core/texture.hpp"
 
 #include <string>
 #include <vector>
@@ -37,6 +38,12 @@ std::string encode_pfm(const Image& img);
 Result<Image> read_pfm(const std::string& path);
 // PNG: 8-bit RGB (or gray for one channel), sRGB-encoded from linear values.
 Result<std::string> encode_png(const Image& img);
+// Reads a PNG texture (any PNG libpng reads: gray, palette, 16-bit, alpha dropped) as 8-bit RGB,
+// decoded from sRGB to linear unless `linear` (the values are then linear already). Rows are
+// flipped so that v = 0 is the image's bottom row. Errors name the file.
+Result<TexturePtr> load_texture(const std::string& path, bool linear = false, TextureWrap wrap = TextureWrap::repeat);
+// sRGB transfer curve to linear [0, 1].
+double srgb_decode(double encoded);
 // By extension: .png or .pfm.
 Status write_image(const std::string& path, const Image& img);
 
