@@ -103,7 +103,8 @@ Result<MeshSoup> read_mesh_soup(const std::string& path) {
     return parse(path, data->view());
 }
 
-void add_soup(Scene& scene, const MeshSoup& m, int id_base, int material, int object, const Mat4& transform) {
+void add_soup(Scene& scene, const MeshSoup& m, int id_base, int material, int object, const Mat4& transform,
+              const std::vector<int>* face_material) {
     const bool identity = transform == Mat4(1.0);
     const glm::dmat3 normal_m = glm::transpose(glm::inverse(glm::dmat3(transform)));
     auto point = [&](const Vec3& p) {
@@ -136,7 +137,8 @@ void add_soup(Scene& scene, const MeshSoup& m, int id_base, int material, int ob
             uv.emplace_back();
             for (int i : m.face_uvs[f]) uv[0].push_back(m.uvs[size_t(i)]);
         }
-        add_face(scene, id_base + int(f), std::move(rings), material, object, std::move(nr), std::move(uv));
+        add_face(scene, id_base + int(f), std::move(rings), face_material ? (*face_material)[f] : material, object,
+                 std::move(nr), std::move(uv));
     }
 }
 
@@ -146,7 +148,10 @@ Result<Scene> load_mesh(const std::string& path) {
     if (soup->faces.size() > size_t(std::numeric_limits<int>::max()))
         return Error{path, 0, "too many faces for 32-bit facet ids"};
     Scene scene;
-    add_soup(scene, *soup, 0, 0, 0, Mat4(1.0));
+    std::vector<int> face_material;
+    if (!soup->mtllibs.empty() || !soup->material_names.empty())
+        if (auto st = add_obj_materials(scene, *soup, path, face_material); !st) return st.error();
+    add_soup(scene, *soup, 0, 0, 0, Mat4(1.0), face_material.empty() ? nullptr : &face_material);
     scene.objects.push_back(Object{std::filesystem::path(path).stem().string(), Mat4(1.0), 0, scene.facets.size()});
     finish_report(scene);
     return scene;

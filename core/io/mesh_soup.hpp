@@ -64,6 +64,10 @@ struct MeshSoup {
     std::vector<Vec3> normals;
     std::vector<Vec2> uvs;
     FaceList face_normals, face_uvs;
+    // OBJ materials: the files of its mtllib statements (as written), the names of its usemtl
+    // statements and, per face, the index of the name in force (-1: none). Empty otherwise.
+    std::vector<std::string> mtllibs, material_names;
+    std::vector<int> face_material;
     std::vector<std::string> warnings;  // tolerated oddities, e.g. content after the declared faces
 };
 
@@ -87,7 +91,16 @@ Result<MeshSoup> read_mesh_soup(const std::string& path);
 // mapped by `transform` first (normals by its inverse transpose), so that planarity is decided
 // on the coordinates the scene keeps.
 struct Scene;
-void add_soup(Scene& scene, const MeshSoup& m, int id_base, int material, int object, const Mat4& transform);
+// `face_material`, when given, is the scene material of each face instead of `material`.
+void add_soup(Scene& scene, const MeshSoup& m, int id_base, int material, int object, const Mat4& transform,
+              const std::vector<int>* face_material = nullptr);
+
+// The OBJ's materials (its mtllib files, read relative to the OBJ's folder: newmtl, Kd, Ns, d, Tr,
+// map_Kd with its -clamp option) added to `scene` with their PNG textures; `face_material` gets
+// the scene material of each face (the default one before any usemtl). A malformed MTL file, a
+// missing or unreadable texture is an error naming it; a missing MTL file and a usemtl name no
+// MTL file defines are warnings (the default material).
+Status add_obj_materials(Scene& scene, const MeshSoup& m, const std::string& obj_path, std::vector<int>& face_material);
 
 // The whole content of a file; the error names the file and says why it could not be read.
 Result<std::string> read_file_bytes(const std::string& path);

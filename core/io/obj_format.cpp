@@ -1,6 +1,7 @@
 // Wavefront OBJ reader: "v x y z [w | r g b]", "vt u [v [w]]", "vn x y z", "f a[/t][/n] ..." with
-// 1-based or negative (relative) indices; the other statements of the format (o, g, s, usemtl,
-// mtllib, l, p, curves and surfaces, ...) are ignored, and so is an unknown statement after the
+// 1-based or negative (relative) indices, "mtllib file ..." and "usemtl name" (the material of the
+// faces that follow, resolved by mtl_format.cpp); the other statements of the format (o, g, s,
+// l, p, curves and surfaces, ...) are ignored, and so is an unknown statement after the
 // first one. A file whose first statement is not an OBJ statement (random bytes, a binary file
 // renamed), or that has no statement at all, is not an OBJ file: an error. OpenMesh's OBJ reader
 // removes repeated vertices from a face, drops the faces left with fewer than 3 (so later face
@@ -72,6 +73,8 @@ Result<MeshSoup> parse_obj(const std::string& path, std::string_view text) {
     }
     std::string_view tok;
     bool first = true;
+    int material = -1;  // index into m.material_names of the usemtl in force
+    std::vector<int> face_material;
 
     while (sc.next(tok)) {
         const int line = sc.line();
@@ -96,6 +99,13 @@ Result<MeshSoup> parse_obj(const std::string& path, std::string_view text) {
             if (is_v) m.points.emplace_back(c[0], c[1], c[2]);
             else if (is_vn) m.normals.emplace_back(c[0], c[1], c[2]);
             else m.uvs.emplace_back(c[0], c[1]);
+        } else if (tok == "mtllib") {
+            while (sc.next_on_line(tok)) m.mtllibs.emplace_back(tok);
+        } else if (tok == "usemtl") {
+            if (!sc.next_on_line(tok)) return fail(line, "usemtl without a material name");
+            const auto it = std::find(m.material_names.begin(), m.material_names.end(), tok);
+            material = int(it - m.material_names.begin());
+            if (it == m.material_names.end()) m.material_names.emplace_back(tok);
         } else if (tok == "f" || tok == "fo") {
             while (sc.next_on_line(tok)) {
                 Corner c;
@@ -119,6 +129,7 @@ Result<MeshSoup> parse_obj(const std::string& path, std::string_view text) {
             }
             starts.push_back(corners.size());
             lines.push_back(line);
+            face_material.push_back(material);
             if (lines.size() >= kMaxElements) return fail(line, "more than " + std::to_string(kMaxElements) + " faces");
         }
         sc.skip_line();
@@ -155,6 +166,7 @@ Result<MeshSoup> parse_obj(const std::string& path, std::string_view text) {
         m.face_uvs.end_face();
         m.face_normals.end_face();
     }
+    if (!m.material_names.empty()) m.face_material = std::move(face_material);
     return m;
 }
 

@@ -2,6 +2,7 @@
 // polygons with holes, per-object transform lists, materials by name, lights, ambient,
 // background, and the camera as look-at or as the classic viewing parameters). Every error names
 // the file; syntax errors give the line; unknown keys and wrong types give the JSON path.
+#include "core/io/image.hpp"
 #include "core/io/io.hpp"
 #include "core/io/mesh_soup.hpp"
 #include "core/io/internal/scene_checks.hpp"
@@ -82,7 +83,7 @@ void size2(const json& j, const std::string& where, int& w, int& h) {
 }
 
 Material material(const std::string& name, const json& j, const std::string& where) {
-    only_keys(j, where, {"color", "ka", "kd", "ks", "n", "kt"});
+    only_keys(j, where, {"color", "ka", "kd", "ks", "n", "kt", "texture", "texture_wrap", "texture_linear"});
     Material m;
     m.name = name;
     if (j.contains("color")) m.color = rgb(j["color"], where + ".color");
@@ -248,7 +249,30 @@ Result<Scene> load_scene_file(const std::string& path) {
             const json& ms = doc["materials"];
             if (!ms.is_object()) bad("materials", "expected an object {\"name\": {...}, ...}");
             for (auto it = ms.begin(); it != ms.end(); ++it) {
-                Material m = material(it.key(), it.value(), "materials." + it.key());
+                const std::string mw = "materials." + it.key();
+                Material m = material(it.key(), it.value(), mw);
+                if (it.value().contains("texture")) {  // a PNG, relative to the scene file's folder
+                    std::filesystem::path tp = str(it.value()["texture"], mw + ".texture");
+                    if (tp.is_relative()) tp = dir / tp;
+                    TextureWrap wrap = TextureWrap::repeat;
+                    if (it.value().contains("texture_wrap")) {
+                        const std::string w = str(it.value()["texture_wrap"], mw + ".texture_wrap");
+                        if (w != "repeat" && w != "clamp") bad(mw + ".texture_wrap", "expected 'repeat' or 'clamp'");
+                        wrap = w == "clamp" ? TextureWrap::clamp : TextureWrap::repeat;
+                    }
+                    const bool linear = it.value().contains("texture_linear") &&
+                                        boolean(it.value()["texture_linear"], mw + ".texture_linear");
+                    auto tex = load_texture(tp.string(), linear, wrap);
+                    if (!tex) {
+                        Error e = tex.error();
+                        e.message += " (texture of " + mw + " in " + path + ")";
+                        return e;
+                    }
+                    m.texture = int(scene.textures.size());
+                    scene.textures.push_back(*tex);
+                } else if (it.value().contains("texture_wrap") || it.value().contains("texture_linear")) {
+                    bad(mw, "texture_wrap and texture_linear need a 'texture'");
+                }
                 if (it.key() == "default") {
                     scene.materials[0] = m;
                 } else {
@@ -305,7 +329,7 @@ Result<Scene> load_scene_file(const std::string& path) {
                 if (!ps.is_array()) bad(where + ".polygons", "expected a list of polygons");
                 for (size_t p = 0; p < ps.size(); ++p) {
                     const std::string pw = where + ".polygons[" + std::to_string(p) + "]";
-                    only_keys(ps[p], pw, {"rings", "material"});
+                    only_keys(ps[p], pw, {"rings", "material", "uv"});
                     if (!ps[p].contains("rings")) bad(pw, "a polygon needs 'rings' (outer boundary, then holes)");
                     const json& rs = ps[p]["rings"];
                     if (!rs.is_array() || rs.empty()) bad(pw + ".rings", "expected a non-empty list of rings");
@@ -313,8 +337,26 @@ Result<Scene> load_scene_file(const std::string& path) {
                     for (size_t r = 0; r < rs.size(); ++r)
                         rings.push_back(ring(rs[r], pw + ".rings[" + std::to_string(r) + "]", obj.transform));
                     const int pm = ps[p].contains("material") ? mat(ps[p]["material"], pw + ".material") : om;
+                    // Texture coordinates: [u, v] per vertex, rings of the shape of 'rings'.
+                    std::vector<std::vector<Vec2>> uvs;
+                    if (ps[p].contains("uv")) {
+                        const json& us = ps[p]["uv"];
+                        const std::string uw = pw + ".uv";
+                        if (!us.is_array() || us.size() != rings.size()) bad(uw, "expected one list of [u, v] per ring");
+                        for (size_t r = 0; r < us.size(); ++r) {
+                            const std::string rw = uw + "[" + std::to_string(r) + "]";
+                            if (!us[r].is_array() || us[r].size() != rings[r].size())
+                                bad(rw, "expected " + std::to_string(rings[r].size()) + " [u, v] pairs (one per vertex)");
+                            uvs.emplace_back();
+                            for (size_t k = 0; k < us[r].size(); ++k) {
+                                const std::string kw = rw + "[" + std::to_string(k) + "]";
+                                if (!us[r][k].is_array() || us[r][k].size() != 2) bad(kw, "expected [u, v]");
+                                uvs.back().emplace_back(num(us[r][k][0], kw + "[0]"), num(us[r][k][1], kw + "[1]"));
+                            }
+                        }
+                    }
                     scene.report.input_vertices += [&] { size_t n = 0; for (auto& r : rings) n += r.size(); return n; }();
-                    add_face(scene, next_id++, std::move(rings), pm, oi);
+                    add_face(scene, next_id++, std::move(rings), pm, oi, {}, std::move(uvs));
                 }
             }
             obj.facet_count = scene.facets.size() - obj.first_facet;
