@@ -5,6 +5,7 @@
 #include "core/exact/pipeline.hpp"
 #include "core/samples.hpp"
 #include "core/shading.hpp"
+#include "core/zbuffer.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -65,7 +66,7 @@ bool CheckReport::pass() const {
         if (!r.error.empty() || r.real > 0 || r.shadow_differing > 0) return false;
     for (const CoverageResult& c : coverage)
         if (c.differing > 0) return false;
-    return true;
+    return texture_id_differences <= 0;
 }
 
 Result<CheckPlan> plan_check(const CheckSettings& s) {
@@ -150,6 +151,15 @@ Result<CheckReport> run_check(const CheckPlan& plan, const Scene& scene, const s
     if (!zb) return Error{"", 0, "zbuffer: " + ref.error};
     const ProjectedScene proj = project_scene(ctx);
     const DepthTieRule rule(scene, proj);
+    if (ctx.textured()) {  // the ids without the textures: the same samples
+        Scene plain = scene;
+        for (Material& m : plain.materials) m.texture = -1;
+        RenderContext pctx(plain, *cam, ShadingMode::flat);
+        Stats st;
+        const SampleImage p = render_zbuffer(pctx, st, plan.settings.threads);
+        rep.texture_id_differences = 0;
+        for (size_t k = 0; k < p.id.size() && k < zb->id.size(); ++k) rep.texture_id_differences += p.id[k] != zb->id[k];
+    }
 
     std::vector<AlgoResult> results;
     for (const std::string& name : plan.algos) {
@@ -231,6 +241,7 @@ Stats check_json(const CheckReport& rep, const std::string& input) {
     j["size"] = {rep.width, rep.height};
     j["samples"] = size_t(rep.width) * rep.height;
     j["facets"] = rep.facets;
+    if (rep.texture_id_differences >= 0) j["texture_id_differences"] = rep.texture_id_differences;
     j["reference"] = {{"name", "zbuffer"}, {"seconds", rep.reference.seconds}};
     j["tie_rule"] = "core/depth_tie.hpp: exact ndc depth on the projected facets' planes, rational arithmetic";
     j["shadows"] = rep.shadows ? (rep.shadow_method == ShadowMethod::map ? "map" : "volume") : "none";

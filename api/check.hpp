@@ -96,6 +96,9 @@ struct CheckReport {
     double exact_reference_seconds = 0;
     std::vector<CoverageResult> coverage;
     bool has_exact = false;
+    // With textures: the samples whose z-buffer id differs between the scene and the scene with
+    // its textures removed (textures change colours only: 0); -1 when the scene has none.
+    long long texture_id_differences = -1;
     bool pass() const;
 };
 

@@ -87,6 +87,8 @@ int cmd_check(const CheckArgs& a) {
             std::printf("  %-12s %10.3f %zu differing, max difference %.3g px^2\n", c.name.c_str(), c.seconds, c.differing,
                         c.max_diff);
     }
+    if (rep.texture_id_differences >= 0)
+        std::printf("textures: %lld samples whose id differs without them\n", rep.texture_id_differences);
     std::printf("check: %s (%zu facets, %dx%d samples)\n", failed ? "FAIL" : "pass", rep.facets, rep.width, rep.height);
     if (!a.json.empty()) {
         const Status s = write_file_atomic(a.json, check_json(rep, a.input).dump(2) + "\n");
