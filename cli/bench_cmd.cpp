@@ -146,12 +146,13 @@ int cmd_bench(const BenchArgs& a) {
     if (a.scenes.empty()) {
         std::vector<std::pair<std::string, std::vector<int>>> gens =
             a.quick ? std::vector<std::pair<std::string, std::vector<int>>>{{"soup", {100, 1000}}, {"quads", {8, 24}},
-                                                                            {"holes", {16, 128}}, {"terrain", {16, 48}},
+                                                                            {"holes", {16, 128}}, {"terrain", {16, 48}}, {"textured", {48}},
                                                                             {"icosphere", {2, 4}}, {"bumpy", {2000}}}
                     : std::vector<std::pair<std::string, std::vector<int>>>{{"soup", {100, 1000, 10000}},
                                                                             {"quads", {8, 32, 96}},
                                                                             {"holes", {16, 256, 2048}},
                                                                             {"terrain", {16, 64, 192}},
+                                                                            {"textured", {64}},
                                                                             {"icosphere", {2, 4, 6}},
                                                                             {"sphere", {16, 64}},
                                                                             {"bumpy", {10000, 100000}}};

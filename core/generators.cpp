@@ -244,12 +244,37 @@ Scene terrain(int n, unsigned seed) {
     return sc;
 }
 
+TexturePtr checkerboard(int n, int squares) {
+    std::vector<Vec3> t(size_t(n) * n);
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) t[size_t(j) * n + i] = Vec3(((i * squares / n) + (j * squares / n)) % 2);
+    return std::make_shared<Texture>("checkerboard", n, n, std::move(t));
+}
+
+Scene textured_terrain(int n, unsigned seed) {
+    Scene s = terrain(n, seed);
+    s.textures.push_back(checkerboard(256, 16));
+    Material m;
+    m.name = "checkerboard";
+    m.texture = 0;
+    m.color = Vec3(1);
+    s.materials.push_back(m);
+    for (Facet& f : s.facets) {
+        f.material = int(s.materials.size()) - 1;
+        f.uvs.assign(f.rings.size(), {});
+        for (size_t r = 0; r < f.rings.size(); ++r)
+            for (const Vec3& p : f.rings[r]) f.uvs[r].push_back(Vec2(p.x, p.y) * 2.0);
+    }
+    return s;
+}
+
 Generated generate(const std::string& kind, int size, unsigned seed) {
     Generated g{kind + ":" + std::to_string(size), {}};
     if (kind == "soup") g.scene = random_triangles(size, seed);
     else if (kind == "quads") g.scene = piercing_quads(size);
     else if (kind == "holes") g.scene = holey_facets(size);
     else if (kind == "terrain") g.scene = terrain(size, seed);
+    else if (kind == "textured") g.scene = textured_terrain(size, seed);
     else if (kind == "sphere") g.scene = uv_sphere(size);
     else if (kind == "icosphere") g.scene = icosphere(size);
     else if (kind == "bumpy") g.scene = bumpy_sphere(size, seed);

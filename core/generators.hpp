@@ -47,8 +47,14 @@ Scene holey_facets(int holes, int spikes = 24);
 // A height field over an n x n grid of [-1, 1]^2 (two triangles per cell), smooth hills plus noise.
 Scene terrain(int n, unsigned seed);
 
-// A generated scene by name, for `avis bench`: soup, quads, holes, terrain, sphere, icosphere,
-// bumpy, with `size` the generator's size parameter (triangles, grid side, holes, grid side,
+// A checkerboard texture of n x n texels and `squares` x `squares` squares (black and white).
+TexturePtr checkerboard(int n, int squares);
+
+// terrain(n, seed) textured: uv = (x, y) * 2 (repeat) on a 256 x 256 checkerboard of 16 squares.
+Scene textured_terrain(int n, unsigned seed);
+
+// A generated scene by name, for `avis bench`: soup, quads, holes, terrain, textured (terrain),
+// sphere, icosphere, bumpy, with `size` the generator's size parameter (triangles, grid side, holes, grid side,
 // segments, level, about that many triangles).
 struct Generated {
     std::string name;  // e.g. "soup:1000"
