@@ -11,6 +11,9 @@ target_link_libraries(scanline_bench PRIVATE avis_scanline avis_bsp avis_core)
 add_executable(exact_bench exact_bench.cpp)
 target_link_libraries(exact_bench PRIVATE avis_bsp avis_core)
 
+add_executable(texture_bench texture_bench.cpp)
+target_link_libraries(texture_bench PRIVATE avis_core)
+
 add_executable(shadow_bench shadow_bench.cpp)
 target_link_libraries(shadow_bench PRIVATE avis_shadowvol avis_bsp avis_scanline avis_core)
 
