@@ -30,7 +30,7 @@ install_missing "${packages[@]}"
 [ -f "$DATA/bunny00.off" ] || { echo "benchmarks: no bunny00.off in $DATA" >&2; exit 1; }
 
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DAVIS_BENCH_PEERS=ON -DAVIS_TESTS=OFF >/dev/null
-cmake --build "$BUILD_DIR" -j"$(nproc)" --target avis peers_bench shadow_bench bsp_bench exact_bench
+cmake --build "$BUILD_DIR" -j"$(nproc)" --target avis peers_bench shadow_bench bsp_bench exact_bench texture_bench
 B=$BUILD_DIR
 mkdir -p "$OUT"
 rm -f "$OUT"/*.json "$OUT"/*.csv "$OUT"/commands.tsv
@@ -104,6 +104,8 @@ for m in $FAMILY_MESHES; do
         --threads "$THREADS" --stats "$OUT/family_${m}_exact_${a}.json" -o "$OUT/family.png" --quiet
   done
 done
+
+run texture.json "$B/bench/texture_bench" --size 320x200 --texture 256
 
 python3 - "$OUT" "$BUILD_DIR" "$DOC" "$QUICK" <<'EOF'
 import csv, json, os, re, sys
@@ -398,6 +400,34 @@ if fam:
                   fmt(ew.get("render", {}).get("warnock_exact", {}).get("windows_per_pixel"))])
     md.append(table(["mesh", "facets", "zbuffer (s)", "warnock (s)", "windows / px", "depthsort (s)", "splits / piece",
                      "swaps", "cycles", "exact tiles (s)", "exact bsp (s)", "exact warnock (s)", "exact windows / px"], t) + "\n")
+
+# Texture filters.
+tx = load("texture.json")
+if tx:
+    md.append("## Texture filters\n")
+    md.append("`texture_bench`: a %d^2 checkerboard (%d x %d squares, repeat) on a plane receding to the horizon, "
+              "and the same plane turned by 35 degrees about the vertical, at 320x200, rendered by the z-buffer with "
+              "each `--texture-filter` (colour = texture value). Error per pixel against `exact` (the mean of the "
+              "nearest-texel texture over the pixel's square, in screen space), RMS over channels, for the pixels "
+              "wholly on the plane, in bands of the compression rate C = max(Cu, Cv) (texels per pixel, grows with "
+              "the distance). Cost: the filter alone per pixel (uv and footprint from the facet's map), fastest of 5 "
+              "passes; memory of each prefiltered structure (doubles).\n" % (tx["texture"]["size"], tx["texture"]["checks"], tx["texture"]["checks"]))
+    md.append(about("texture.json", tx.get("machine")))
+    for sc in tx["scenes"]:
+        bands = [b["band"] for b in sc["bands"]]
+        md.append("### %s\n" % sc["scene"])
+        rows = [["pixels", ""] + [str(b["pixels"]) for b in sc["bands"]]]
+        for f in sc["error_vs_exact"]:
+            rows.append([f["filter"], "%.4f / %.3f" % (f["rmse"], f["max"])] + ["%.4f" % b["rmse"] for b in f["bands"]])
+        md.append(table(["filter", "RMSE / max, all"] + ["RMSE C " + b for b in bands], rows))
+        e = sc["exact_vs_supersampling_64"]
+        md.append("`exact` against 64x64 supersampling with nearest texels on %d pixels: mean %.4f, max %.4f.\n"
+                  % (e["pixels"], e["mean_rms_channel_error"], e["max_rms_channel_error"]))
+        md.append(table(["filter", "ns per pixel", "whole render (s)"],
+                        [[c["filter"], "%.0f" % c["ns_per_pixel"], "%.3f" % c["render_seconds"]] for c in sc["cost"]]))
+    t = tx["texture"]
+    md.append(table(["structure", "bytes", "x base"], [[k, t[k + "_bytes"], "%.2f" % (t[k + "_bytes"] / t["base_bytes"])]
+                                                       for k in ["base", "mipmap", "ripmap", "sat"]]))
 
 history = ""
 if os.path.exists(doc):
