@@ -1,5 +1,5 @@
 // demo_scene: the built-in scene `avis render` draws with no input. It shows the pipeline off:
-// a checkered floor, a cube turned about y, an L-shaped concave plate with a square hole, two
+// a floor of 16 tiles textured with one mip-mapped checkerboard (16 x 16 squares over the floor), a cube turned about y, an L-shaped concave plate with a square hole, two
 // triangles that pierce each other, a half-transparent glass pane (Kt = 0.5) in front of the
 // cube, shiny materials for Phong highlights (one on the floor), two point lights and a directional light.
 // Every facet is exactly planar (rotations about y keep vertical faces exact rectangles).
@@ -35,8 +35,14 @@ void end_object(Scene& s) { s.objects.back().facet_count = s.facets.size() - s.o
 
 Scene demo_scene() {
     Scene s;
-    const int light_tile = add_material(s, "floor-light", {0.85, 0.85, 0.8}, 0.2, 0.7, 0.6, 40, 1);
-    const int dark_tile = add_material(s, "floor-dark", {0.25, 0.28, 0.32}, 0.2, 0.7, 0.6, 40, 1);
+    const int floor = add_material(s, "floor", {0.85, 0.85, 0.8}, 0.2, 0.7, 0.6, 40, 1);
+    {  // 256 x 256 texels, squares of 16: light (1) and dark (0.3), linear
+        std::vector<Vec3> t(256 * 256);
+        for (int j = 0; j < 256; ++j)
+            for (int i = 0; i < 256; ++i) t[size_t(j) * 256 + i] = Vec3((i / 16 + j / 16) % 2 ? 0.3 : 1.0);
+        s.textures.push_back(std::make_shared<Texture>("checkerboard", 256, 256, std::move(t)));
+        s.materials[size_t(floor)].texture = 0;
+    }
     const int red = add_material(s, "red-plastic", {0.85, 0.15, 0.1}, 0.15, 0.7, 0.6, 64, 1);
     const int gold = add_material(s, "gold", {0.95, 0.7, 0.2}, 0.15, 0.6, 0.8, 48, 1);
     const int green = add_material(s, "green", {0.2, 0.75, 0.3}, 0.15, 0.75, 0.4, 32, 1);
@@ -44,13 +50,16 @@ Scene demo_scene() {
     const int glass = add_material(s, "glass", {0.6, 0.8, 1.0}, 0.1, 0.3, 0.9, 96, 0.5);
     int id = 0;
 
-    // Floor: 4 x 4 tiles of side 2 on y = 0, facing up (counter-clockwise seen from +y).
+    // Floor: 4 x 4 tiles of side 2 on y = 0, facing up (counter-clockwise seen from +y), uv =
+    // ((x + 4) / 8, (z + 4) / 8): the texture once over the floor.
     int o = begin_object(s, "floor");
     for (int i = 0; i < 4; ++i)
         for (int k = 0; k < 4; ++k) {
             const double x0 = -4 + 2 * i, z0 = -4 + 2 * k;
-            add_face(s, id++, {{{x0, 0, z0}, {x0, 0, z0 + 2}, {x0 + 2, 0, z0 + 2}, {x0 + 2, 0, z0}}},
-                     (i + k) % 2 ? dark_tile : light_tile, o);
+            Ring3 r{{x0, 0, z0}, {x0, 0, z0 + 2}, {x0 + 2, 0, z0 + 2}, {x0 + 2, 0, z0}};
+            std::vector<Vec2> uv;
+            for (const Vec3& p : r) uv.push_back(Vec2(p.x + 4, p.z + 4) / 8.0);
+            add_face(s, id++, {r}, floor, o, {}, {uv});
         }
     end_object(s);
 
