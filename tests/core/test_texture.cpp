@@ -1,5 +1,6 @@
 // Texture mapping: the inverse mapping against a closed-form plane, each filter's level choice
 // and weights, wrap modes, the exact reference, and rendering (ids unchanged by textures).
+#include "core/exact/exact_render.hpp"
 #include "core/fill.hpp"
 #include "core/io/image.hpp"
 #include "core/render.hpp"
@@ -7,6 +8,7 @@
 #include "core/texture.hpp"
 #include "core/zbuffer.hpp"
 #include "io_test_util.hpp"
+#include "scanline/scanline.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -262,4 +264,34 @@ TEST_CASE("PNG textures: sRGB decoded to linear, v = 0 at the bottom row; bad fi
     auto bad = load_texture(junk);
     REQUIRE(!bad.ok());
     CHECK_THAT(bad.error().what(), Catch::Contains("junk.png"));
+}
+
+TEST_CASE("--aa exact: the texture over each exact visible piece", "[texture][exact]") {
+    Scene s = textured_plane();
+    const Camera cam = grazing_camera(s);
+    RenderContext ctx(s, cam, ShadingMode::flat);
+    Stats st;
+    const VisibleMap map = scanline_exact_map(ctx, st);
+    const Texture& tex = *s.textures[0];
+    const UvMap& uvm = ctx.uv_map(0);
+    ctx.set_texture_filter(TextureFilter::exact);
+    const Frame fr = render_exact(map, ctx, 1);
+    int whole = 0, split = 0;
+    for (int y = 0; y < cam.height; ++y)
+        for (int x = 0; x < cam.width; ++x) {
+            const size_t p = size_t(y) * cam.width + x;
+            if (map.begin(p) + 1 != map.end(p)) continue;  // one region: all of the pixel, or a part of it
+            const VisibleRegion& r = map.regions[map.begin(p)];
+            Ring2 ring;
+            map.ring(p, r, ring);
+            // Lit by the ambient term only: the colour is the texture's mean over the piece, times
+            // ka Ia (the piece's own area weights it; the background fills the rest).
+            const double a = map.area(p, r);
+            const Vec3 expect = tex.exact_mean(uvm, ring) * s.materials[1].ka * a;
+            const float* c = fr.color.at(x, y);
+            CHECK(std::abs(c[0] - expect.x) < 1e-6);
+            ++(a == 1 ? whole : split);
+        }
+    CHECK(whole > 100);
+    CHECK(split > 10);
 }
