@@ -168,7 +168,7 @@ py::array vector_array(std::vector<T>&& v, std::vector<py::ssize_t> shape) {
 // The flags of avis render from the keyword arguments (see the docstring of avis.render).
 RenderSettings settings_from(const py::kwargs& kw, bool exact_only) {
     RenderSettings s;
-    static const char* known[] = {"size", "eye", "target", "up", "fov", "ortho", "algo", "aa", "shading", "lights",
+    static const char* known[] = {"size", "eye", "target", "up", "fov", "ortho", "algo", "aa", "shading", "texture_filter", "lights",
                                   "shadows", "shadow_bias", "shadow_map_size", "threads", "bsp_heuristic", "seed",
                                   "cull_back_faces"};
     for (const auto& [k, v] : kw) {
@@ -203,6 +203,8 @@ RenderSettings settings_from(const py::kwargs& kw, bool exact_only) {
             s.aa = v.cast<std::string>();
         } else if (key == "shading") {
             s.shading = v.cast<std::string>();
+        } else if (key == "texture_filter") {
+            s.texture_filter = v.cast<std::string>();
         } else if (key == "lights") {
             for (const py::handle& l : v.cast<py::sequence>()) s.lights.push_back(flag_text(l, "--light"));
         } else if (key == "shadows") {
@@ -268,6 +270,7 @@ flags of `avis render`, with the same defaults and checks:
   size=(W, H) or 'WxH', eye, target, up (3 numbers or 'X,Y,Z'), fov (degrees), ortho (bool),
   algo (zbuffer, raycast, scanline, scanline-zbuf, bsp, warnock, depthsort, tiles),
   aa ('none', 'ssaa:N', 'bartlett:N', 'exact'), shading ('flat', 'gouraud', 'phong'),
+  texture_filter ('none', 'bilinear', 'mipmap', 'ripmap', 'sat', 'exact'),
   lights (a list of (X, Y, Z[, I])), shadows ('none', 'volume', 'map'), shadow_bias,
   shadow_map_size, threads, bsp_heuristic, seed, cull_back_faces.
 Returns a dict of NumPy arrays, row 0 at the top: 'color' (H, W, 3) float32 linear RGB, 'alpha'

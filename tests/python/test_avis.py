@@ -162,11 +162,15 @@ def test_load_and_demo():
     d = avis.render(size=(32, 24))  # the demo scene
     assert d["alpha"].sum() > 100
     assert avis.render(avis.demo(), size=(32, 24))["ids"].tolist() == d["ids"].tolist()
+    # The demo's floor is textured: every filter keeps the ids.
+    for f in ("none", "bilinear", "mipmap", "ripmap", "sat", "exact"):
+        assert avis.render(size=(32, 24), texture_filter=f)["ids"].tolist() == d["ids"].tolist()
 
 
 def test_errors_have_the_cli_messages():
     assert raises(avis.render, aa="bogus") == cli_error("render", "--aa", "bogus")
     assert raises(avis.render, shading="toon") == cli_error("render", "--shading", "toon")
+    assert raises(avis.render, texture_filter="trilinear") == cli_error("render", "--texture-filter", "trilinear")
     assert raises(avis.render, eye=(0, float("nan"), 1)) == cli_error("render", "--eye", "0,nan,1")
     assert raises(avis.render, size=(0, 10)) == cli_error("render", "--size", "0x10")
     assert raises(avis.render, algo="tiles") == cli_error("render", "--algo", "tiles")
