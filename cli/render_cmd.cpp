@@ -78,6 +78,7 @@ int cmd_render(const RenderArgs& a) {
     stats["algorithm"] = plan->algo;
     stats["aa"] = plan->aa.str();
     stats["shading"] = a.shading;
+    stats["texture_filter"] = a.texture_filter;
     stats["threads"] = a.threads;
     stats["shadows"] = a.shadows;
     stats["time"] = Stats::object();

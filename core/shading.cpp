@@ -115,10 +115,10 @@ RenderContext::RenderContext(const Scene& scene, const Camera& cam, ShadingMode 
         flat_.resize(n);
         flat_at_.resize(n);
     }
-    uvmap_.resize(n);
+    if (!scene.textures.empty()) uvmap_.resize(n);  // untextured scenes pay nothing
     for (size_t i = 0; i < n; ++i) {
         const Facet& f = scene.facets[i];
-        if (texture(int(i))) {
+        if (!uvmap_.empty() && texture(int(i))) {
             uvmap_[i] = facet_uv_map(f, cam);
             textured_ = true;
         }
@@ -145,6 +145,11 @@ const Texture* RenderContext::texture(int facet) const {
     const int t = material(facet).texture;
     if (f.uvs.empty() || t < 0 || size_t(t) >= scene_.textures.size()) return nullptr;
     return scene_.textures[size_t(t)].get();
+}
+
+const UvMap& RenderContext::uv_map(int facet) const {
+    static const UvMap none;
+    return size_t(facet) < uvmap_.size() ? uvmap_[size_t(facet)] : none;
 }
 
 Vec3 RenderContext::texture_color(int facet, const Vec2& uv, const Vec2& at) const {

@@ -73,7 +73,7 @@ public:
     // projective map from raster points to its (u, v) (exact for uv affine on the facet's plane,
     // as on triangles: built from three well-spread vertices of the outer ring).
     const Texture* texture(int facet) const;
-    const UvMap& uv_map(int facet) const { return uvmap_[size_t(facet)]; }
+    const UvMap& uv_map(int facet) const;
     // The facet's texture colour at a sample at raster point `at` with texture coordinates `uv`.
     Vec3 texture_color(int facet, const Vec2& uv, const Vec2& at) const;
     // The same over an exact visible piece (raster ring `piece` in one pixel, `uv` at its

@@ -266,7 +266,7 @@ TEST_CASE("PNG textures: sRGB decoded to linear, v = 0 at the bottom row; bad fi
     CHECK_THAT(bad.error().what(), Catch::Contains("junk.png"));
 }
 
-TEST_CASE("--aa exact: the texture over each exact visible piece", "[texture][exact]") {
+TEST_CASE("exact coverage (aa exact): the texture over each exact visible piece", "[texture][exact]") {
     Scene s = textured_plane();
     const Camera cam = grazing_camera(s);
     RenderContext ctx(s, cam, ShadingMode::flat);
