@@ -91,10 +91,12 @@ long long shade_visible(const RenderContext& ctx, const ProjectedScene& proj, co
             for (int f : proj.opaque) {
                 if (!won[size_t(f)] || !proj.in_rows(f, y0, y1)) continue;
                 const int id = proj.facets[f].id;
+                const bool textured = ctx.textured() && ctx.texture(f);
                 fill(proj.facets[f], W, y0, y1, [&](int i, int j, double, const Attr& a) {
                     const size_t k = size_t(j - row0) * W + i;
                     if (winner[k] != f) return;
-                    img.color[k] = ctx.shade(f, a, Vec2(i + 0.5, j + 0.5), shadow ? (*shadow)[k] : 0u);
+                    const uint32_t mask = shadow ? (*shadow)[k] : 0u;
+                    img.color[k] = textured ? ctx.shade(f, a, Vec2(i + 0.5, j + 0.5), mask) : ctx.color(f, a, mask);
                     img.id[k] = id;
                     img.cover[k] = 1;
                 });
