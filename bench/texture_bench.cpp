@@ -164,6 +164,7 @@ json measure(const std::string& name, const Scene& scene, const Camera& cam, con
     // The filter alone per textured pixel (uv and Jacobian from the map, as shading does).
     json cost = json::array();
     for (size_t k = 0; k < std::size(kFilters); ++k) {
+        ctx.set_texture_filter(kFilters[k]);
         double best = INFINITY;  // the fastest of 5 passes
         Vec3 sink(0);
         long long n = 0;
@@ -182,7 +183,6 @@ json measure(const std::string& name, const Scene& scene, const Camera& cam, con
         cost.push_back({{"filter", texture_filter_name(kFilters[k])},
                         {"ns_per_pixel", n ? best / double(n) * 1e9 : 0.0},
                         {"render_seconds", seconds[k]}});
-        if (k + 1 < std::size(kFilters)) ctx.set_texture_filter(kFilters[k + 1]);
     }
     out["cost"] = cost;
     return out;
