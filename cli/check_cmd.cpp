@@ -100,6 +100,9 @@ int cmd_check(const CheckArgs& a) {
                     "z-buffer samples differing from object: volume %zu, map %zu\n",
                     m.seconds, m.area_differing, m.area_max_diff, m.samples_volume_vs_object, m.samples_map_vs_object);
     }
+    failed = failed || rep.texture_id_differences > 0;
+    if (rep.texture_id_differences >= 0)
+        std::printf("textures: %lld samples whose id differs without them\n", rep.texture_id_differences);
     std::printf("check: %s (%zu facets, %dx%d samples)\n", failed ? "FAIL" : "pass", rep.facets, rep.width, rep.height);
     if (!a.json.empty()) {
         const Status s = write_file_atomic(a.json, check_json(rep, a.input).dump(2) + "\n");
