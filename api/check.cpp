@@ -7,7 +7,6 @@
 #include "core/exact/pipeline.hpp"
 #include "core/samples.hpp"
 #include "core/shading.hpp"
-#include "core/zbuffer.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -219,24 +218,28 @@ Result<CheckReport> run_check(const CheckPlan& plan, const Scene& scene, const s
         }
         coverage.push_back(std::move(c));
     }
-    if (shadows && !exact_maps.empty() &&
-        (plan.shadow.method == ShadowMethod::volume || plan.shadow.method == ShadowMethod::object)) {
+    // The shadow methods against each other when object-space shadows are asked for (the
+    // default check, with the counter, does not pay the light pass).
+    if (shadows && !exact_maps.empty() && plan.shadow.method == ShadowMethod::object) {
         const auto t0 = std::chrono::steady_clock::now();
         ShadowMethodsResult& m = rep.shadow_methods;
         m.ran = true;
         Stats st;
+        std::optional<Error> failed;
         auto other = [&](ShadowMethod method) -> ShadowsPtr {
             ShadowOptions o = plan.shadow;
             o.method = method;
             auto err = std::make_shared<std::optional<Error>>();
             auto f = shadow_factory(o, err);
-            return f && *f ? (*f)(ctx, st) : nullptr;
+            ShadowsPtr made = f && *f ? (*f)(ctx, st) : nullptr;
+            if (!made && !failed) failed = !f ? f.error() : *err ? **err : Error{"", 0, "shadows: no shadow method"};
+            return made;
         };
-        const ShadowsPtr vol = plan.shadow.method == ShadowMethod::volume ? nullptr : other(ShadowMethod::volume);
-        const ShadowsPtr obj = plan.shadow.method == ShadowMethod::object ? nullptr : other(ShadowMethod::object);
+        const ShadowsPtr vol = other(ShadowMethod::volume);
         const ShadowsPtr map = other(ShadowMethod::map);
-        const Shadows& V = vol ? *vol : *ctx.shadows();
-        const Shadows& O = obj ? *obj : *ctx.shadows();
+        if (failed) return Error{"", 0, input.empty() ? failed->what() : input + ": " + failed->what()};
+        const Shadows& V = *vol;
+        const Shadows& O = *ctx.shadows();  // the plan's: object
         const VisibleMap exact = tiles_exact_map(ctx, st);
         const VisibleMap a = V.split(exact, ctx, st), b = O.split(exact, ctx, st);
         const int L = int(std::min<size_t>(ctx.lights().size(), kMaxShadowLights));
@@ -270,7 +273,7 @@ Result<CheckReport> run_check(const CheckPlan& plan, const Scene& scene, const s
             c.set_shadows(s);
             return render_zbuffer(c, st, plan.settings.threads);
         };
-        const SampleImage iv = vol ? mask(vol) : *zb, io = obj ? mask(obj) : *zb;
+        const SampleImage iv = mask(vol), &io = *zb;
         auto differ = [&](const SampleImage& x, const SampleImage& y) {
             size_t n = 0;
             for (size_t k = 0; k < x.shadow.size() && k < y.shadow.size(); ++k)

@@ -189,7 +189,7 @@ int cmd_render(const RenderArgs& a) {
     if (a.demo && !a.quiet)
         std::printf("avis: rendered the built-in demo scene to %s (%dx%d, exact coverage%s, %.2f s); render a mesh with: "
                     "avis render MESH.off -o mesh.png --aa exact --shadows volume\n",
-                    a.output.c_str(), spec.width, spec.height, plan->shadow.method == ShadowMethod::volume ? " and exact shadows" : "",
+                    a.output.c_str(), spec.width, spec.height, plan->shadow.method == ShadowMethod::volume || plan->shadow.method == ShadowMethod::object ? " and exact shadows" : "",
                     stats["time"]["total"].get<double>());
     if (!a.stats.empty()) {
         const Status s = write_json(a.stats, stats);

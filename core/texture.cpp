@@ -241,8 +241,11 @@ Vec3 Texture::box_mean(double s0, double s1, double t0, double t1) const {
 
 Vec3 Texture::sat(const Vec2& uv, const UvJacobian& J) const {
     const double s = uv.x * base_.w, t = uv.y * base_.h;
-    const double hs = std::max(0.5, 0.5 * (std::abs(J.du_dx) + std::abs(J.du_dy)) * base_.w);
-    const double ht = std::max(0.5, 0.5 * (std::abs(J.dv_dx) + std::abs(J.dv_dy)) * base_.h);
+    // A footprint wider than 2^20 texels (or unbounded: a sample near the vanishing line) is the
+    // box of 2^20 texels, the mean of the whole texture for all purposes.
+    auto half = [](double extent) { return std::isfinite(extent) ? std::clamp(extent, 0.5, 0x1p20) : 0x1p20; };
+    const double hs = half(0.5 * (std::abs(J.du_dx) + std::abs(J.du_dy)) * base_.w);
+    const double ht = half(0.5 * (std::abs(J.dv_dx) + std::abs(J.dv_dy)) * base_.h);
     return box_mean(s - hs, s + hs, t - ht, t + ht);
 }
 
@@ -269,6 +272,19 @@ Vec3 Texture::exact_mean(const UvMap& map, const std::vector<Vec2>& poly) const 
         s_lo = std::min(s_lo, s), s_hi = std::max(s_hi, s);
     }
     if (!std::isfinite(s_lo) || !std::isfinite(s_hi)) return nearest(map.uv(poly[0]));
+    // A preimage over more than 2^20 texel cells (a small far piece with tiled coordinates) is
+    // averaged as the box of its bounding rectangle (the summed-area table) instead of cell by
+    // cell, so that the cost per piece stays bounded.
+    {
+        double t_lo = INFINITY, t_hi = -INFINITY;
+        for (const Vec2& p : poly) {
+            const double t = map.uv(p).y * h;
+            t_lo = std::min(t_lo, t), t_hi = std::max(t_hi, t);
+        }
+        if (!std::isfinite(t_lo) || !std::isfinite(t_hi)) return nearest(map.uv(poly[0]));
+        if ((s_hi - s_lo + 1) * (t_hi - t_lo + 1) > 0x1p20)
+            return box_mean(s_lo, std::max(s_hi, s_lo + 0.5), t_lo, std::max(t_hi, t_lo + 0.5));
+    }
     std::vector<Vec2> a, strip, b, cell;
     Vec3 sum(0);
     double total = 0;

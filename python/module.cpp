@@ -271,7 +271,7 @@ flags of `avis render`, with the same defaults and checks:
   algo (zbuffer, raycast, scanline, scanline-zbuf, bsp, warnock, depthsort, tiles),
   aa ('none', 'ssaa:N', 'bartlett:N', 'exact'), shading ('flat', 'gouraud', 'phong'),
   texture_filter ('none', 'bilinear', 'mipmap', 'ripmap', 'sat', 'exact'),
-  lights (a list of (X, Y, Z[, I])), shadows ('none', 'volume', 'map'), shadow_bias,
+  lights (a list of (X, Y, Z[, I])), shadows ('none', 'volume', 'object', 'map'), shadow_bias,
   shadow_map_size, threads, bsp_heuristic, seed, cull_back_faces.
 Returns a dict of NumPy arrays, row 0 at the top: 'color' (H, W, 3) float32 linear RGB, 'alpha'
 (H, W) float32 covered fraction, 'ids' (H, W) int32 facet id at the pixel centre or -1, 'depth'

@@ -35,10 +35,14 @@ Result<TexturePtr> load_texture(const std::string& path, bool linear, TextureWra
         std::fclose(f);
         return Error{path, 0, "not a readable PNG texture: " + why};
     }
-    if (img.width == 0 || img.height == 0 || size_t(img.width) * img.height > (size_t(1) << 26)) {
+    // Texels are held in doubles and the pyramids round each side up to a power of two (the
+    // ripmap four times that): at most 2^24 texels after the rounding.
+    auto pow2 = [](size_t n) { size_t p = 1; while (p < n) p <<= 1; return p; };
+    if (img.width == 0 || img.height == 0 || img.width > (1u << 24) || img.height > (1u << 24) ||
+        pow2(img.width) * pow2(img.height) > (size_t(1) << 24)) {
         png_image_free(&img);
         return Error{path, 0, "texture of " + std::to_string(img.width) + " x " + std::to_string(img.height) +
-                                  " texels (at most 2^26)"};
+                                  " texels (at most 2^24, each side rounded up to a power of two)"};
     }
     img.format = PNG_FORMAT_RGB;
     std::vector<unsigned char> px(PNG_IMAGE_SIZE(img));

@@ -7,12 +7,17 @@
 #include "core/error.hpp"
 #include "core/scene.hpp"
 
+#include <cmath>
 #include <string>
 
 namespace avis {
 
 // Limits that keep a hostile header from exhausting memory.
 constexpr size_t kMaxElements = size_t(1) << 28;
+// Texture coordinates beyond this magnitude are refused: texel indices and the filters' cell
+// counts stay far inside integer range.
+constexpr double kMaxTextureCoordinate = 0x1p20;
+inline bool valid_texture_coordinate(double t) { return std::isfinite(t) && std::abs(t) <= kMaxTextureCoordinate; }
 
 // Reads a mesh file by extension (.obj .off .ply .stl .om). Faces become facets with id = the
 // 0-based face index in the file. Non-planar faces are triangulated (ear clipping on their

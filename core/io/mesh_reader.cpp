@@ -147,6 +147,10 @@ Result<Scene> load_mesh(const std::string& path) {
     if (!soup) return soup.error();
     if (soup->faces.size() > size_t(std::numeric_limits<int>::max()))
         return Error{path, 0, "too many faces for 32-bit facet ids"};
+    for (const Vec2& t : soup->uvs)
+        if (!valid_texture_coordinate(t.x) || !valid_texture_coordinate(t.y))
+            return Error{path, 0, "texture coordinate (" + std::to_string(t.x) + ", " + std::to_string(t.y) +
+                                      ") is not finite or beyond 2^20 in magnitude"};
     Scene scene;
     std::vector<int> face_material;
     if (!soup->mtllibs.empty() || !soup->material_names.empty())

@@ -352,6 +352,8 @@ Result<Scene> load_scene_file(const std::string& path) {
                                 const std::string kw = rw + "[" + std::to_string(k) + "]";
                                 if (!us[r][k].is_array() || us[r][k].size() != 2) bad(kw, "expected [u, v]");
                                 uvs.back().emplace_back(num(us[r][k][0], kw + "[0]"), num(us[r][k][1], kw + "[1]"));
+                                if (!valid_texture_coordinate(uvs.back().back().x) || !valid_texture_coordinate(uvs.back().back().y))
+                                    bad(kw, "texture coordinate beyond 2^20 in magnitude");
                             }
                         }
                     }
