@@ -2,7 +2,7 @@
 // heuristic on the libcgal demo meshes and on random triangle soups, with the fitted scaling
 // exponent of build time and fragments against the facet count. Prints JSON.
 //
-//   bsp_bench [--meshes DIR] [--max-soup N] [--heuristics h1,h2,...] [--sample N] [--sample-fraction F] [--only MESH] [--quick]
+//   bsp_bench [--meshes DIR] [--max-soup N] [--heuristics h1,h2,...] [--sample N] [--sample-fraction F] [--axis-above N] [--only MESH] [--quick]
 #include "bench/machine.hpp"
 #include "bsp/bsp.hpp"
 #include "core/io/io.hpp"
@@ -81,6 +81,7 @@ int main(int argc, char** argv) {
     bool quick = false;
     size_t sample = BspOptions{}.sample;
     double fraction = BspOptions{}.sample_fraction;
+    size_t axis_above = BspOptions{}.axis_above;
     std::string only;  // one mesh
     std::vector<std::string> heuristics{"first",          "random",         "minsplit:3",     "minsplit:5", "minsplit:10",
                                         "balanced:5:0.1", "balanced:10:0.1", "balanced:5:0.5", "balanced:5:2"};
@@ -91,13 +92,14 @@ int main(int argc, char** argv) {
         else if (a == "--quick") quick = true;
         else if (a == "--sample" && i + 1 < argc) sample = std::stoull(argv[++i]);
         else if (a == "--sample-fraction" && i + 1 < argc) fraction = std::stod(argv[++i]);
+        else if (a == "--axis-above" && i + 1 < argc) axis_above = size_t(std::stoul(argv[++i]));
         else if (a == "--only" && i + 1 < argc) only = argv[++i];
         else if (a == "--heuristics" && i + 1 < argc) {
             heuristics.clear();
             std::stringstream ss(argv[++i]);
             for (std::string h; std::getline(ss, h, ',');) heuristics.push_back(h);
         } else {
-            std::fprintf(stderr, "usage: bsp_bench [--meshes DIR] [--max-soup N] [--heuristics h,...] [--sample N] [--sample-fraction F] [--only MESH] [--quick]\n");
+            std::fprintf(stderr, "usage: bsp_bench [--meshes DIR] [--max-soup N] [--heuristics h,...] [--sample N] [--sample-fraction F] [--axis-above N] [--only MESH] [--quick]\n");
             return 2;
         }
     }
@@ -118,6 +120,7 @@ int main(int argc, char** argv) {
             if (!o) return std::fprintf(stderr, "%s\n", o.error().what().c_str()), 2;
             o->sample = sample;
             o->sample_fraction = fraction;
+            o->axis_above = axis_above;
             auto j = run(*scene, *o, quick ? 1 : 3);
             std::fprintf(stderr, "%-20s %-16s facets %7zu fragments/facet %.3f  %.3f s (cpu %.3f s)\n", m, h.c_str(),
                          scene->facets.size(), j.value("fragments_per_facet", 0.0), j.value("time_total", 0.0),
@@ -128,6 +131,7 @@ int main(int argc, char** argv) {
     BspOptions def;
     def.sample = sample;
     def.sample_fraction = fraction;
+    def.axis_above = axis_above;
     std::vector<double> ns, times, frags;
     for (size_t n = 1000; n <= max_soup; n *= 10) {
         const Scene s = soup(n, 7);

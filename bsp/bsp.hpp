@@ -55,6 +55,10 @@ struct BspOptions {
     uint64_t seed = 1;      // random, minsplit, balanced: the same seed gives the same tree
     size_t sample = 64;     // candidates are scored on max(sample, sample_fraction * n) of the
     double sample_fraction = 0;  // node's n fragments (all of them when n is smaller)
+    // A node of more than axis_above fragments (first, random excepted) is cut by an
+    // axis-aligned plane (fewest fragments straddling it, at least 30% on each side) instead of a
+    // fragment's plane: large cells first, autopartition of small ones. 0: never.
+    size_t axis_above = 128;
 
     // first | random | minsplit:K (fewest splits, then the smaller imbalance) | balanced[:K[:W]]
     // (K >= 1, W >= 0).
@@ -87,6 +91,7 @@ struct BspBuildStats {
     size_t non_planar = 0;    // facets not exactly planar: triangulated, a plane per triangle
     size_t fallback = 0;      // facets whose rings cross each other: fan-triangulated outer ring
     size_t splits = 0;        // fragments cut in two by a partition plane
+    size_t axis_planes = 0;   // axis-aligned partition planes of the large nodes (no fragment on them)
     size_t vertices = 0;      // exact vertices (input points and split vertices)
     size_t rounded_exactly = 0;  // vertices whose doubles needed exact rational rounding
     int depth_max = 0;

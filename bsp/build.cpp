@@ -1,7 +1,9 @@
 // The BSP build of the classic course (Fuchs, Kedem & Naylor 1980; course notes, "Création du
 // BSP", Créer_BSP): choose a partition polygon, cut the others by its plane into a front and a back
 // list, keep the coplanar ones at the node, and repeat on both lists. Recursion is replaced by an
-// explicit stack of tasks. Cutting follows the plane-based representation (Bernstein & Fussell
+// explicit stack of tasks. Large nodes are cut by axis-aligned planes first (a plane through a
+// big cell cuts the far side of the surface; a wall between halves of the cell cuts only the
+// facets it crosses), small ones by their fragments' planes. Cutting follows the plane-based representation (Bernstein & Fussell
 // 2009) of bsp/internal/cutter.hpp, shared with the depth sort.
 #include "bsp/bsp.hpp"
 
@@ -13,6 +15,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <random>
 #include <unordered_map>
@@ -49,8 +52,12 @@ public:
         while (!stack.empty()) {
             Task task = std::move(stack.back());
             stack.pop_back();
-            const uint32_t chosen = task.list[choose(task.list)];
-            const int32_t P = c_.frags[chosen].plane;
+            using H = BspOptions::Heuristic;
+            const bool axis = opt_.axis_above > 0 && task.list.size() > opt_.axis_above &&
+                              opt_.heuristic != H::first && opt_.heuristic != H::random;
+            int32_t P = axis ? axis_plane(task.list) : -1;
+            const uint32_t chosen = P >= 0 ? ~0u : task.list[choose(task.list)];
+            if (P < 0) P = c_.frags[chosen].plane;
             front.clear(), back.clear(), same.clear(), opposite.clear();
             c_.next_stamp();
             for (uint32_t f : task.list) {
@@ -100,6 +107,68 @@ public:
 
 private:
     using Frag = bsp::Cutter::Frag;
+    // An axis-aligned plane x_axis = x0 for a large node: along the widest axis of the fragments'
+    // vertices, the bin boundary (of 64) with the fewest fragments straddling it among those that
+    // leave at least 30% on each side; x0 strictly between two coordinates of the fragments'
+    // vertices. Its three points (x0, 0, 0), (x0, 1, 0), (x0, 0, 1) (for x; the others by
+    // rotation) are exact doubles appended to the tree's points, its normal the exact unit axis:
+    // the kernel decides every side exactly, as for a facet's plane. The doubles only choose the
+    // plane. Returns -1 when no boundary qualifies (then a fragment's plane is chosen).
+    int32_t axis_plane(const std::vector<uint32_t>& list) {
+        Bounds all;
+        boxes_.resize(list.size());
+        for (size_t i = 0; i < list.size(); ++i) {
+            const Frag& F = c_.frags[list[i]];
+            Bounds b;
+            for (uint32_t k = 0; k < F.count; ++k) b.add(t_.vfilters[c_.fv[F.first + k]].c);
+            boxes_[i] = b;
+            all.add(b.lo), all.add(b.hi);
+        }
+        const Vec3 ext = all.size();
+        const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : ext.y >= ext.z ? 1 : 2;
+        const double lo = all.lo[axis], w = ext[axis];
+        if (!(w > 0) || !std::isfinite(w)) return -1;
+        constexpr int B = 64;
+        long starts[B + 1] = {}, ends[B + 1] = {};
+        auto bin = [&](double x) { return std::clamp(int((x - lo) / w * B), 0, B - 1); };
+        for (const Bounds& b : boxes_) ++starts[bin(b.lo[axis])], ++ends[bin(b.hi[axis])];
+        // Boundary k (between bins k-1 and k): left = boxes ending before bin k, straddling = started
+        // before k and not ended before k.
+        long best = -1, best_cost = 0, begun = 0, ended = 0;
+        const long n = long(list.size());
+        for (int k = 1; k < B; ++k) {
+            begun += starts[k - 1], ended += ends[k - 1];
+            const long straddle = begun - ended, left = ended, right = n - begun;
+            if (left < 3 * n / 10 || right < 3 * n / 10) continue;
+            if (best < 0 || straddle < best_cost) best = k, best_cost = straddle;
+        }
+        if (best < 0) return -1;
+        double x0 = lo + w * double(best) / B;
+        // Strictly between two coordinates of the fragments' vertices.
+        double below = -std::numeric_limits<double>::infinity(), above = std::numeric_limits<double>::infinity();
+        for (uint32_t f : list) {
+            const Frag& F = c_.frags[f];
+            for (uint32_t k = 0; k < F.count; ++k) {
+                const double x = t_.vfilters[c_.fv[F.first + k]].c[axis];
+                if (x <= x0) below = std::max(below, x);
+                else above = std::min(above, x);
+            }
+        }
+        if (!std::isfinite(below) || !std::isfinite(above)) return -1;
+        x0 = below + (above - below) / 2;
+        if (!(x0 > below && x0 < above)) return -1;
+        Vec3 a(0), b(0), c(0);
+        a[axis] = b[axis] = c[axis] = x0;
+        b[(axis + 1) % 3] = 1;
+        c[(axis + 2) % 3] = 1;
+        const int32_t ia = int32_t(t_.points.size());
+        t_.points.push_back(a), t_.points.push_back(b), t_.points.push_back(c);
+        t_.planes.push_back({ia, ia + 1, ia + 2});
+        t_.filters.push_back(bsp::plane_filter(a, b, c));
+        ++t_.stats.axis_planes;
+        return int32_t(t_.planes.size() - 1);
+    }
+    std::vector<Bounds> boxes_;
 
     void emit(uint32_t f, int node) {
         const Frag& F = c_.frags[f];

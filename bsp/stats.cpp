@@ -10,6 +10,7 @@ Stats bsp_tree_stats(const BspTree& t) {
     const BspBuildStats& s = t.stats;
     Stats j;
     j["heuristic"] = t.options.str();
+    j["axis_above"] = t.options.axis_above;
     j["seed"] = t.options.seed;
     j["input_facets"] = s.input_facets;
     j["pieces"] = s.pieces;
@@ -18,6 +19,7 @@ Stats bsp_tree_stats(const BspTree& t) {
     j["fallback_triangulated"] = s.fallback;
     j["fragments"] = t.fragments.size();
     j["splits"] = s.splits;
+    j["axis_planes"] = s.axis_planes;
     j["fragments_per_facet"] = s.input_facets ? double(t.fragments.size()) / double(s.input_facets) : 0.0;
     j["nodes"] = t.nodes.size();
     j["depth_max"] = s.depth_max;
