@@ -74,6 +74,11 @@ run bench_peers.txt "$B/cli/avis" bench --peers "${BENCH_FLAGS[@]}" --data "$OUT
     --aa none,ssaa:2,ssaa:4 --shadows none --sizes "$SIZES" --threads "$THREADS" --out "$OUT/bench" --quiet
 # 4. Shadows: volumes and maps against no shadows per algorithm.
 run shadows.json "$B/bench/shadow_bench" --meshes "$DATA" "${SHADOW_FLAGS[@]}" --threads "$THREADS" --csv "$OUT/shadows.csv"
+# 4b. Object-space shadows: the light pass once, then the exact render per view against no shadows
+#     on bunny00 on a floor, and the light pass against facets on bumpy spheres.
+if [ "$QUICK" = 1 ]; then OBJ_FACETS=1000,10000,100000; else OBJ_FACETS=1000,10000,100000,300000; fi
+run shadows_object.json "$B/bench/shadow_bench" --meshes "$DATA" --only bunny00 --no-samples --no-bsp \
+    --exact-sizes 512,2048 --repeat 2 --threads "$THREADS" --light-pass-facets "$OBJ_FACETS"
 # 5. The BSP build per heuristic.
 run bsp.json "$B/bench/bsp_bench" --meshes "$DATA" "${BSP_FLAGS[@]}"
 # 6. Exact coverage at scale (the default producer, tiles): time against facets on closed bumpy
@@ -311,6 +316,33 @@ if sj:
         t.append(line)
     md.append(table(["mesh (facets)", "zbuffer none (s)", "volume", "map 2048", "scanline none (s)", "volume",
                      "map 2048", "bsp none (s)", "volume", "map 2048", "map size: samples differing"], t) + "\n")
+
+# Object-space shadows.
+oj = load("shadows_object.json")
+if oj:
+    md.append("## Object-space shadows\n")
+    md.append(about("shadows_object.json", oj.get("machine")) + "\n")
+    md.append("`--shadows object`: the light pass (every facet split into lit and shadowed fragments, once per "
+              "scene and lights), then per view the exact render (tiles) cut by the fragments, against the same "
+              "render without shadows; bunny00 on a floor quad, one point light, Phong, best of %s. *per view* = "
+              "(view with shadows) / (view without); *with light pass* adds the light pass to one view.\n\n"
+              % oj.get("repeat", 2))
+    t = []
+    for m in oj.get("meshes", []):
+        e = m.get("exact") or {}
+        fr = e.get("fragments", {})
+        for r in e.get("runs", []):
+            t.append(["%s (%s)" % (m["mesh"], m["facets"]), "%d^2" % r["size"], fmt(e.get("light_pass_seconds")),
+                      fmt(fr.get("fragments_per_piece")), fmt(r["no_shadows_seconds"]), fmt(r["object_view_seconds"]),
+                      fmt(r["object_split_seconds"]), "x" + fmt(r["ratio_per_view"], 2),
+                      "x" + fmt(r["ratio_with_light_pass"], 2)])
+    md.append(table(["mesh (facets)", "size", "light pass (s)", "fragments / piece", "no shadows (s)",
+                     "object, per view (s)", "of which split (s)", "per view", "with light pass"], t) + "\n")
+    lp = oj.get("light_pass", [])
+    if lp:
+        md.append("Light pass against facets (bumpy spheres on a floor, one light): " +
+                  ", ".join("%s facets %s s (%s fragments / piece)" % (l["facets"], fmt(l["seconds"]),
+                                                                        fmt(l["fragments_per_piece"])) for l in lp) + ".\n")
 
 # BSP build.
 bj = load("bsp.json")
