@@ -74,6 +74,13 @@ TEST_CASE("OBJ: a missing texture or a malformed MTL is an error naming it; a mi
     auto rd = load_mesh(d);
     REQUIRE(!rd.ok());
     CHECK_THAT(rd.error().what(), Catch::Contains("d.obj"));
+    // Finite but beyond 2^20: texel indices and the filters' cell counts would overflow.
+    const std::string e = write_file(dir, "e.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 1e17 0\nf 1/1 2/1 3/1\n");
+    auto re = load_mesh(e);
+    REQUIRE(!re.ok());
+    CHECK_THAT(re.error().what(), Catch::Contains("e.obj") && Catch::Contains("2^20"));
+    const std::string f = write_file(dir, "f.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 1048576 -1048576\nf 1/1 2/1 3/1\n");
+    CHECK(load_mesh(f).ok());  // the bound itself is accepted
 }
 
 TEST_CASE("PLY: u v, s t and texture_u texture_v", "[io][texture]") {
