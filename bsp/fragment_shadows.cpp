@@ -23,49 +23,10 @@ using halfplane::Vtx;
 
 constexpr int kTile = 8;
 
-struct ScreenFrag {
-    std::vector<Vec2> v;  // counter-clockwise: orient2d > 0 inside
-    double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+struct ScreenFrag : ProjectedHull {
     int facet = -1, light = 0;
 };
 
-// Clips world ring `w` by the view volume and projects it: the convex hull of the projected
-// vertices (exact orient2d; rounding may leave a convex polygon a reflex spike one ulp wide).
-bool project_convex(const Camera& cam, const Vec3* w, size_t n, ScreenFrag& out) {
-    ClipRing ring;
-    ring.reserve(n);
-    for (size_t k = 0; k < n; ++k) ring.push_back({cam.clip(w[k]), Attr{}});
-    const ClipRing c = clip_ring(ring);
-    std::vector<Vec2> pts;
-    for (const ClipVertex& cv : c) {
-        const Vec3 r = cam.raster(cv.clip);
-        if (!std::isfinite(r.x) || !std::isfinite(r.y)) return false;
-        pts.push_back({r.x, r.y});
-    }
-    std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
-    pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
-    if (pts.size() < 3) return false;
-    std::vector<Vec2>& h = out.v;
-    h.assign(2 * pts.size(), Vec2(0));
-    size_t k = 0;
-    for (size_t i = 0; i < pts.size(); ++i) {
-        while (k >= 2 && orient(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
-        h[k++] = pts[i];
-    }
-    for (size_t i = pts.size() - 1, lo = k + 1; i-- > 0;) {
-        while (k >= lo && orient(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
-        h[k++] = pts[i];
-    }
-    h.resize(k - 1);
-    if (h.size() < 3) return false;
-    out.x0 = out.y0 = std::numeric_limits<double>::infinity();
-    out.x1 = out.y1 = -out.x0;
-    for (const Vec2& q : h) {
-        out.x0 = std::min(out.x0, q.x), out.x1 = std::max(out.x1, q.x);
-        out.y0 = std::min(out.y0, q.y), out.y1 = std::max(out.y1, q.y);
-    }
-    return true;
-}
 
 class FragmentShadows final : public Shadows {
 public:
@@ -78,7 +39,7 @@ public:
             for (const LightFragments::Fragment& f : lf.fragments) {
                 if (!f.shadowed) continue;
                 ScreenFrag s;
-                if (!project_convex(cam, lf.points.data() + f.first, f.count, s)) continue;
+                if (!project_hull(cam, lf.points.data() + f.first, f.count, s)) continue;
                 if (s.x1 < 0 || s.y1 < 0 || s.x0 > W_ || s.y0 > H_) continue;
                 s.facet = f.facet;
                 s.light = int(j);
@@ -148,22 +109,9 @@ public:
             for (int j = y0; j < y1; ++j)
                 for (int i = 0; i < W; ++i) sp.pixel(size_t(j) * W + i, i, j);
         });
-        VisibleMap res(W, H);
-        res.layers = map.layers;
-        size_t pixel = 0, split = 0, shadowed = 0, cands = 0;
-        for (const Block& b : blocks) {
-            const uint32_t base = uint32_t(res.points.size());
-            for (uint32_t c : b.per_pixel) {
-                res.pixel_first[pixel + 1] = res.pixel_first[pixel] + c;
-                ++pixel;
-            }
-            for (VisibleRegion r : b.regions) {
-                if (r.count > 0) r.first += base;
-                res.regions.push_back(r);
-            }
-            res.points.insert(res.points.end(), b.points.begin(), b.points.end());
-            split += b.split, shadowed += b.shadowed, cands += b.candidates;
-        }
+        VisibleMap res = concat_row_blocks(W, H, map.layers, blocks);
+        size_t split = 0, shadowed = 0, cands = 0;
+        for (const Block& b : blocks) split += b.split, shadowed += b.shadowed, cands += b.candidates;
         Stats& s = stats["shadows"];
         s["split"] = "object";
         s["regions_in"] = map.regions.size();

@@ -1,5 +1,7 @@
 #include "core/predicates.hpp"
 
+#include <algorithm>
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 namespace avis::exact {
@@ -48,6 +50,25 @@ bool coplanar(const std::vector<Ring3>& rings) {
         for (const Vec3& p : r)  // (a, b, c themselves are skipped: their exact zero defeats the filter)
             if (p != *a && p != *b && p != *c && orient3d(*a, *b, *c, p) != 0) return false;
     return true;
+}
+
+void convex_hull(std::vector<Vec2>& p, std::vector<Vec2>& out) {
+    std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) { return a.x != b.x ? a.x < b.x : a.y < b.y; });
+    p.erase(std::unique(p.begin(), p.end()), p.end());
+    out.clear();
+    if (p.size() < 3) return;
+    out.resize(2 * p.size());
+    size_t k = 0;
+    for (size_t i = 0; i < p.size(); ++i) {  // lower chain: a point is kept only at a strict left turn
+        while (k >= 2 && orient2d(out[k - 2], out[k - 1], p[i]) <= 0) --k;
+        out[k++] = p[i];
+    }
+    for (size_t i = p.size() - 1, lo = k + 1; i-- > 0;) {  // upper chain
+        while (k >= lo && orient2d(out[k - 2], out[k - 1], p[i]) <= 0) --k;
+        out[k++] = p[i];
+    }
+    out.resize(k - 1);  // the last point is the first
+    if (out.size() < 3) out.clear();
 }
 
 }  // namespace avis::exact

@@ -18,6 +18,10 @@ bool collinear(const Vec3& a, const Vec3& b, const Vec3& c);
 bool collinear(const std::vector<Ring3>& rings);
 // True when every vertex of every ring lies exactly on one plane (or all are collinear).
 bool coplanar(const std::vector<Ring3>& rings);
+// The convex hull of `points` (Andrew's monotone chain with exact orient2d on the doubles;
+// repeated and collinear points dropped), counter-clockwise (orient2d > 0 inside); empty when the
+// points span no area. `points` is sorted and deduplicated in place.
+void convex_hull(std::vector<Vec2>& points, std::vector<Vec2>& hull);
 
 // The side of points with respect to the plane through a, b, c: orient3d(a, b, c, x), with the
 // plane's 2x2 minors computed once and Shewchuk's static error bound for orient3d (the same

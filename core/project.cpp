@@ -6,7 +6,9 @@
 
 #include "core/predicates.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace avis {
 
@@ -62,6 +64,32 @@ ClipRing clip_ring(const ClipRing& ring) {
         std::swap(in, out);
     }
     return in;
+}
+
+bool project_hull(const Camera& cam, const Vec3* w, size_t n, ProjectedHull& out) {
+    thread_local ClipRing ring;
+    ring.clear();
+    for (size_t k = 0; k < n; ++k) ring.push_back({cam.clip(w[k]), Attr{}});
+    const ClipRing c = clip_ring(ring);
+    thread_local std::vector<Vec2> pts;
+    pts.clear();
+    out.v.clear();
+    out.z0 = std::numeric_limits<double>::infinity();
+    for (const ClipVertex& cv : c) {
+        const Vec3 r = cam.raster(cv.clip);
+        if (!std::isfinite(r.x) || !std::isfinite(r.y)) return false;
+        pts.push_back({r.x, r.y});
+        out.z0 = std::min(out.z0, r.z);
+    }
+    exact::convex_hull(pts, out.v);
+    if (out.v.empty()) return false;
+    out.x0 = out.y0 = std::numeric_limits<double>::infinity();
+    out.x1 = out.y1 = -out.x0;
+    for (const Vec2& q : out.v) {
+        out.x0 = std::min(out.x0, q.x), out.x1 = std::max(out.x1, q.x);
+        out.y0 = std::min(out.y0, q.y), out.y1 = std::max(out.y1, q.y);
+    }
+    return true;
 }
 
 void project_ring(const Camera& cam, const ClipRing& r, ScreenFacet& out) {

@@ -55,6 +55,18 @@ struct ScreenFacet {
 // A ring partly behind the eye is cut at the near plane, never wrapped around.
 ClipRing clip_ring(const ClipRing& ring);
 
+// A world ring clipped by the view volume and projected, as the convex hull of its projected
+// vertices (exact::convex_hull): rounding can leave a projected convex polygon with a reflex spike
+// one ulp wide, whose edge line would cut at a random angle; the hull's edges are supporting lines
+// and it differs from the polygon by rounding only. Counter-clockwise, orient2d > 0 inside.
+struct ProjectedHull {
+    std::vector<Vec2> v;
+    double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // its bounding box
+    double z0 = 0;                          // the smallest raster depth of its vertices (a filter)
+};
+// False when nothing of positive area is left.
+bool project_hull(const Camera& cam, const Vec3* w, size_t n, ProjectedHull& out);
+
 // Clips one ring and appends its projection to out.rings when at least 3 vertices remain.
 void project_ring(const Camera& cam, const ClipRing& ring, ScreenFacet& out);
 

@@ -55,58 +55,8 @@ using halfplane::orient;
 using halfplane::Vtx;  // a piece's vertex and the tag of its outgoing edge's line (into Cutter::lines)
 
 // A projected convex polygon: counter-clockwise in the sense of orient2d > 0 inside.
-struct ScreenPoly {
-    std::vector<Vec2> v;
-    double x0, y0, x1, y1;
-    double z0 = 0;  // smallest ndc depth of the projected vertices (a filter only)
-};
+using ScreenPoly = ProjectedHull;
 
-// Clips world ring `w` by the view volume and projects it; false when nothing (of positive area)
-// is left. The result is the convex hull of the projected vertices (Andrew's monotone chain with
-// exact orient2d), counter-clockwise with orient2d > 0 inside: rounding can leave a projected
-// convex polygon with a reflex spike (a crossing one ulp from a vertex), whose edge line would cut
-// at a random angle; the hull's edges are supporting lines, and it differs from the polygon by
-// rounding only.
-bool project_ring(const Camera& cam, const std::vector<Vec3>& w, ScreenPoly& out) {
-    ClipRing ring;
-    ring.reserve(w.size());
-    for (const Vec3& p : w) ring.push_back({cam.clip(p), Attr{}});
-    const ClipRing c = clip_ring(ring);
-    thread_local std::vector<Vec2> pts;
-    pts.clear();
-    out.z0 = std::numeric_limits<double>::infinity();
-    for (const ClipVertex& cv : c) {
-        const Vec3 r = cam.raster(cv.clip);
-        if (!std::isfinite(r.x) || !std::isfinite(r.y)) return false;
-        pts.push_back({r.x, r.y});
-        out.z0 = std::min(out.z0, r.z);
-    }
-    std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
-    pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
-    out.v.clear();
-    if (pts.size() < 3) return false;
-    // Lower then upper chain; a point is kept only at a strict left turn.
-    std::vector<Vec2>& h = out.v;
-    h.resize(2 * pts.size());
-    size_t k = 0;
-    for (size_t i = 0; i < pts.size(); ++i) {
-        while (k >= 2 && orient(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
-        h[k++] = pts[i];
-    }
-    for (size_t i = pts.size() - 1, lo = k + 1; i-- > 0;) {
-        while (k >= lo && orient(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
-        h[k++] = pts[i];
-    }
-    h.resize(k - 1);
-    if (h.size() < 3) return false;
-    out.x0 = out.y0 = std::numeric_limits<double>::infinity();
-    out.x1 = out.y1 = -out.x0;
-    for (const Vec2& q : out.v) {
-        out.x0 = std::min(out.x0, q.x), out.x1 = std::max(out.x1, q.x);
-        out.y0 = std::min(out.y0, q.y), out.y1 = std::max(out.y1, q.y);
-    }
-    return true;
-}
 
 // Three input points of a facet's plane and the side of it the eye is on.
 struct FacetPlane {
@@ -226,7 +176,7 @@ void project_polygons(const std::vector<ShadowPolygon>& polys, const Camera& cam
         for (int k = a; k < b; ++k) {
             const ShadowPolygon& p = polys[k];
             if (p.sign == 0 || p.light < 0 || p.light >= L || p.ring.size() < 3) continue;
-            sp.in_view[k] = project_ring(cam, p.ring, sp.screen[k]);
+            sp.in_view[k] = project_hull(cam, p.ring.data(), p.ring.size(), sp.screen[k]);
         }
     });
 }
@@ -361,7 +311,7 @@ private:
             } else if (c == 2) {
                 ++out_.st.clipped;
                 ScreenPoly part;
-                if (project_ring(cam_, clipped_, part)) {
+                if (project_hull(cam_, clipped_.data(), clipped_.size(), part)) {
                     idx = int(parts_.size());
                     parts_.push_back(std::move(part));
                 }
@@ -563,27 +513,8 @@ private:
 
 // 5. The blocks' regions and points, in block order, as one map (with `map`'s layers).
 VisibleMap merge_blocks(const VisibleMap& map, const std::vector<BlockOut>& blocks, SplitStats& st) {
-    VisibleMap res(map.width, map.height);
-    res.layers = map.layers;
-    size_t nreg = 0, npts = 0;
-    for (const BlockOut& b : blocks) nreg += b.regions.size(), npts += b.points.size();
-    res.regions.reserve(nreg);
-    res.points.reserve(npts);
-    size_t pixel = 0;
-    for (const BlockOut& b : blocks) {
-        const uint32_t base = uint32_t(res.points.size());
-        for (uint32_t c : b.per_pixel) {
-            res.pixel_first[pixel + 1] = res.pixel_first[pixel] + c;
-            ++pixel;
-        }
-        for (VisibleRegion r : b.regions) {
-            if (r.count > 0) r.first += base;
-            res.regions.push_back(r);
-        }
-        res.points.insert(res.points.end(), b.points.begin(), b.points.end());
-        st.add(b.st);
-    }
-    return res;
+    for (const BlockOut& b : blocks) st.add(b.st);
+    return concat_row_blocks(map.width, map.height, map.layers, blocks);
 }
 
 }  // namespace

@@ -21,22 +21,7 @@ inline void projected_hull(const ScreenRing& ring, Ring2& out) {
     thread_local Ring2 p;
     p.clear();
     for (const ScreenVertex& v : ring) p.push_back({v.p.x, v.p.y});
-    std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) { return a.x != b.x ? a.x < b.x : a.y < b.y; });
-    p.erase(std::unique(p.begin(), p.end()), p.end());
-    out.clear();
-    if (p.size() < 3) return;
-    out.resize(2 * p.size());
-    size_t k = 0;
-    for (size_t i = 0; i < p.size(); ++i) {  // lower chain
-        while (k >= 2 && exact::orient2d(out[k - 2], out[k - 1], p[i]) <= 0) --k;
-        out[k++] = p[i];
-    }
-    for (size_t i = p.size() - 1, lo = k + 1; i-- > 0;) {  // upper chain
-        while (k >= lo && exact::orient2d(out[k - 2], out[k - 1], p[i]) <= 0) --k;
-        out[k++] = p[i];
-    }
-    out.resize(k - 1);  // the last point is the first
-    if (out.size() < 3) out.clear();
+    exact::convex_hull(p, out);
 }
 
 // Adds the projection `sf` of a fragment (clipped by planes: one convex ring, else added as it is)

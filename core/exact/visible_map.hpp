@@ -68,6 +68,33 @@ struct VisibleMap {
     std::vector<double> facet_areas(size_t facet_count) const;
 };
 
+// Consecutive row blocks of a map, in block order, as one W x H map with `layers`: each block
+// holds per_pixel (the region count of each of its pixels, row by row), regions (their first
+// relative to the block's own points) and points.
+template <class Block>
+VisibleMap concat_row_blocks(int W, int H, const std::vector<VisibleLayer>& layers, const std::vector<Block>& blocks) {
+    VisibleMap res(W, H);
+    res.layers = layers;
+    size_t nreg = 0, npts = 0;
+    for (const Block& b : blocks) nreg += b.regions.size(), npts += b.points.size();
+    res.regions.reserve(nreg);
+    res.points.reserve(npts);
+    size_t pixel = 0;
+    for (const Block& b : blocks) {
+        const uint32_t base = uint32_t(res.points.size());
+        for (uint32_t c : b.per_pixel) {
+            res.pixel_first[pixel + 1] = res.pixel_first[pixel] + c;
+            ++pixel;
+        }
+        for (VisibleRegion r : b.regions) {
+            if (r.count > 0) r.first += base;
+            res.regions.push_back(r);
+        }
+        res.points.insert(res.points.end(), b.points.begin(), b.points.end());
+    }
+    return res;
+}
+
 // Assembles a VisibleMap from regions given in any order (for producers other than the
 // coverage accumulator, e.g. a scanline sweep's trapezoids). The caller guarantees that the regions
 // it adds are disjoint.
