@@ -13,6 +13,7 @@ option(AVIS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(AVIS_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(AVIS_EXR "EXR output (-o out.exr) when OpenEXR is found (libopenexr-dev)" ON)
 option(AVIS_PYTHON "Build the Python module (pybind11, NumPy) when found" ON)
+option(AVIS_UNITY "Compile each library's sources in batches of 8 (a unity build): about half the compile time" ON)
 option(AVIS_BENCH_PEERS "Build the benchmark peers (Embree 3, Mesa llvmpipe through OSMesa) when found" OFF)
 
 # CGAL relies on correct IEEE rounding for its interval filters: never -ffast-math.
@@ -117,6 +118,13 @@ if(AVIS_PEERS_BUILT)
   add_subdirectory(bench/peers)
 endif()
 add_subdirectory(cli)
+# Most of a source's compile time is parsing the headers it shares with its neighbours (CGAL's
+# kernel, the standard library, JSON, TBB): compiled in batches, they are parsed once per batch.
+# Every source also compiles alone (-DAVIS_UNITY=OFF; the sanitizer build of CI does so).
+if(AVIS_UNITY)
+  set_target_properties(avis_core avis_bsp avis_scanline avis_shadowvol avis_warnock avis_api avis
+                        PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+endif()
 if(AVIS_PYTHON_BUILT)
   add_subdirectory(python)
 endif()

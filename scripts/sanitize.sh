@@ -4,7 +4,8 @@
 # it (halt_on_error, -fno-sanitize-recover=undefined) and fails the run.
 # Kept light so that CI (.ci/run) can afford it: -O1 with line tables only (-g1: file:line in the
 # reports, a fraction of the compile time of -g), and only the targets ctest runs (the test
-# executables and the avis binary the CLI tests call), never a subset of the tests.
+# executables and the avis binary the CLI tests call), never a subset of the tests. Each source is
+# compiled alone here (-DAVIS_UNITY=OFF), so CI also checks that every source includes what it uses.
 # UBSan's vptr check is on, with one suppression for CGAL's Arrangement_2 (scripts/ubsan.supp says
 # why): run the tests of build-asan by hand with the UBSAN_OPTIONS below.
 #   BUILD_DIR=dir   build somewhere else (default build-asan)
@@ -16,7 +17,7 @@ cd "$(dirname "$0")/.."
 build="${BUILD_DIR:-build-asan}"
 jobs="${JOBS:-$(nproc)}"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-      -DAVIS_SANITIZE=ON >/dev/null
+      -DAVIS_SANITIZE=ON -DAVIS_UNITY=OFF >/dev/null
 # shellcheck disable=SC2086  # TARGETS is a list
 cmake --build "$build" -j"$jobs" --target ${TARGETS:-avis_test_suite}
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:abort_on_error=0:strict_string_checks=1"
