@@ -11,6 +11,7 @@ endif()
 option(AVIS_TESTS "Build the Catch2 test suite" ON)
 option(AVIS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(AVIS_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(AVIS_OPENMESH "Read OpenMesh's .om files when OpenMesh is found (libopenmesh-dev)" ON)
 option(AVIS_EXR "EXR output (-o out.exr) when OpenEXR is found (libopenexr-dev)" ON)
 option(AVIS_PYTHON "Build the Python module (pybind11, NumPy) when found" ON)
 option(AVIS_UNITY "Compile each library's sources in batches of 8 (a unity build): about half the compile time" ON)
@@ -40,14 +41,29 @@ endif()
 include(GNUInstallDirs)
 
 find_package(CGAL REQUIRED)
-# CGAL's CMake modules ship a FindOpenMesh that shadows OpenMesh's own config: ask for CONFIG.
-find_package(OpenMesh CONFIG REQUIRED)
 find_package(glm CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
+
+# OpenMesh's .om files (core/io/om_format.cpp) when OpenMesh is installed; without it, reading a .om
+# file says how to get it. Debian's libopenmesh-dev depends on OpenSceneGraph's development package
+# (about 150 packages with GDAL and Mesa), so the rendering-only set-up leaves it out.
+set(AVIS_OPENMESH_BUILT OFF)
+if(AVIS_OPENMESH)
+  # CGAL's CMake modules ship a FindOpenMesh that shadows OpenMesh's own config: ask for CONFIG.
+  find_package(OpenMesh CONFIG QUIET)
+  if(OpenMesh_FOUND)
+    set(AVIS_OPENMESH_BUILT ON)
+  else()
+    message(STATUS "avis: no .om input (needs libopenmesh-dev)")
+  endif()
+endif()
+if(AVIS_TESTS AND NOT AVIS_OPENMESH_BUILT)
+  message(FATAL_ERROR "the tests read and write .om files: they need OpenMesh (apt-get install libopenmesh-dev)")
+endif()
 
 # EXR output (core/io/exr.cpp) when OpenEXR is installed; without it, -o out.exr says how to get it.
 set(AVIS_EXR_BUILT OFF)

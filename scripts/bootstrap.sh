@@ -3,9 +3,10 @@
 # configures and builds avis in ./build (Release). Safe to run again.
 #   bash scripts/bootstrap.sh           what rendering needs: the libraries' packages, and the
 #                                       `avis` binary only (the README's first command)
-#   bash scripts/bootstrap.sh --tests   everything the test suite needs too (Catch2, pybind11,
-#                                       NumPy, OpenEXR), and every target: the tests, the Python
-#                                       module, the benchmarks (the README's second command, CI)
+#   bash scripts/bootstrap.sh --tests   everything the test suite needs too (OpenMesh for .om
+#                                       files, Catch2, pybind11, NumPy, OpenEXR), and every
+#                                       target: the tests, the Python module, the benchmarks (the
+#                                       README's second command, CI)
 #   BUILD_DIR=dir    build somewhere else          CMAKE_ARGS="..."  extra configure flags
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,10 +18,10 @@ case "${1:-}" in
   *) echo "bootstrap: unknown argument '$1' (expected nothing or --tests)" >&2; exit 2 ;;
 esac
 
-packages=(build-essential cmake libcgal-dev libgmp-dev libmpfr-dev libboost-dev libopenmesh-dev libglm-dev
+packages=(build-essential cmake libcgal-dev libgmp-dev libmpfr-dev libboost-dev libglm-dev
           libtbb-dev libcli11-dev nlohmann-json3-dev libpng-dev)
 if [ "$tests" = 1 ]; then
-  packages+=(catch2 python3 python3-dev python3-pybind11 python3-numpy libopenexr-dev)
+  packages+=(libopenmesh-dev catch2 python3 python3-dev python3-pybind11 python3-numpy libopenexr-dev)
 fi
 source scripts/install_missing.sh
 install_missing "${packages[@]}"

@@ -2,15 +2,19 @@
 // with OpenMesh's console output (omerr, omlog, omout, and the std::cerr it sometimes uses)
 // silenced: the library never prints. Used for OpenMesh's binary .om format, whose only writer
 // is OpenMesh, with the header counts checked against the file size first and the result
-// checked after (indices in range, finite coordinates, counts as declared).
+// checked after (indices in range, finite coordinates, counts as declared). A build without
+// OpenMesh (AVIS_HAVE_OPENMESH undefined) checks the header and says how to get the reader.
 #include "core/io/io.hpp"
-#include "core/io/internal/mesh_importer.hpp"
 #include "core/io/mesh_soup.hpp"
+
+#include <cstring>
+
+#ifdef AVIS_HAVE_OPENMESH
+#include "core/io/internal/mesh_importer.hpp"
 
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/System/omstream.hh>
 
-#include <cstring>
 #include <iostream>
 #include <mutex>
 #include <streambuf>
@@ -99,6 +103,11 @@ Result<MeshSoup> read_with_openmesh(const std::string& path) {
     return m;
 }
 
+}  // namespace avis
+#endif
+
+namespace avis {
+
 Result<MeshSoup> parse_om(const std::string& path, std::string_view data) {
     if (data.size() < 16 || data[0] != 'O' || data[1] != 'M')
         return Error{path, 0, data.size() < 16 ? "not an OM file: too short for the header" : "not an OM file: bad magic"};
@@ -109,6 +118,9 @@ Result<MeshSoup> parse_om(const std::string& path, std::string_view data) {
         return Error{path, 0, "header declares " + std::to_string(n[0]) + " vertices, " + std::to_string(n[1]) +
                                   " faces, " + std::to_string(n[2]) + " edges: more than the " +
                                   std::to_string(data.size()) + " bytes of the file can hold"};
+#ifndef AVIS_HAVE_OPENMESH
+    return Error{path, 0, "this build of avis reads no .om files (install libopenmesh-dev and configure again)"};
+#else
     auto m = read_with_openmesh(path);
     if (!m) return m;
     if (m->points.size() != n[0] || m->faces.size() != n[1])
@@ -116,6 +128,7 @@ Result<MeshSoup> parse_om(const std::string& path, std::string_view data) {
                                   std::to_string(n[1]) + " faces, the file holds " + std::to_string(m->points.size()) +
                                   " and " + std::to_string(m->faces.size())};
     return m;
+#endif
 }
 
 }  // namespace avis
