@@ -1,8 +1,11 @@
 // BSP benchmark: build time and fragment growth (fragments / facets) per partition
 // heuristic on the libcgal demo meshes and on random triangle soups, with the fitted scaling
-// exponent of build time and fragments against the facet count. Prints JSON.
+// exponent of build time and fragments against the facet count. With --corpus: the default
+// heuristic on every .off mesh of DIR instead, and the distribution of fragments per facet over
+// them (quantiles, a histogram, how many are at most 1.6). Prints JSON.
 //
 //   bsp_bench [--meshes DIR] [--max-soup N] [--heuristics h1,h2,...] [--sample N] [--sample-fraction F] [--axis-above N] [--only MESH] [--quick]
+//   bsp_bench --corpus [--meshes DIR] [--sample N] [--sample-fraction F] [--axis-above N]
 #include "bench/machine.hpp"
 #include "bsp/bsp.hpp"
 #include "core/io/io.hpp"
@@ -10,9 +13,11 @@
 #include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <random>
 #include <sstream>
@@ -73,12 +78,67 @@ double slope(const std::vector<double>& x, const std::vector<double>& y) {
     return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
+// The default heuristic on every .off mesh of `dir` (name order): per mesh its facets, fragments
+// per facet, depth and build time; then the distribution of fragments per facet over the meshes.
+nlohmann::ordered_json corpus(const std::string& dir, const BspOptions& o) {
+    nlohmann::ordered_json out;
+    std::vector<std::filesystem::path> files;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+        if (e.path().extension() == ".off") files.push_back(e.path());
+    if (ec) {
+        out["error"] = dir + ": " + ec.message();
+        return out;
+    }
+    std::sort(files.begin(), files.end());
+    std::vector<double> ratio;
+    double total = 0;
+    for (const auto& f : files) {
+        const std::string name = f.stem().string();
+        auto scene = load_mesh(f.string());
+        if (!scene) {
+            out["meshes"][name]["error"] = scene.error().what();
+            continue;
+        }
+        if (scene->facets.empty()) continue;
+        const nlohmann::ordered_json j = run(*scene, o, 1);
+        if (j.contains("error")) {
+            out["meshes"][name]["error"] = j["error"];
+            continue;
+        }
+        const double r = j["fragments_per_facet"].get<double>();
+        out["meshes"][name] = {{"facets", scene->facets.size()}, {"fragments_per_facet", r},
+                               {"depth_max", j["depth_max"]}, {"seconds", j["time_total"]}};
+        std::fprintf(stderr, "%-28s facets %7zu fragments/facet %.3f  %.3f s\n", name.c_str(), scene->facets.size(), r,
+                     j["time_total"].get<double>());
+        ratio.push_back(r);
+        total += j["time_total"].get<double>();
+    }
+    std::sort(ratio.begin(), ratio.end());
+    if (ratio.empty()) return out;
+    auto q = [&](double p) { return ratio[size_t(std::lround(p * double(ratio.size() - 1)))]; };
+    nlohmann::ordered_json d;
+    d["heuristic"] = o.str();
+    d["meshes"] = ratio.size();
+    d["seconds"] = total;
+    for (auto [name, p] : {std::pair{"min", 0.0}, {"p10", 0.1}, {"p25", 0.25}, {"median", 0.5}, {"p75", 0.75},
+                           {"p90", 0.9}, {"max", 1.0}})
+        d[name] = q(p);
+    d["at_most_1_6"] = std::upper_bound(ratio.begin(), ratio.end(), 1.6) - ratio.begin();
+    // Histogram: below 1.2, [1.2, 1.4), ..., [2.2, 2.4), from 2.4 on (counts[i] below edges[i]).
+    std::vector<size_t> bins(8, 0);
+    for (double r : ratio) ++bins[std::min<size_t>(size_t(std::max(0.0, (r - 1.0) / 0.2)), bins.size() - 1)];
+    d["histogram"] = {{"edges", {1.2, 1.4, 1.6, 1.8, 2.0, 2.2, 2.4}}, {"counts", bins}};
+    out["distribution"] = d;
+    return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     std::string dir = "/tmp/cgaldata/data/meshes";
     size_t max_soup = 1000000;
-    bool quick = false;
+    bool quick = false, all = false;
     size_t sample = BspOptions{}.sample;
     double fraction = BspOptions{}.sample_fraction;
     size_t axis_above = BspOptions{}.axis_above;
@@ -90,6 +150,7 @@ int main(int argc, char** argv) {
         if (a == "--meshes" && i + 1 < argc) dir = argv[++i];
         else if (a == "--max-soup" && i + 1 < argc) max_soup = std::stoull(argv[++i]);
         else if (a == "--quick") quick = true;
+        else if (a == "--corpus") all = true;
         else if (a == "--sample" && i + 1 < argc) sample = std::stoull(argv[++i]);
         else if (a == "--sample-fraction" && i + 1 < argc) fraction = std::stod(argv[++i]);
         else if (a == "--axis-above" && i + 1 < argc) axis_above = size_t(std::stoul(argv[++i]));
@@ -99,7 +160,8 @@ int main(int argc, char** argv) {
             std::stringstream ss(argv[++i]);
             for (std::string h; std::getline(ss, h, ',');) heuristics.push_back(h);
         } else {
-            std::fprintf(stderr, "usage: bsp_bench [--meshes DIR] [--max-soup N] [--heuristics h,...] [--sample N] [--sample-fraction F] [--axis-above N] [--only MESH] [--quick]\n");
+            std::fprintf(stderr, "usage: bsp_bench [--meshes DIR] [--max-soup N] [--heuristics h,...] [--sample N] [--sample-fraction F] [--axis-above N] [--only MESH] [--quick]\n"
+                                 "       bsp_bench --corpus [--meshes DIR] [--sample N] [--sample-fraction F] [--axis-above N]\n");
             return 2;
         }
     }
@@ -108,6 +170,15 @@ int main(int argc, char** argv) {
     nlohmann::ordered_json out;
     out["machine"] = machine_info();
     out["machine"]["threads_used"] = 1;
+    if (all) {
+        BspOptions o;
+        o.sample = sample;
+        o.sample_fraction = fraction;
+        o.axis_above = axis_above;
+        out["corpus"] = corpus(dir, o);
+        std::cout << out.dump(2) << "\n";
+        return out["corpus"].contains("error") ? 1 : 0;
+    }
     for (const char* m : {"bunny00", "armadillo", "ChineseDragon-10kv", "elephant", "fandisk"}) {
         if (!only.empty() && only != m) continue;
         auto scene = load_mesh(dir + "/" + m + ".off");

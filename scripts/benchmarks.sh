@@ -81,6 +81,8 @@ run shadows_object.json "$B/bench/shadow_bench" --meshes "$DATA" --only bunny00 
     --exact-sizes 512,2048 --repeat 2 --threads "$THREADS" --light-pass-facets "$OBJ_FACETS"
 # 5. The BSP build per heuristic.
 run bsp.json "$B/bench/bsp_bench" --meshes "$DATA" "${BSP_FLAGS[@]}"
+#    and the default heuristic on every libcgal-demo mesh: the distribution of fragments per facet.
+run bsp_corpus.json "$B/bench/bsp_bench" --corpus --meshes "$DATA"
 # 6. Exact coverage at scale (the default producer, tiles): time against facets on closed bumpy
 #    spheres at 1024^2, against pixels on bunny00, and the largest sphere alone (peak memory, back
 #    faces culled or not) on 1 and 2 threads.
@@ -367,6 +369,21 @@ if bj:
     if sc:
         md.append("Random triangle soups (%s): build time grows as n^%s, fragments as n^%s.\n\n" % (
             sc.get("heuristic"), fmt(sc.get("time_exponent")), fmt(sc.get("fragments_exponent"))))
+
+bc = (load("bsp_corpus.json") or {}).get("corpus", {})
+dist = bc.get("distribution")
+if dist:
+    md.append("### Fragments per facet over the libcgal-demo meshes\n")
+    md.append(about("bsp_corpus.json", first_machine) + "\n")
+    md.append("The default heuristic (%s) on each of the %d meshes, one core, %s s in all: fragments per facet "
+              "min %s, p10 %s, p25 %s, median %s, p75 %s, p90 %s, max %s; **%d of %d at most 1.6**. Below 1 where "
+              "zero-area facets are dropped.\n\n" % (
+                  dist["heuristic"], dist["meshes"], fmt(dist["seconds"]), fmt(dist["min"]), fmt(dist["p10"]),
+                  fmt(dist["p25"]), fmt(dist["median"]), fmt(dist["p75"]), fmt(dist["p90"]), fmt(dist["max"]),
+                  dist["at_most_1_6"], dist["meshes"]))
+    edges, counts = dist["histogram"]["edges"], dist["histogram"]["counts"]
+    labels = ["< %s" % edges[0]] + ["[%s, %s)" % (a, b) for a, b in zip(edges, edges[1:])] + [">= %s" % edges[-1]]
+    md.append(table(["fragments / facet", "meshes"], [[l, c] for l, c in zip(labels, counts)]) + "\n")
 
 # Exact coverage at scale.
 sf, sp = load("scale_facets/bench.json"), load("scale_pixels/bench.json")
