@@ -17,6 +17,7 @@
 #include <limits>
 #include <numeric>
 #include <random>
+#include <unordered_map>
 
 namespace avis {
 namespace {
@@ -56,8 +57,7 @@ public:
         if (sl == 0) return false;
         const size_t n = p.ring.size();
         for (size_t i = 0; i < n; ++i) {
-            const int32_t a = p.ring[i], b = p.ring[(i + 1) % n];
-            const int32_t P = directional_ ? add_plane(a, b, -1 - light_) : add_plane(light_, a, b);
+            const int32_t P = cone_plane(p.ring[i], p.ring[(i + 1) % n]);
             int in = 0;
             for (size_t q = 2; q < n && in == 0; ++q) in = k.side(t_.points[p.ring[(i + q) % n]], P);
             if (in == 0) return false;  // a flat piece
@@ -183,6 +183,17 @@ private:
         int side;
     };
 
+    // The cone plane of the edge (a, b), one per undirected edge: the pieces sharing an edge share
+    // its plane (each orients it by its own `in`), so a vertex cut by it is on it for the kernel
+    // without arithmetic (the two orientations as two planes needed an exact test per vertex).
+    int32_t cone_plane(int32_t a, int32_t b) {
+        if (a > b) std::swap(a, b);
+        const uint64_t key = uint64_t(uint32_t(a)) << 32 | uint32_t(b);
+        auto [it, fresh] = cone_.try_emplace(key, 0);
+        if (fresh) it->second = directional_ ? add_plane(a, b, -1 - light_) : add_plane(light_, a, b);
+        return it->second;
+    }
+
     int32_t add_plane(int32_t a, int32_t b, int32_t c) {
         t_.planes.push_back({a, b, c});
         t_.filters.push_back(c >= 0 ? bsp::plane_filter(t_.points[a], t_.points[b], t_.points[c])
@@ -224,6 +235,7 @@ private:
     std::vector<Item> stack_;
     std::vector<Rec> rec_;
     std::vector<uint32_t> emit_;
+    std::unordered_map<uint64_t, int32_t> cone_;  // undirected edge -> its cone plane
     size_t visits_ = 0;
 };
 
