@@ -286,8 +286,9 @@ int main(int argc, char** argv) {
         Scene sc = gen::bumpy_sphere(n);
         stage(sc, true);
         const auto t = Clock::now();
+        const double c0 = cpu_now();
         auto f = shadow_fragments(sc, sc.lights);
-        const double sec = since(t);
+        const double sec = since(t), cpu = cpu_now() - c0;
         if (!f) {
             std::fprintf(stderr, "shadow_bench: %s\n", f.error().what().c_str());
             return 1;
@@ -295,8 +296,19 @@ int main(int argc, char** argv) {
         nlohmann::ordered_json lj = fragment_stats(**f);
         lj["facets"] = sc.facets.size();
         lj["seconds"] = sec;
-        std::fprintf(stderr, "light pass bumpy:%-8d %8zu facets %8.3f s  %.3f fragments per piece\n", n, sc.facets.size(), sec,
-                     lj["fragments_per_piece"].get<double>());
+        lj["cpu_seconds"] = cpu;
+        double bsp = 0, bsp_cpu = 0;
+        if (args.use_bsp) {  // the BSP build of the same scene, for the ratio
+            const auto tb = Clock::now();
+            const double cb = cpu_now();
+            auto b = build_bsp(sc);
+            bsp = since(tb), bsp_cpu = cpu_now() - cb;
+            lj["bsp_build_seconds"] = bsp;
+            lj["bsp_build_cpu_seconds"] = bsp_cpu;
+            if (b) lj["bsp_fragments"] = b->fragments.size();
+        }
+        std::fprintf(stderr, "light pass bumpy:%-8d %8zu facets %8.3f s (cpu %.3f s)  %.3f fragments per piece  bsp build %.3f s (cpu %.3f s)\n",
+                     n, sc.facets.size(), sec, cpu, lj["fragments_per_piece"].get<double>(), bsp, bsp_cpu);
         out["light_pass"].push_back(lj);
     }
     std::cout << out.dump(2) << "\n";

@@ -17,9 +17,9 @@ uint32_t Cutter::add_piece(const Piece& p) {
 
 int32_t Cutter::line(int32_t a, int32_t b) {
     const uint64_t key = uint64_t(uint32_t(std::min(a, b))) << 32 | uint32_t(std::max(a, b));
-    auto [it, fresh] = line_ids_.try_emplace(key, int32_t(lines_.size()));
+    const auto [id, fresh] = line_ids_.try_emplace(key, int32_t(lines_.size()));
     if (fresh) lines_.push_back({a, b});
-    return -1 - it->second;  // carriers: >= 0 a plane, < 0 a line
+    return -1 - id;  // carriers: >= 0 a plane, < 0 a line
 }
 
 uint32_t Cutter::cut_vertex(int32_t c, int32_t S, int32_t P) {
@@ -33,12 +33,12 @@ uint32_t Cutter::cut_vertex(int32_t c, int32_t S, int32_t P) {
         v = {Vertex::triple, S, c, P};
         key = {Vertex::triple, S, std::min(c, P), std::max(c, P)};
     }
-    auto [it, fresh] = vertex_ids_.try_emplace(key, uint32_t(vertices_.size()));
+    const auto [id, fresh] = vertex_ids_.try_emplace(key, uint32_t(vertices_.size()));
     if (fresh) {
         vertices_.push_back(v);
         vfilters_.push_back(k_.box(v));
     }
-    return it->second;
+    return id;
 }
 
 std::pair<uint32_t, uint32_t> Cutter::split(uint32_t f, int32_t P) {
@@ -49,8 +49,9 @@ std::pair<uint32_t, uint32_t> Cutter::split(uint32_t f, int32_t P) {
     S_.resize(n);
     for (uint32_t i = 0; i < n; ++i) S_[i] = side(V_[i], P);
     Frag out[2] = {{F.facet, F.plane, 0, 0}, {F.facet, F.plane, 0, 0}};
-    std::vector<uint32_t> rv[2];
-    std::vector<int32_t> rc[2];
+    std::vector<uint32_t>* rv = rv_;
+    std::vector<int32_t>* rc = rc_;
+    for (int s = 0; s < 2; ++s) rv[s].clear(), rc[s].clear();
     for (uint32_t i = 0; i < n; ++i) {
         const uint32_t j = (i + 1) % n;
         const int si = S_[i], sj = S_[j];

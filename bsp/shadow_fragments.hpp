@@ -15,7 +15,12 @@
 // Feiner's order, shuffled within blocks, which keeps the tree small and balanced). A fragment at an
 // "in" leaf is shadowed for good (the tree only grows at "out" leaves); once every piece is in, each
 // fragment left at an "out" leaf continues from that leaf's slot through what grew there, to an
-// "in" (shadowed) or "out" (lit) leaf. A split whose two sides end in the same state is undone. Every plane is the plane of
+// "in" (shadowed) or "out" (lit) leaf. Space is first cut into cells by planes through the light
+// (a kd-tree at the median of the pieces' directions from it, LightPassOptions): no ray from the
+// light crosses them, so each cell is the same problem on its own pieces' parts and gets a tree of
+// its own, dropped when the cell is done (the tree's depth, and so the light pass per piece, does not
+// grow with the scene; one tree for a million facets was 30x the BSP build). A split whose two sides
+// end in the same state is undone, cell cuts included. Every plane is the plane of
 // three input points (the light among them), every vertex an input point, an edge vertex or a
 // triple vertex: the predicates are the BSP's, exact with filters, and no epsilon is used.
 //
@@ -51,13 +56,21 @@ struct LightFragments {
     std::vector<Fragment> fragments;    // grouped by facet, in facet order
     std::vector<uint32_t> facet_first;  // facet f's fragments: [facet_first[f], facet_first[f + 1])
     std::vector<Vec3> points;           // the fragments' vertices (doubles rounded from the exact ones)
-    size_t pieces = 0, casters = 0, nodes = 0, lit = 0, shadowed = 0, vertices = 0;
+    size_t pieces = 0, casters = 0, cells = 0, nodes = 0, lit = 0, shadowed = 0, vertices = 0;
     size_t insert_visits = 0, visits = 0, cut_vertices = 0;  // node visits (insertion, both passes); vertices cut
     double seconds = 0;
 };
 
+// How the light pass partitions space: planes through the light (parallel to a directional
+// light) cut it into cells of at most `cell_pieces` pieces (by their centroids), each cell a
+// shadow-volume tree of its own. Any value gives the same lit and shadowed regions (the tests
+// compare); it only changes how they are cut into fragments and the time.
+struct LightPassOptions {
+    size_t cell_pieces = 1024;
+};
+
 // Errors: non-finite coordinates, a zero direction.
-Result<LightFragments> light_fragments(const Scene& scene, const Light& light);
+Result<LightFragments> light_fragments(const Scene& scene, const Light& light, const LightPassOptions& opt = {});
 
 // The fragments of each of `lights` (at most kMaxShadowLights).
 struct ShadowFragments {
@@ -65,7 +78,8 @@ struct ShadowFragments {
     std::vector<LightFragments> per_light;
     double seconds = 0;
 };
-Result<std::shared_ptr<const ShadowFragments>> shadow_fragments(const Scene& scene, const std::vector<Light>& lights);
+Result<std::shared_ptr<const ShadowFragments>> shadow_fragments(const Scene& scene, const std::vector<Light>& lights,
+                                                                const LightPassOptions& opt = {});
 
 // True when `f` was computed for these lights (same kinds, positions).
 bool same_lights(const ShadowFragments& f, const std::vector<Light>& lights);

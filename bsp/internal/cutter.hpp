@@ -7,12 +7,12 @@
 // on both sides of a cut share their vertex objects.
 #pragma once
 
+#include "bsp/internal/flat_map.hpp"
 #include "bsp/kernel.hpp"
 #include "bsp/prepare.hpp"
 
 #include <array>
 #include <cstdint>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -88,12 +88,18 @@ private:
     std::vector<VertexFilter>& vfilters_;
     Kernel k_;
     std::vector<std::array<int32_t, 2>> lines_;
-    std::unordered_map<uint64_t, int32_t> line_ids_;
-    std::unordered_map<VertexKey, uint32_t, VertexKeyHash> vertex_ids_;
+    struct LineHash {
+        size_t operator()(uint64_t k) const {
+            k *= 0x9E3779B97F4A7C15ull;
+            return size_t(k ^ (k >> 29));
+        }
+    };
+    FlatMap<uint64_t, int32_t, LineHash> line_ids_;
+    FlatMap<VertexKey, uint32_t, VertexKeyHash> vertex_ids_;
     std::vector<uint32_t> cache_;  // per vertex: stamp << 2 | (side + 1)
     uint32_t stamp_ = 0;
-    std::vector<uint32_t> V_;
-    std::vector<int32_t> C_;
+    std::vector<uint32_t> V_, rv_[2];
+    std::vector<int32_t> C_, rc_[2];
     std::vector<int> S_;
 };
 

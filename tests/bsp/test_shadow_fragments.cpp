@@ -269,3 +269,44 @@ TEST_CASE("shadow fragments: the fragments of a facet partition it, and the cach
         CHECK(std::fabs(sum - want) <= 1e-12 * (1 + want));
     }
 }
+
+TEST_CASE("shadow fragments: the light pass's cells change the cut, not the shadowed area", "[shadow][fragments]") {
+    // A bumpy sphere on a floor (about 800 facets) lit by a point light beside it, by a point light
+    // among the facets' planes (inside the sphere's box) and by a directional light: cells of 16
+    // pieces (about 50 cells, pieces and the floor cut by their planes) against one cell. The
+    // shadowed area of every facet is the same to 1e-12 relative.
+    Scene sc = gen::bumpy_sphere(800);
+    add_floor(sc, -1.5, 4);
+    const std::vector<Light> lights = {point_light({2.5, 3, 1.5}), point_light({0.1, 0.2, 0.05}), directional_light({0.3, 1, 0.4})};
+    auto area = [](const Vec3* v, size_t n) {
+        Vec3 a(0);
+        for (size_t k = 0; k < n; ++k) a += glm::cross(v[k], v[(k + 1) % n]);
+        return 0.5 * glm::length(a);
+    };
+    for (const Light& l : lights) {
+        LightPassOptions one, small;
+        one.cell_pieces = size_t(1) << 30;
+        small.cell_pieces = 16;
+        auto a = light_fragments(sc, l, one), b = light_fragments(sc, l, small);
+        REQUIRE(a.ok());
+        REQUIRE(b.ok());
+        CHECK(a->cells == 1);
+        CHECK(b->cells > 20);
+        CHECK(b->shadowed > 0);
+        CHECK(b->lit > 0);
+        double total = 0;
+        for (size_t f = 0; f < sc.facets.size(); ++f) {
+            double sa = 0, sb = 0, all = 0;
+            for (uint32_t k = a->facet_first[f]; k < a->facet_first[f + 1]; ++k)
+                if (a->fragments[k].shadowed) sa += area(a->points.data() + a->fragments[k].first, a->fragments[k].count);
+            for (uint32_t k = b->facet_first[f]; k < b->facet_first[f + 1]; ++k) {
+                const double x = area(b->points.data() + b->fragments[k].first, b->fragments[k].count);
+                all += x;
+                if (b->fragments[k].shadowed) sb += x;
+            }
+            total += sb;
+            CHECK(std::fabs(sa - sb) <= 1e-12 * (1 + all));
+        }
+        CHECK(total > 0);
+    }
+}
