@@ -3,6 +3,7 @@
 #include "api/parse.hpp"
 
 #include "core/depth.hpp"
+#include "shadowvol/shadowvol.hpp"
 #include "core/exact/pipeline.hpp"
 
 namespace avis::api {
@@ -99,6 +100,14 @@ Result<RenderedView> Renderer::render(const CameraSpec& spec, const ViewRequest&
     }
     if (*shadow_error_) return **shadow_error_;
     if (request.depth) v.depth = depth_image(RenderContext(*scene_, *v.camera, ShadingMode::flat), plan_.threads);
+    if (request.shadow_counts) {
+        const RenderContext ctx(*scene_, *v.camera, ShadingMode::flat);
+        Stats st;
+        auto c = shadow_count_images(ctx, plan_.threads, st);
+        if (!c) return c.error();
+        v.shadow_counts = std::move(c->counts);
+        v.shadow_hidden = std::move(c->hidden);
+    }
     return v;
 }
 

@@ -68,11 +68,14 @@ struct RenderedView {
     std::unique_ptr<Camera> camera;        // the view's camera (ctx refers to it)
     std::unique_ptr<RenderContext> ctx;    // the exact map's context; null unless the plan is exact
     Image depth;                           // depth_image (core/depth.hpp), when asked for
+    Image shadow_counts, shadow_hidden;    // the counter's layers of the first light, when asked for
+                                           // (shadowvol.hpp: shadow_count_images)
 };
 
 struct ViewRequest {
     bool frame = true;  // exact plans: resolve the map into pixels (false: the map only)
     bool depth = false; // also compute RenderedView::depth
+    bool shadow_counts = false;  // also compute RenderedView::shadow_counts and shadow_hidden
 };
 
 // A scene prepared for a plan: the view-independent work (e.g. the BSP tree) done once.

@@ -27,6 +27,7 @@ struct RenderArgs : RenderSettings {  // the settings of the image (api/render.h
     std::string input;  // empty: the built-in demo scene
     std::string output = "out.png";
     std::string alpha, ids, stats, shadow_mask, depth;
+    std::string shadow_counts;  // --shadow-counts F.pfm: the counter's layers (and F-hidden.pfm)
     std::string areas;  // --areas F.csv: the visible area of every facet id (--aa exact)
     std::string layers;           // -o F.exr: comma-separated ids, depth, alpha, shadow
     std::string exr_type = "half";  // -o F.exr: half | float colour

@@ -50,6 +50,11 @@ int main(int argc, char** argv) {
     render->add_option("--shadow-map-size", r.shadow_map_size, "Shadow map resolution per side")->capture_default_str();
     render->add_option("--shadow-mask", r.shadow_mask,
                        "Write the fraction of each pixel covered and in the shadow of the first light (.pfm)");
+    render->add_option("--shadow-counts", r.shadow_counts,
+                       "Write the shadow-volume counter's terms for the first light at each pixel centre (any --shadows): "
+                       "F.pfm, 3 channels: C0 (volumes holding the eye), the shadow polygons in front of the visible "
+                       "point facing the eye (+1) and facing away (-1); F-hidden.pfm, 1 channel: the polygons behind it "
+                       "(inside the view volume). In the shadow where C0 + front - back > 0");
     render->add_option("--seed", r.algo_options.seed, "Seed of the randomised heuristics")->capture_default_str();
 
     CheckArgs c;

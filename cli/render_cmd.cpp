@@ -38,6 +38,12 @@ std::string view_name(const std::string& path, int v, int n) {
     return stem + num + (ext.empty() ? "" : "." + ext);
 }
 
+// --shadow-counts F.pfm: the hidden layer goes to F-hidden.pfm (empty: none).
+std::string hidden_name(const std::string& path) {
+    if (path.empty()) return path;
+    return path.substr(0, path.size() - extension(path).size() - 1) + "-hidden.pfm";
+}
+
 Status write_json(const std::string& path, const Stats& j) { return write_file_atomic(path, j.dump(2) + "\n"); }
 
 }  // namespace
@@ -50,7 +56,7 @@ int cmd_render(const RenderArgs& a) {
     for (const std::string& e : {check_output("-o", a.output, {"png", "pfm", "exr", "svg"}), check_output("--alpha", a.alpha, {"pfm"}),
                                  check_output("--ids", a.ids, {"pfm"}), check_output("--shadow-mask", a.shadow_mask, {"pfm"}),
                                  check_output("--depth", a.depth, {"pfm"}), check_output("--stats", a.stats, {"json"}),
-                                 check_output("--areas", a.areas, {"csv"})})
+                                 check_output("--areas", a.areas, {"csv"}), check_output("--shadow-counts", a.shadow_counts, {"pfm"})})
         if (!e.empty()) return fail(e, 2);
     if (!a.shadow_mask.empty() && plan->shadow.method == ShadowMethod::none)
         return fail("--shadow-mask '" + a.shadow_mask + "': needs --shadows volume or --shadows map", 2);
@@ -123,7 +129,7 @@ int cmd_render(const RenderArgs& a) {
             vs.eye = vs.target + Vec3(rot * Vec4(vs.eye - vs.target, 0.0));
         }
         if (auto cam = make_camera(vs, bounds); !cam) return fail(cam.error().what(), 2);  // a flag error
-        auto view = renderer->render(vs, {true, !a.depth.empty() || layer_depth});
+        auto view = renderer->render(vs, {true, !a.depth.empty() || layer_depth, !a.shadow_counts.empty()});
         if (!view) {  // a shadow error (e.g. too many lights): the input's
             const Error& e = view.error();
             return fail(e.file.empty() && !a.input.empty() ? a.input + ": " + e.what() : e.what());
@@ -155,7 +161,8 @@ int cmd_render(const RenderArgs& a) {
             }
             for (auto [path, img] : {std::pair{svg || exr ? std::string() : a.output, &frame.color}, std::pair{a.alpha, &frame.alpha},
                                      std::pair{a.ids, &frame.ids}, std::pair{a.shadow_mask, &frame.shadow},
-                                     std::pair{a.depth, &view->depth}}) {
+                                     std::pair{a.depth, &view->depth}, std::pair{a.shadow_counts, &view->shadow_counts},
+                                     std::pair{hidden_name(a.shadow_counts), &view->shadow_hidden}}) {
                 if (path.empty()) continue;
                 const Status s = write_image(view_name(path, v, nviews), *img);
                 if (!s) return fail(s.error().what());

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "core/error.hpp"
+#include "core/io/image.hpp"
 #include "core/shading.hpp"
 #include "core/shadow.hpp"
 #include "core/stats.hpp"
@@ -18,5 +19,19 @@ namespace avis {
 // kMaxShadowLights lights, a shadow map size outside [1, 16384], a negative or non-finite bias.
 // Adds stats["shadows"] (method, lights, polygons, volumes, volumes containing the eye, time).
 Result<ShadowsPtr> make_shadows(const RenderContext& ctx, const ShadowOptions& opt, Stats& stats);
+
+// The course's counter at every pixel centre of ctx's camera for its first light, as layers
+// (`avis render --shadow-counts`): `counts` has 3 channels, C0 (the volumes holding the start of
+// the pixel's ray), the shadow polygons strictly in front of the visible point facing the eye
+// (+1 each) and facing away (-1 each); `hidden` has 1, the polygons strictly behind it (within
+// the view volume: the far plane clips them like facets). The
+// visible point is the z-buffer's (core fill, nearest opaque facet, ties to the facet first in the
+// scene); polygons of the visible facet's own volume and at its depth are in no layer; where no
+// facet is visible every polygon on the ray is in front. C0 + front - back > 0 is the counter's
+// shadow (a scene without lights has the headlight). Errors: more than kMaxShadowLights lights.
+struct ShadowCountImages {
+    Image counts, hidden;
+};
+Result<ShadowCountImages> shadow_count_images(const RenderContext& ctx, int threads, Stats& stats);
 
 }  // namespace avis

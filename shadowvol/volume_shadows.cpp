@@ -212,6 +212,35 @@ std::vector<int> VolumeShadows::counts(int light, const std::vector<int>& winner
     return c;
 }
 
+VolumeShadows::CountLayers VolumeShadows::count_layers(int light, const std::vector<int>& winner, const std::vector<double>& depth,
+                                                       int threads) const {
+    const int W = cam_.width, H = cam_.height;
+    const size_t n = size_t(W) * H;
+    CountLayers c{std::vector<int>(n, 0), std::vector<int>(n, 0), std::vector<int>(n, 0), std::vector<int>(n, 0)};
+    std::vector<int> mine;
+    for (size_t k = 0; k < vol_.polygons.size(); ++k)
+        if (vol_.polygons[k].light == light && !screen_[k].rings.empty()) mine.push_back(int(k));
+    const bool per_pixel = !vol_.per_pixel[light].empty();
+    parallel_rows(H, threads, [&](int y0, int y1) {
+        for (int j = y0; j < y1; ++j)
+            for (int i = 0; i < W; ++i)
+                c.c0[size_t(j) * W + i] = per_pixel ? start_count(light, i + 0.5, j + 0.5) : vol_.near_count[light];
+        for (int k : mine) {
+            if (yhi_[k] < y0 || ylo_[k] >= y1) continue;
+            const ShadowPolygon& poly = vol_.polygons[k];
+            fill(
+                screen_[k], W, y0, y1,
+                [&](int i, int j, double z, const Attr&) {
+                    const size_t s = size_t(j) * W + i;
+                    if (shadow_counts(scene_, poly, winner[s], z, depth[s])) ++(poly.sign > 0 ? c.front : c.back)[s];
+                    else if (poly.caster != winner[s] && z > depth[s]) ++c.hidden[s];
+                },
+                false);
+        }
+    });
+    return c;
+}
+
 void VolumeShadows::classify(const RenderContext&, const ProjectedScene&, const std::vector<int>& winner,
                              const std::vector<double>& depth, std::vector<uint32_t>& mask, Stats& stats,
                              int threads) const {

@@ -32,6 +32,17 @@ public:
     std::vector<int> counts(int light, const std::vector<int>& winner, const std::vector<double>& depth,
                             int threads) const;
 
+    // The counter's terms at every sample for light `light` (--shadow-counts): C0 (start_count,
+    // at every sample), and the light's polygons filled at the sample, as counts(): strictly in
+    // front of the visible point facing the eye (sign +1) and facing away (-1), the terms counts()
+    // adds; strictly behind it (hidden by the visible surface). Polygons cast by the visible facet
+    // itself and those at its depth are in none. Where no facet is visible every polygon is in
+    // front. C0 + front - back is counts() where a facet is visible.
+    struct CountLayers {
+        std::vector<int> c0, front, back, hidden;
+    };
+    CountLayers count_layers(int light, const std::vector<int>& winner, const std::vector<double>& depth, int threads) const;
+
     // The counter at world point p, exactly, without rasterizing: the sum over the light's volumes
     // of the caps crossed by the segment p -> light (a point on a boundary is not inside). What
     // counts() gives at a visible point p away from exact ties.

@@ -109,6 +109,40 @@ TEST_CASE("shadow mask of every algorithm matches the analytic shadow at pixel c
     }
 }
 
+TEST_CASE("shadow counts: the counter's layers at pixel centres, whatever the shadow method", "[cli][shadows]") {
+    // The eye is in no volume (C0 = 0); a floor point in the shadow is seen through one side of the
+    // occluder's volume, which faces the eye (front 1, back 0); a lit one through none.
+    const fs::path scene = scene_file();
+    for (const char* method : {"none", "object"}) {
+        INFO(method);
+        const fs::path counts = tmpdir() / (std::string("counts_") + method + ".pfm");
+        const fs::path hidden = tmpdir() / (std::string("counts_") + method + "-hidden.pfm");
+        const Run r = run_avis("render " + scene.string() + " " + kCamera + " --shadows " + method + " --shadow-counts " +
+                               counts.string() + " -o " + (tmpdir() / "img.png").string());
+        REQUIRE(r.code == 0);
+        const Image c = read(counts), h = read(hidden);
+        REQUIRE(c.channels == 3);
+        REQUIRE(h.channels == 1);
+        REQUIRE(c.width == kSize);
+        int shadowed = 0;
+        for (int j = 0; j < kSize; ++j)
+            for (int i = 0; i < kSize; ++i) {
+                const bool want = shadowed_at(i + 0.5, j + 0.5);
+                const float* v = c.at(i, j);
+                CHECK(v[0] == 0.f);
+                CHECK(v[1] == (want ? 1.f : 0.f));
+                CHECK(v[2] == 0.f);
+                shadowed += want;
+            }
+        CHECK(shadowed > 200);
+    }
+    const Run bad = run_avis("render " + scene.string() + " " + kCamera + " --shadow-counts " + (tmpdir() / "c.png").string() +
+                             " -o " + (tmpdir() / "never2.png").string());
+    CHECK(bad.code == 2);
+    CHECK(bad.err.find("--shadow-counts") != std::string::npos);
+    CHECK_FALSE(fs::exists(tmpdir() / "never2.png"));
+}
+
 TEST_CASE("exact shadow mask: its total is the closed-form visible shadow area", "[cli][shadows][exact]") {
     const fs::path scene = scene_file();
     // Screen scale on the floor plane (10 units from the eye): pixels per world unit.
