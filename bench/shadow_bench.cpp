@@ -113,7 +113,7 @@ nlohmann::ordered_json exact_runs(const Scene& scene, const std::vector<int>& si
                 ctx.set_shadows(make_fragment_shadows(ctx, *frag, st));
                 const VisibleMap m = tiles_exact_map(ctx, st, to);
                 const auto ts = Clock::now();
-                obj_map = ctx.shadows()->split(m, ctx, st);
+                obj_map = ctx.shadows()->split(m, ctx, st, threads);
                 split_only = std::min(split_only, since(ts));
                 (void)render_exact(obj_map, ctx, threads);
                 split = std::min(split, since(t));
@@ -126,7 +126,7 @@ nlohmann::ordered_json exact_runs(const Scene& scene, const std::vector<int>& si
                 opt.method = ShadowMethod::volume;
                 ctx.set_shadows(*make_shadows(ctx, opt, st));
                 const VisibleMap m = tiles_exact_map(ctx, st, to);
-                vol_map = ctx.shadows()->split(m, ctx, st);
+                vol_map = ctx.shadows()->split(m, ctx, st, threads);
                 (void)render_exact(vol_map, ctx, threads);
                 vol = std::min(vol, since(t));
             }

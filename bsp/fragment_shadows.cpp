@@ -98,11 +98,11 @@ public:
         stats["shadows"]["classify_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
 
-    VisibleMap split(const VisibleMap& map, const RenderContext&, Stats& stats) const override {
+    VisibleMap split(const VisibleMap& map, const RenderContext&, Stats& stats, int threads = 0) const override {
         const auto t0 = std::chrono::steady_clock::now();
         const int W = map.width, H = map.height;
         std::vector<Block> blocks((H + kRowBlock - 1) / kRowBlock);
-        parallel_rows(H, 0, [&](int y0, int y1) {
+        parallel_rows(H, threads, [&](int y0, int y1) {
             Block& out = blocks[y0 / kRowBlock];
             out.per_pixel.assign(size_t(y1 - y0) * W, 0);
             Splitter sp(*this, map, out, size_t(y0) * W);

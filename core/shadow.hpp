@@ -84,8 +84,9 @@ public:
 
     // The exact path: `map` with every opaque region split into pieces that are either lit or in
     // the shadow of each light (VisibleRegion::shadow set), so that shadow edges are exactly
-    // antialiased. Adds stats["shadows"].
-    virtual VisibleMap split(const VisibleMap& map, const RenderContext& ctx, Stats& stats) const = 0;
+    // antialiased. Adds stats["shadows"]. `threads` workers (0: all cores); the map does not
+    // depend on it.
+    virtual VisibleMap split(const VisibleMap& map, const RenderContext& ctx, Stats& stats, int threads = 0) const = 0;
 
     // Shadow-volume polygons of all lights (empty for the shadow map), for algorithms that count
     // them along their spans, and the count C0 the counter starts from at sample k for light j:

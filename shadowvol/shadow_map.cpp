@@ -248,10 +248,10 @@ void ShadowMap::classify(const RenderContext&, const ProjectedScene&, const std:
     st["classify_seconds"] = (st["classify_seconds"].is_number() ? st["classify_seconds"].get<double>() : 0.0) + s;
 }
 
-VisibleMap ShadowMap::split(const VisibleMap& map, const RenderContext& ctx, Stats& stats) const {
+VisibleMap ShadowMap::split(const VisibleMap& map, const RenderContext& ctx, Stats& stats, int threads) const {
     const auto t0 = std::chrono::steady_clock::now();
     VisibleMap out = map;
-    parallel_rows(map.height, 0, [&](int y0, int y1) {
+    parallel_rows(map.height, threads, [&](int y0, int y1) {
         for (size_t p = size_t(y0) * map.width; p < size_t(y1) * map.width; ++p)
             for (uint32_t r = map.begin(p); r < map.end(p); ++r) {
                 VisibleRegion& reg = out.regions[r];

@@ -35,7 +35,7 @@ public:
                   int threads) const override;
     // Each opaque region takes the test at the world point seen at its centroid (the map has no
     // exact boundaries to cut regions at).
-    VisibleMap split(const VisibleMap& map, const RenderContext& ctx, Stats& stats) const override;
+    VisibleMap split(const VisibleMap& map, const RenderContext& ctx, Stats& stats, int threads = 0) const override;
     const std::vector<ShadowPolygon>& polygons() const override { return none_; }
     int start_count(int, double, double) const override { return 0; }
 

@@ -269,9 +269,9 @@ int VolumeShadows::count_at(int light, const Vec3& p) const {
 
 // The exact path: regions cut at the projected shadow polygons in front of their facet
 // (exact_split.hpp), so shadow edges are antialiased exactly.
-VisibleMap VolumeShadows::split(const VisibleMap& map, const RenderContext& ctx, Stats& stats) const {
+VisibleMap VolumeShadows::split(const VisibleMap& map, const RenderContext& ctx, Stats& stats, int threads) const {
     const auto t0 = std::chrono::steady_clock::now();
-    VisibleMap out = split_by_shadow_polygons(map, ctx, *this, stats);
+    VisibleMap out = split_by_shadow_polygons(map, ctx, *this, stats, threads);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     stats["shadows"]["split"] = "exact";
     stats["shadows"]["split_seconds"] = s;

@@ -22,7 +22,7 @@ public:
     void classify(const RenderContext& ctx, const ProjectedScene& proj, const std::vector<int>& winner,
                   const std::vector<double>& depth, std::vector<uint32_t>& mask, Stats& stats,
                   int threads) const override;
-    VisibleMap split(const VisibleMap& map, const RenderContext& ctx, Stats& stats) const override;
+    VisibleMap split(const VisibleMap& map, const RenderContext& ctx, Stats& stats, int threads = 0) const override;
     const std::vector<ShadowPolygon>& polygons() const override { return vol_.polygons; }
     int start_count(int light, double x, double y) const override;
 

@@ -149,8 +149,8 @@ public:
             for (size_t l = 0; l < c0_.size(); ++l)
                 if (winner[k] >= 0 && c0_[l] + count[l * winner.size() + k] > 0) mask[k] |= 1u << l;
     }
-    VisibleMap split(const VisibleMap& map, const RenderContext& ctx, Stats& stats) const override {
-        return split_by_shadow_polygons(map, ctx, *this, stats);
+    VisibleMap split(const VisibleMap& map, const RenderContext& ctx, Stats& stats, int threads = 0) const override {
+        return split_by_shadow_polygons(map, ctx, *this, stats, threads);
     }
     const std::vector<ShadowPolygon>& polygons() const override { return polys_; }
     int start_count(int light, double, double) const override { return c0_[light]; }

@@ -102,6 +102,15 @@ double check_against_counter(const Scene& sc, const Camera& cam, bool counter = 
     REQUIRE(tree.ok());
     const VisibleMap map = bsp_exact_map(*tree, ctx, stats);
     const VisibleMap a = (*vol)->split(map, ctx, stats), b = obj->split(map, ctx, stats);
+    {  // one worker: the same regions, bit for bit
+        const VisibleMap b1 = obj->split(map, ctx, stats, 1);
+        REQUIRE(b1.regions.size() == b.regions.size());
+        CHECK(b1.points == b.points);
+        for (size_t r = 0; r < b.regions.size(); ++r) {
+            CHECK(b1.regions[r].facet == b.regions[r].facet);
+            CHECK(b1.regions[r].shadow == b.regions[r].shadow);
+        }
+    }
     CHECK(check_against_ray_cast(ctx, b) > 20);
     if (!counter) return 0;
     double total = 0;
