@@ -15,7 +15,7 @@ add_executable(texture_bench texture_bench.cpp)
 target_link_libraries(texture_bench PRIVATE avis_core)
 
 add_executable(shadow_bench shadow_bench.cpp)
-target_link_libraries(shadow_bench PRIVATE avis_shadowvol avis_bsp avis_scanline avis_core)
+target_link_libraries(shadow_bench PRIVATE avis_shadowvol avis_bsp avis_scanline avis_warnock avis_core)
 
 # peers_bench: avis against Embree and llvmpipe on one scene and camera (bench/peers).
 if(AVIS_PEERS_BUILT)

@@ -11,12 +11,17 @@
 // fragments' split; ratios to the render without shadows, with and without the light pass; with
 // --exact-volume also the counter's exact split (slow on open meshes) and the largest difference of
 // shadowed area per pixel between the two. The light-pass section (--light-pass-facets): the light
-// pass of a bumpy sphere of N facets on a floor, time and fragments per piece.
+// pass of a bumpy sphere of N facets on a floor, time and fragments per piece, next to the BSP build
+// of the same scene (wall and CPU seconds). --lights 1,2,4: per mesh, the light pass and the exact
+// render per view at the first exact size with that many lights (the staged light turned about the
+// vertical through the scene's centre), against no shadows. --methods none,object: the sample
+// section's shadow methods (default none,volume,map; object: the fragments computed once per mesh,
+// their time in "light_pass_seconds"); --all-algos adds raycast, scanline-zbuf, warnock and depthsort.
 //
 //   shadow_bench [--meshes DIR] [--size 512] [--map-sizes 256,512,1024,2048,4096] [--repeat N]
 //                [--threads N] [--csv FILE] [--quick] [--only MESH_SUBSTRING] [--no-bsp] [--no-floor]
 //                [--exact-sizes 512,2048] [--exact-volume] [--light-pass-facets 1000,10000,100000]
-//                [--no-samples]
+//                [--no-samples] [--lights 1,2,4] [--methods none,object] [--all-algos]
 #include "bench_common.hpp"
 
 #include "bsp/shadow_fragments.hpp"
@@ -26,6 +31,9 @@
 #include "core/exact/exact_render.hpp"
 #include "shadowvol/shadowvol.hpp"
 #include "scanline/scanline.hpp"
+#include "bsp/depthsort.hpp"
+#include "core/raycast.hpp"
+#include "warnock/warnock.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -159,6 +167,63 @@ nlohmann::ordered_json exact_runs(const Scene& scene, const std::vector<int>& si
     return out;
 }
 
+// The light pass and the exact render per view of `scene` with n lights (the staged light turned
+// by 2 pi k / n about the vertical through the centre), for each n of `counts`.
+nlohmann::ordered_json light_count_runs(const Scene& staged, const std::vector<int>& counts, int size, int repeat, int threads) {
+    nlohmann::ordered_json out;
+    TilesOptions to;
+    to.threads = threads;
+    const Camera cam = *make_camera(fit_camera(staged.bounds(), size, size, 40, false), staged.bounds());
+    for (int n : counts) {
+        Scene scene = staged;
+        const Vec3 c = scene.bounds().center();
+        const Light l0 = staged.lights.at(0);
+        scene.lights.clear();
+        for (int k = 0; k < n; ++k) {
+            Light l = l0;
+            const double a = 2 * M_PI * k / n;
+            const Vec3 d = l0.position - c;
+            l.position = c + Vec3(std::cos(a) * d.x + std::sin(a) * d.z, d.y, -std::sin(a) * d.x + std::cos(a) * d.z);
+            l.intensity = l0.intensity / double(n);
+            scene.lights.push_back(l);
+        }
+        const auto t0 = Clock::now();
+        const double c0 = cpu_now();
+        auto frag = shadow_fragments(scene, scene.lights);
+        const double pass = since(t0), pass_cpu = cpu_now() - c0;
+        if (!frag) {
+            std::fprintf(stderr, "shadow_bench: %s\n", frag.error().what().c_str());
+            return out;
+        }
+        double none = 1e300, obj = 1e300;
+        for (int k = 0; k < repeat; ++k) {  // interleaved: without, with
+            for (int with = 0; with < 2; ++with) {
+                Stats st;
+                const auto t = Clock::now();
+                RenderContext ctx(scene, cam, ShadingMode::phong);
+                if (with) ctx.set_shadows(make_fragment_shadows(ctx, *frag, st));
+                VisibleMap m = tiles_exact_map(ctx, st, to);
+                if (with) m = ctx.shadows()->split(m, ctx, st, threads);
+                (void)render_exact(m, ctx, threads);
+                (with ? obj : none) = std::min(with ? obj : none, since(t));
+            }
+        }
+        nlohmann::ordered_json r;
+        r["lights"] = n;
+        r["size"] = size;
+        r["light_pass_seconds"] = pass;
+        r["light_pass_cpu_seconds"] = pass_cpu;
+        r["fragments"] = fragment_stats(**frag);
+        r["no_shadows_seconds"] = none;
+        r["object_view_seconds"] = obj;
+        r["ratio_per_view"] = obj / none;
+        std::fprintf(stderr, "lights %d: light pass %.3f s (cpu %.3f s)  exact %d: none %.3f s  object %.3f s  x%.2f per view\n", n, pass,
+                     pass_cpu, size, none, obj, obj / none);
+        out.push_back(r);
+    }
+    return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -166,7 +231,9 @@ int main(int argc, char** argv) {
     int size = 512;
     std::vector<int> map_sizes{256, 512, 1024, 2048, 4096};
     bool floor = true, exact_volume = false, samples = true;
-    std::vector<int> exact_sizes, light_pass_facets;
+    std::vector<int> exact_sizes, light_pass_facets, light_counts;
+    std::vector<std::string> methods{"none", "volume", "map"};
+    bool all_algos = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
@@ -178,10 +245,18 @@ int main(int argc, char** argv) {
         else if (a == "--exact-volume") exact_volume = true;
         else if (a == "--light-pass-facets") light_pass_facets = parse_list(next());
         else if (a == "--no-samples") samples = false;
+        else if (a == "--lights") light_counts = parse_list(next());
+        else if (a == "--methods") {
+            methods.clear();
+            std::stringstream ss(next());
+            for (std::string t; std::getline(ss, t, ',');) methods.push_back(t);
+        }
+        else if (a == "--all-algos") all_algos = true;
         else {
             std::fprintf(stderr, "usage: shadow_bench [--meshes DIR] [--size N] [--map-sizes 256,1024] [--repeat N] "
                                  "[--threads N] [--csv FILE] [--quick] [--only MESH] [--no-bsp] [--no-floor] [--exact-sizes 512,2048] "
-                                 "[--exact-volume] [--light-pass-facets 1000,10000] [--no-samples]\n");
+                                 "[--exact-volume] [--light-pass-facets 1000,10000] [--no-samples] [--lights 1,2,4] "
+                                 "[--methods none,volume,map,object] [--all-algos]\n");
             return 2;
         }
     }
@@ -207,6 +282,18 @@ int main(int argc, char** argv) {
         algos.push_back({"scanline", [&](const RenderContext& s, Stats& st) {
                              return render_scanline(s, st, ScanlineMode::span, threads);
                          }});
+        if (all_algos) {
+            algos.push_back({"raycast", [&](const RenderContext& s, Stats& st) { return render_raycast(s, st, threads); }});
+            algos.push_back({"scanline-zbuf", [&](const RenderContext& s, Stats& st) {
+                                 return render_scanline(s, st, ScanlineMode::zbuf, threads);
+                             }});
+            algos.push_back({"warnock", [&](const RenderContext& s, Stats& st) { return render_warnock(s, st, threads); }});
+            auto ds = prepare_depthsort(scene);
+            if (ds) {
+                auto d = std::make_shared<DepthSortInput>(std::move(*ds));
+                algos.push_back({"depthsort", [d, threads](const RenderContext& s, Stats& st) { return render_depthsort(*d, s, st, threads); }});
+            }
+        }
         nlohmann::ordered_json mj;
         mj["mesh"] = m;
         mj["facets"] = scene.facets.size();
@@ -219,16 +306,31 @@ int main(int argc, char** argv) {
         };
         std::vector<Run> runs;
         if (!exact_sizes.empty()) mj["exact"] = exact_runs(scene, exact_sizes, exact_volume, repeat, threads);
+        if (!light_counts.empty()) mj["light_counts"] = light_count_runs(scene, light_counts, exact_sizes.empty() ? size : exact_sizes[0], repeat, threads);
         if (!samples) {
             out["meshes"].push_back(mj);
             continue;
         }
+        auto has = [&](const char* x) { return std::find(methods.begin(), methods.end(), x) != methods.end(); };
         for (const Algo& a : algos) {
             runs.push_back({a.name, "none", 0});
-            runs.push_back({a.name, "volume", 0});
-            runs.push_back({a.name, "map", 2048});
+            if (has("volume")) runs.push_back({a.name, "volume", 0});
+            if (has("map")) runs.push_back({a.name, "map", 2048});
+            if (has("object")) runs.push_back({a.name, "object", 0});
         }
-        for (int ms : map_sizes) runs.push_back({"zbuffer", "map", ms});
+        if (has("map"))
+            for (int ms : map_sizes) runs.push_back({"zbuffer", "map", ms});
+        std::shared_ptr<const ShadowFragments> frag;
+        if (has("object")) {  // once per mesh, for every algorithm and view
+            const auto t = Clock::now();
+            auto f = shadow_fragments(scene, scene.lights);
+            if (!f) {
+                std::fprintf(stderr, "shadow_bench: %s\n", f.error().what().c_str());
+                return 1;
+            }
+            frag = *f;
+            mj["light_pass_seconds"] = since(t);
+        }
         std::map<std::string, double> none_time;  // per algorithm
         SampleImage reference;  // z-buffer with volumes
         for (const Run& r : runs) {
@@ -243,12 +345,16 @@ int main(int argc, char** argv) {
                 ShadowOptions opt;
                 opt.method = *ShadowOptions::parse(r.method);
                 if (r.map_size) opt.map_size = r.map_size;
-                auto sh = make_shadows(ctx, opt, st);
-                if (!sh) {
-                    std::fprintf(stderr, "shadow_bench: %s\n", sh.error().what().c_str());
-                    return 1;
+                if (opt.method == ShadowMethod::object) {
+                    ctx.set_shadows(make_fragment_shadows(ctx, frag, st));
+                } else {
+                    auto sh = make_shadows(ctx, opt, st);
+                    if (!sh) {
+                        std::fprintf(stderr, "shadow_bench: %s\n", sh.error().what().c_str());
+                        return 1;
+                    }
+                    ctx.set_shadows(*sh);
                 }
-                ctx.set_shadows(*sh);
                 img = a.render(ctx, st);
                 const double s = since(t);
                 if (s < best) best = s, keep = st;

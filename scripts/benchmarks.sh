@@ -75,10 +75,11 @@ run bench_peers.txt "$B/cli/avis" bench --peers "${BENCH_FLAGS[@]}" --data "$OUT
 # 4. Shadows: volumes and maps against no shadows per algorithm.
 run shadows.json "$B/bench/shadow_bench" --meshes "$DATA" "${SHADOW_FLAGS[@]}" --threads "$THREADS" --csv "$OUT/shadows.csv"
 # 4b. Object-space shadows: the light pass once, then the exact render per view against no shadows
-#     on bunny00 on a floor, and the light pass against facets on bumpy spheres.
+#     on bunny00 on a floor, with 1, 2 and 4 lights, and the light pass against facets on bumpy
+#     spheres next to the BSP build of the same scenes.
 if [ "$QUICK" = 1 ]; then OBJ_FACETS=1000,10000,100000; else OBJ_FACETS=1000,10000,100000,300000; fi
-run shadows_object.json "$B/bench/shadow_bench" --meshes "$DATA" --only bunny00 --no-samples --no-bsp \
-    --exact-sizes 512,2048 --repeat 2 --threads "$THREADS" --light-pass-facets "$OBJ_FACETS"
+run shadows_object.json "$B/bench/shadow_bench" --meshes "$DATA" --only bunny00 --no-samples \
+    --exact-sizes 512,2048 --repeat 2 --threads "$THREADS" --light-pass-facets "$OBJ_FACETS" --lights 1,2,4
 # 5. The BSP build per heuristic.
 run bsp.json "$B/bench/bsp_bench" --meshes "$DATA" "${BSP_FLAGS[@]}"
 # 6. Exact coverage at scale (the default producer, tiles): time against facets on closed bumpy
@@ -338,11 +339,24 @@ if oj:
                       "x" + fmt(r["ratio_with_light_pass"], 2)])
     md.append(table(["mesh (facets)", "size", "light pass (s)", "fragments / piece", "no shadows (s)",
                      "object, per view (s)", "of which split (s)", "per view", "with light pass"], t) + "\n")
+    t = []
+    for m in oj.get("meshes", []):
+        for r in m.get("light_counts", []):
+            t.append(["%s (%s)" % (m["mesh"], m["facets"]), r["lights"], fmt(r["light_pass_seconds"]),
+                      fmt(r["light_pass_cpu_seconds"]), "%d^2" % r["size"], fmt(r["no_shadows_seconds"]),
+                      fmt(r["object_view_seconds"]), "x" + fmt(r["ratio_per_view"], 2)])
+    if t:
+        md.append("Against the number of lights (the light turned about the vertical through the scene's centre):\n\n")
+        md.append(table(["mesh (facets)", "lights", "light pass (s)", "light pass CPU (s)", "size", "no shadows (s)",
+                         "object, per view (s)", "per view"], t) + "\n")
     lp = oj.get("light_pass", [])
     if lp:
-        md.append("Light pass against facets (bumpy spheres on a floor, one light): " +
-                  ", ".join("%s facets %s s (%s fragments / piece)" % (l["facets"], fmt(l["seconds"]),
-                                                                        fmt(l["fragments_per_piece"])) for l in lp) + ".\n")
+        t = [[l["facets"], fmt(l["seconds"]), fmt(l.get("cpu_seconds")), fmt(l.get("bsp_build_seconds")),
+              fmt(l.get("bsp_build_cpu_seconds")), fmt(l["fragments_per_piece"])] for l in lp]
+        md.append("Light pass against facets (bumpy spheres on a floor, one light), next to the BSP build of the "
+                  "same scene:\n\n")
+        md.append(table(["facets", "light pass (s)", "light pass CPU (s)", "BSP build (s)", "BSP build CPU (s)",
+                         "fragments / piece"], t) + "\n")
 
 # BSP build.
 bj = load("bsp.json")
