@@ -13,6 +13,7 @@ option(AVIS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(AVIS_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(AVIS_EXR "EXR output (-o out.exr) when OpenEXR is found (libopenexr-dev)" ON)
 option(AVIS_PYTHON "Build the Python module (pybind11, NumPy) when found" ON)
+option(AVIS_MPI "Spread renders over MPI ranks (mpirun -np K avis render) when MPI is found (libopenmpi-dev)" ON)
 option(AVIS_BENCH_PEERS "Build the benchmark peers (Embree 3, Mesa llvmpipe through OSMesa) when found" OFF)
 
 # CGAL relies on correct IEEE rounding for its interval filters: never -ffast-math.
@@ -85,6 +86,19 @@ if(AVIS_PYTHON)
   endif()
 endif()
 
+# MPI (scaleout/): `mpirun -np K avis render ...` when found; without it the avis command runs as one
+# process and refuses a launch of several.
+set(AVIS_MPI_BUILT OFF)
+if(AVIS_MPI)
+  find_package(MPI QUIET COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(AVIS_MPI_BUILT ON)
+    find_program(AVIS_MPIEXEC NAMES mpirun mpiexec HINTS ${MPIEXEC_EXECUTABLE})
+  else()
+    message(STATUS "avis: no MPI (needs libopenmpi-dev and openmpi-bin): avis render runs as one process")
+  endif()
+endif()
+
 # The benchmarks' peers (bench/peers): each one only when its Debian package is installed.
 set(AVIS_PEERS_BUILT OFF)
 if(AVIS_BENCH_PEERS)
@@ -113,6 +127,7 @@ add_subdirectory(scanline)
 add_subdirectory(shadowvol)
 add_subdirectory(warnock)
 add_subdirectory(api)
+add_subdirectory(scaleout)
 if(AVIS_PEERS_BUILT)
   add_subdirectory(bench/peers)
 endif()

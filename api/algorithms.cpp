@@ -104,12 +104,16 @@ Result<PreparedAlgorithm> prepare_algorithm(const std::string& name, const Scene
         auto o = opt.bsp_heuristic.empty() ? Result<BspOptions>(BspOptions{}) : BspOptions::parse(opt.bsp_heuristic);
         if (!o) return Error{"", 0, "--bsp-heuristic: " + o.error().what()};
         o->seed = opt.seed;
-        auto tree = build_bsp(scene, *o);
-        if (!tree) return tree.error();
-        auto t = std::make_shared<BspTree>(std::move(*tree));
+        std::shared_ptr<const BspTree> t = opt.tree;
+        if (!t) {
+            auto tree = build_bsp(scene, *o);
+            if (!tree) return tree.error();
+            t = std::make_shared<const BspTree>(std::move(*tree));
+        }
         add_bsp_stats(*t, stats);
         const std::shared_ptr<ClosedObjects> closed = closed_objects(scene, opt, stats);
-        return PreparedAlgorithm{name, [t, threads](const RenderContext& s, Stats& st) { return render_bsp(*t, s, st, threads); }, t,
+        return PreparedAlgorithm{name, [t, threads](const RenderContext& s, Stats& st) { return render_bsp(*t, s, st, threads); },
+                                 std::const_pointer_cast<BspTree>(t),
                                  [t, closed](const RenderContext& s, Stats& st) { return bsp_exact_map(*t, s, st, closed.get()); }};
     }
     if (name == "depthsort") {

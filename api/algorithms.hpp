@@ -13,6 +13,10 @@
 #include <string>
 #include <vector>
 
+namespace avis {
+struct BspTree;
+}
+
 namespace avis::api {
 
 // Flags that only some algorithms read.
@@ -20,6 +24,9 @@ struct AlgoOptions {
     std::string bsp_heuristic;  // empty: the algorithm's default
     unsigned seed = 1;
     bool cull_back_faces = false;  // exact BSP producer: cull back faces of closed objects (assumes no self-intersection)
+    // --algo bsp: this tree (built or loaded before, e.g. `--bsp FILE`, for the same scene) instead
+    // of building one.
+    std::shared_ptr<const BspTree> tree;
 };
 
 // A prepared algorithm: view-independent work (e.g. a BSP tree) is done once in prepare, and

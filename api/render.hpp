@@ -73,6 +73,10 @@ struct RenderedView {
 struct ViewRequest {
     bool frame = true;  // exact plans: resolve the map into pixels (false: the map only)
     bool depth = false; // also compute RenderedView::depth
+    // Exact plans: the rows of the raster asked for, [row_begin, row_end) (-1: the last row). A
+    // producer that renders bands of rows (tiles) computes only those; the frame's pixels in them
+    // are those of the whole view, bit for bit; the others are not meant to be read.
+    int row_begin = 0, row_end = -1;
 };
 
 // A scene prepared for a plan: the view-independent work (e.g. the BSP tree) done once.

@@ -117,6 +117,22 @@ struct BspTree {
 // coordinates, more than 2^31 points or vertices.
 Result<BspTree> build_bsp(const Scene& scene, const BspOptions& options = {});
 
+// The serialized tree (docs/BSP_FORMAT.md): a little-endian binary file holding the tree's
+// arrays, its options and build statistics, the geometry_hash of the scene it was built from and a
+// checksum of the payload. The filters are not stored: they are functions of the points, planes
+// and vertices, recomputed on load (bit-identical to the build's), so a loaded tree renders byte
+// for byte like the tree that was saved.
+std::string serialize_bsp(const BspTree& tree, const Scene& scene);
+// Reads a serialized tree for `scene` and validates it: magic, version, sizes, checksum, the scene
+// (facet count and geometry hash), every index in range and every coordinate finite. `name` (the
+// file) prefixes the errors.
+Result<BspTree> deserialize_bsp(const std::string& bytes, const Scene& scene, const std::string& name = "");
+// The checksum of a payload (the header's last field), for tools and tests that edit a file.
+uint64_t bsp_payload_checksum(const char* data, size_t size);
+// The same through a file (written atomically).
+Status save_bsp(const std::string& path, const BspTree& tree, const Scene& scene);
+Result<BspTree> load_bsp(const std::string& path, const Scene& scene);
+
 // The eye of a view: a point, or for a parallel projection the direction towards the eye.
 struct BspView {
     Vec3 eye{0};

@@ -556,13 +556,15 @@ VisibleMap tiles_exact_map(const RenderContext& ctx, Stats& stats, const TilesOp
     TileStats total;
     std::vector<TileStats> tstats(static_cast<size_t>(tx));
     tbb::enumerable_thread_specific<CoverageAccumulator> accs([&] { return CoverageAccumulator(W, H); });
+    // The bands of tiles that hold the rows asked for (RenderContext::set_rows; all by default).
+    const int band0 = std::clamp(ctx.row_begin(), 0, H) / T, band1 = (std::clamp(ctx.row_end(), 0, H) + T - 1) / T;
     double merge_s = 0;
     {
         PhaseTimer t(stats, "visibility");
         // One arena for all bands (a new one per band leaves its workers idle while they join).
         tbb::task_arena arena(opt.threads > 1 ? opt.threads : tbb::task_arena::automatic);
         arena.execute([&] {
-        for (int band = 0; band < ty; ++band) {
+        for (int band = band0; band < band1; ++band) {
             parallel_for_each(size_t(tx), opt.threads == 1 ? 1 : 0, [&](size_t col) {
                 const size_t k = size_t(band) * tx + col;
                 maps[col] = run_tile(ctx, pr, bin.data() + bin_first[k], bin_first[k + 1] - bin_first[k], int(col) * T,
@@ -574,7 +576,9 @@ VisibleMap tiles_exact_map(const RenderContext& ctx, Stats& stats, const TilesOp
             merge_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - m0).count();
         }
         });
-        map.pixel_first[size_t(W) * H] = uint32_t(map.regions.size());
+        // The rows after the bands rendered hold no region.
+        std::fill(map.pixel_first.begin() + std::ptrdiff_t(size_t(std::min(H, band1 * T)) * W), map.pixel_first.end(),
+                  uint32_t(map.regions.size()));
     }
     stats["time"]["merge"] = merge_s;
     stats["algorithm"] = "tiles-exact";

@@ -36,7 +36,9 @@ struct TilesOptions {
     BspOptions bsp;   // the local trees of tiles that need one
 };
 
-// The exact VisibleMap of ctx's scene and camera. With `closed` (find_closed_objects of that
+// The exact VisibleMap of ctx's scene and camera. Only the rows of tiles that hold the rows
+// asked for (RenderContext::set_rows) are computed; the pixels of the other rows hold no region.
+// The regions of a pixel do not depend on the rows asked for. With `closed` (find_closed_objects of that
 // scene, core/backface.hpp), the back faces of closed objects seen from outside are skipped.
 VisibleMap tiles_exact_map(const RenderContext& ctx, Stats& stats, const TilesOptions& opt = {},
                            const ClosedObjects* closed = nullptr);

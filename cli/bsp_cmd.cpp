@@ -3,21 +3,28 @@
 
 #include "core/io/image.hpp"
 #include "core/io/io.hpp"
+#include "api/parse.hpp"
 #include "bsp/bsp.hpp"
 
 #include <cstdio>
 
 namespace avis::cli {
 
-int cmd_bsp(const std::string& input, const std::string& heuristic, unsigned seed, const std::string& stats) {
+int cmd_bsp(const std::string& input, const std::string& heuristic, unsigned seed, const std::string& stats,
+            const std::string& save) {
     auto o = heuristic.empty() ? Result<BspOptions>(BspOptions{}) : BspOptions::parse(heuristic);
     if (!o) return fail("--bsp-heuristic: " + o.error().what(), 2);
     o->seed = seed;
+    if (!save.empty() && extension(save) != "bsp") return fail("--save '" + save + "': expected a .bsp file", 2);
     auto scene = load_input(input);
     if (!scene) return fail(scene.error().what());
     auto tree = build_bsp(*scene, *o);
     if (!tree) return fail(tree.error().what());
     std::printf("file             %s\n%s", input.c_str(), bsp_summary(*tree).c_str());
+    if (!save.empty()) {
+        const Status s = save_bsp(save, *tree, *scene);
+        if (!s) return fail(s.error().what());
+    }
     if (!stats.empty()) {
         const Status s = write_file_atomic(stats, bsp_tree_stats(*tree).dump(2) + "\n");
         if (!s) return fail(s.error().what());

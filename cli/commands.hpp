@@ -14,6 +14,10 @@ namespace CLI {
 class App;
 }
 
+namespace avis::scaleout {
+class Group;
+}
+
 namespace avis::cli {
 
 // The CLI is one front end over the libraries and api/ (flag parsing and checking, algorithms by
@@ -32,6 +36,9 @@ struct RenderArgs : RenderSettings {  // the settings of the image (api/render.h
     std::string exr_type = "half";  // -o F.exr: half | float colour
     bool quiet = false;
     int views = 0;  // > 0: that many views orbiting the target, output names numbered
+    int tiles = 0;  // > 1: each image rendered as that many bands of rows (tasks of their own)
+    std::string bsp_file;  // --bsp F: the saved BSP tree of the scene (--algo bsp)
+    std::string share = "rebuild";  // over MPI: every rank builds (rebuild) or rank 0 broadcasts (broadcast)
     bool demo = false;  // the demo's defaults were applied: say what was done and how to render a mesh
 };
 
@@ -61,14 +68,20 @@ struct BenchArgs {
     AlgoOptions algo_options;
 };
 
-int cmd_render(const RenderArgs& args);
+// Renders on the processes of `group` (one, or the ranks of an MPI launch): the same files for any
+// number of ranks, written by rank 0.
+int cmd_render(const RenderArgs& args, scaleout::Group& group);
 int cmd_bench(const BenchArgs& args);
 int cmd_check(const CheckArgs& args);
 int cmd_info(const std::string& input);
 // `avis bsp INPUT`: builds the BSP tree of INPUT and prints its statistics.
-int cmd_bsp(const std::string& input, const std::string& heuristic, unsigned seed, const std::string& stats);
+// With `save`, also writes the tree there (docs/BSP_FORMAT.md), for `avis render --bsp`.
+int cmd_bsp(const std::string& input, const std::string& heuristic, unsigned seed, const std::string& stats,
+            const std::string& save);
 
 // Prints "avis: error: <what>" on stderr and returns `code`.
 int fail(const std::string& what, int code = 1);
+// Whether fail() prints (off on the ranks other than 0 of an MPI launch: one line per error).
+void print_errors(bool on);
 
 }  // namespace avis::cli

@@ -1,11 +1,14 @@
 // avis: the command line. A thin layer: parse flags, call the libraries, print errors.
 #include "cli/commands.hpp"
+#include "scaleout/group.hpp"
 
 #include <CLI/CLI.hpp>
 
 #include <tbb/global_control.h>
 
+#include <cstdlib>
 #include <iostream>
+#include <thread>
 #include <memory>
 
 using namespace avis::cli;
@@ -43,6 +46,13 @@ int main(int argc, char** argv) {
                      "--aa exact --algo bsp: skip the back faces of closed, outward objects seen from outside "
                      "(exact facing; assumes the surfaces do not intersect themselves)");
     render->add_option("--views", r.views, "Render N views orbiting the target from one prepared scene (out-000.png, ...)");
+    render->add_option("--tiles", r.tiles,
+                       "With --aa exact: render each image as N bands of whole rows, tasks of their own (spread over the ranks of "
+                       "an MPI launch); the same pixels");
+    render->add_option("--bsp", r.bsp_file, "With --algo bsp: use this saved BSP tree of the scene (avis bsp INPUT --save F.bsp)");
+    render->add_option("--share", r.share,
+                       "Under mpirun with --algo bsp: rebuild (every rank builds the tree) | broadcast (rank 0 builds and sends it)")
+        ->capture_default_str();
     render->add_option("--shadows", r.shadows, "Cast shadows: none | volume (shadow volumes, exact with --aa exact) | map | object (lit and shadowed fragments per light in object space, once per scene)")
         ->capture_default_str();
     render->add_option("--shadow-bias", r.shadow_bias, "Shadow map depth bias (fraction of the light's depth range)")
@@ -93,13 +103,14 @@ int main(int argc, char** argv) {
     CLI::App* info = app.add_subcommand("info", "Print what a mesh or scene file holds");
     info->add_option("input", info_input, "Mesh or scene file")->required();
 
-    std::string bsp_input, bsp_heuristic, bsp_stats;
+    std::string bsp_input, bsp_heuristic, bsp_stats, bsp_save;
     unsigned bsp_seed = 1;
     CLI::App* bsp = app.add_subcommand("bsp", "Build the BSP tree of a mesh or scene file and print its statistics");
     bsp->add_option("input", bsp_input, "Mesh or scene file")->required();
     bsp->add_option("--bsp-heuristic", bsp_heuristic, "first | random | minsplit:K | balanced[:K]");
     bsp->add_option("--seed", bsp_seed, "Seed of the randomised heuristics")->capture_default_str();
     bsp->add_option("--stats", bsp_stats, "Also write the statistics (.json)");
+    bsp->add_option("--save", bsp_save, "Also save the tree (.bsp, for avis render --bsp)");
 
     try {
         app.parse(argc, argv);
@@ -112,6 +123,29 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         return fail(e.what(), 2);
     }
+    // Under an MPI launcher: `render` runs over the ranks (scaleout/), every other command on rank 0
+    // only. A build without MPI refuses a launch of several processes (each would render alone).
+    std::unique_ptr<avis::scaleout::Group> group;
+    if (avis::scaleout::launched_by_mpi()) {
+        const char* n = std::getenv("OMPI_COMM_WORLD_SIZE");
+        if (!avis::scaleout::mpi_built()) {
+            if (!n || std::atoi(n) > 1) {
+                const char* rk = std::getenv("OMPI_COMM_WORLD_RANK");
+                if (!rk || std::atoi(rk) != 0) print_errors(false);
+                return fail("started by an MPI launcher, but " + avis::scaleout::start_mpi(argc, argv).error().message, 2);
+            }
+        } else {
+            auto g = avis::scaleout::start_mpi(argc, argv);
+            if (!g) return fail(g.error().what(), 2);
+            group = std::move(*g);
+            if (group->rank() != 0) {
+                print_errors(false);
+                if (!render->parsed()) return 0;
+                r.quiet = true;
+            }
+        }
+    }
+    if (!group) group = avis::scaleout::single_process();
     if (render->parsed()) {
         // The demo scene shows what avis is for: exact coverage and exact shadows, unless the flags
         // choose the antialiasing, the shadows or the algorithm.
@@ -121,9 +155,12 @@ int main(int argc, char** argv) {
             r.demo = true;
         }
         if (r.threads < 0) return fail("--threads must be >= 0", 2);
+        // Ranks sharing a machine share its cores: --threads 0 gives each its part.
+        if (r.threads == 0 && group->local_size() > 1)
+            r.threads = std::max(1, int(std::thread::hardware_concurrency()) / group->local_size());
         std::unique_ptr<tbb::global_control> gc;
         if (r.threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, r.threads);
-        return cmd_render(r);
+        return cmd_render(r, *group);
     }
     if (check->parsed()) {
         if (c.threads < 0) return fail("--threads must be >= 0", 2);
@@ -138,7 +175,7 @@ int main(int argc, char** argv) {
         return cmd_bench(bn);
     }
     if (info->parsed()) return cmd_info(info_input);
-    if (bsp->parsed()) return cmd_bsp(bsp_input, bsp_heuristic, bsp_seed, bsp_stats);
+    if (bsp->parsed()) return cmd_bsp(bsp_input, bsp_heuristic, bsp_seed, bsp_stats, bsp_save);
     std::cout << app.help();
     return 0;
 }

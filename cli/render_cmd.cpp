@@ -1,6 +1,9 @@
 #include "cli/commands.hpp"
 #include "api/parse.hpp"
 #include "cli/progress_bar.hpp"
+#include "scaleout/group.hpp"
+
+#include "bsp/bsp.hpp"
 
 #include "api/render.hpp"
 #include "core/exact/pipeline.hpp"
@@ -13,6 +16,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <chrono>
+#include <cstring>
+#include <map>
 #include <filesystem>
 #include <cmath>
 #include <cstdio>
@@ -21,10 +26,16 @@
 
 namespace avis::cli {
 
+namespace {
+bool g_errors_printed = true;
+}
+
 int fail(const std::string& what, int code) {
-    std::fprintf(stderr, "avis: error: %s\n", what.c_str());
+    if (g_errors_printed) std::fprintf(stderr, "avis: error: %s\n", what.c_str());
     return code;
 }
+
+void print_errors(bool on) { g_errors_printed = on; }
 
 namespace {
 
@@ -40,10 +51,72 @@ std::string view_name(const std::string& path, int v, int n) {
 
 Status write_json(const std::string& path, const Stats& j) { return write_file_atomic(path, j.dump(2) + "\n"); }
 
+// A task's result as bytes: named strings (a file's path and bytes, a frame layer's rows, the
+// stats), each a 64-bit length then the bytes.
+using Bundle = std::vector<std::pair<std::string, std::string>>;
+
+void put_string(std::string& out, const std::string& s) {
+    const uint64_t n = s.size();
+    out.append(reinterpret_cast<const char*>(&n), 8);
+    out += s;
+}
+
+std::string pack(const Bundle& b) {
+    std::string out;
+    for (const auto& [k, v] : b) put_string(out, k), put_string(out, v);
+    return out;
+}
+
+Bundle unpack(const std::string& s) {
+    Bundle b;
+    size_t at = 0;
+    auto get = [&] {
+        uint64_t n = 0;
+        std::memcpy(&n, s.data() + at, 8);
+        at += 8;
+        std::string v = s.substr(at, n);
+        at += n;
+        return v;
+    };
+    while (at < s.size()) {
+        std::string k = get();
+        b.emplace_back(std::move(k), get());
+    }
+    return b;
+}
+
+// Rows [r0, r1) of an image as bytes, and back into an image of the whole view.
+std::string image_rows(const Image& img, int r0, int r1) {
+    const size_t row = size_t(img.width) * img.channels;
+    return std::string(reinterpret_cast<const char*>(img.data.data() + size_t(r0) * row), size_t(r1 - r0) * row * sizeof(float));
+}
+
+void put_rows(Image& img, int r0, const std::string& bytes) {
+    const size_t row = size_t(img.width) * img.channels;
+    std::memcpy(img.data.data() + size_t(r0) * row, bytes.data(), std::min(bytes.size(), (img.data.size() - size_t(r0) * row) * sizeof(float)));
+}
+
+// Adds a view's stats to the run's: times summed, the rest of the last view kept.
+void merge_view_stats(Stats& stats, const Stats& view) {
+    for (auto& [k, val] : view.items()) {
+        if (k == "time") {
+            for (auto& [tk, tv] : val.items())
+                stats["time"][tk] = (stats["time"].contains(tk) ? stats["time"][tk].get<double>() : 0.0) + tv.get<double>();
+        } else {
+            stats["render"][k] = val;
+        }
+    }
+}
+
+double since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 }  // namespace
 
-int cmd_render(const RenderArgs& a) {
+int cmd_render(const RenderArgs& a, scaleout::Group& group) {
     const auto t0 = std::chrono::steady_clock::now();
+    const bool root = group.rank() == 0;
     // 1. Every flag is checked before any work (api/render.cpp: the settings; here: the files).
     auto plan = plan_render(a);
     if (!plan) return fail(plan.error().what(), 2);
@@ -71,6 +144,19 @@ int cmd_render(const RenderArgs& a) {
     if (svg && !plan->exact()) return fail("-o '" + a.output + "': SVG output is the exact VisibleMap: it needs --aa exact", 2);
     if (!a.areas.empty() && !plan->exact())
         return fail("--areas '" + a.areas + "': the visible area per facet is the exact VisibleMap's: it needs --aa exact", 2);
+    // --tiles N: N bands of whole rows of one image (tasks of their own).
+    const int nbands = std::max(1, a.tiles);
+    if (a.tiles < 0 || a.tiles > 4096) return fail("--tiles must be in 1..4096", 2);
+    if (a.tiles > 1) {
+        if (!plan->exact()) return fail("--tiles " + std::to_string(a.tiles) + ": bands of an image are rendered by the exact producers: it needs --aa exact", 2);
+        if (svg) return fail("--tiles " + std::to_string(a.tiles) + ": -o '" + a.output + "': SVG output is the whole VisibleMap (use one band)", 2);
+        if (!a.areas.empty()) return fail("--tiles " + std::to_string(a.tiles) + ": --areas sums the whole VisibleMap (use one band)", 2);
+        if (!a.depth.empty() || layer_depth) return fail("--tiles " + std::to_string(a.tiles) + ": --depth is computed for whole images (use one band)", 2);
+    }
+    if (a.share != "rebuild" && a.share != "broadcast")
+        return fail("--share '" + a.share + "': expected rebuild or broadcast", 2);
+    if (!a.bsp_file.empty() && plan->algo != "bsp")
+        return fail("--bsp '" + a.bsp_file + "': only --algo bsp renders with a saved BSP tree", 2);
 
     Stats stats;
     stats["avis_version"] = AVIS_VERSION;
@@ -82,11 +168,15 @@ int cmd_render(const RenderArgs& a) {
     stats["threads"] = a.threads;
     stats["shadows"] = a.shadows;
     stats["time"] = Stats::object();
+    Stats rank_stats;  // this rank's own phases (--stats "ranks")
+    rank_stats["rank"] = group.rank();
+    rank_stats["time"] = Stats::object();
 
     // 2. Load.
     Scene scene;
     {
         PhaseTimer t(stats, "load");
+        PhaseTimer tr(rank_stats, "load");
         auto s = load_for(*plan, a.input);
         if (!s) return fail(s.error().what());
         scene = std::move(*s);
@@ -99,77 +189,197 @@ int cmd_render(const RenderArgs& a) {
     }
     const Bounds bounds = scene.bounds();
     for (const std::string& w : scene.report.warnings)
-        if (!a.quiet) std::fprintf(stderr, "avis: warning: %s\n", w.c_str());
+        if (!a.quiet && root) std::fprintf(stderr, "avis: warning: %s\n", w.c_str());
 
-    // 3. View-independent preparation (e.g. the BSP tree), once for all views.
-    ProgressBar bar(!a.quiet);
+    // 3. View-independent preparation (e.g. the BSP tree), once for all views: a saved tree
+    // (--bsp), or over MPI with --share broadcast rank 0's tree sent to every rank, else built here.
+    RenderPlan rplan = *plan;
+    if (!a.bsp_file.empty()) {
+        PhaseTimer t(stats, "bsp_load");
+        PhaseTimer tr(rank_stats, "bsp_load");
+        auto tree = load_bsp(a.bsp_file, scene);
+        if (!tree) return fail(tree.error().what());
+        if (!a.algo_options.bsp_heuristic.empty()) {
+            auto o = BspOptions::parse(a.algo_options.bsp_heuristic);
+            if (o && (o->str() != tree->options.str() || a.algo_options.seed != tree->options.seed))
+                return fail("--bsp '" + a.bsp_file + "': the tree was built with --bsp-heuristic " + tree->options.str() +
+                                " --seed " + std::to_string(tree->options.seed) + ", not the flags given", 2);
+        }
+        rplan.algo_options.tree = std::make_shared<const BspTree>(std::move(*tree));
+    } else if (group.size() > 1 && a.share == "broadcast" && plan->algo == "bsp") {
+        std::string bytes;
+        if (root) {
+            PhaseTimer tr(rank_stats, "build");
+            auto o = a.algo_options.bsp_heuristic.empty() ? Result<BspOptions>(BspOptions{}) : BspOptions::parse(a.algo_options.bsp_heuristic);
+            if (o) {
+                o->seed = a.algo_options.seed;
+                auto tree = build_bsp(scene, *o);
+                if (tree) {
+                    const auto ts = std::chrono::steady_clock::now();
+                    bytes = serialize_bsp(*tree, scene);
+                    rank_stats["time"]["serialize"] = since(ts);
+                    rplan.algo_options.tree = std::make_shared<const BspTree>(std::move(*tree));
+                }
+            }
+        }
+        {
+            PhaseTimer tr(rank_stats, "broadcast");
+            group.broadcast(bytes);
+        }
+        stats["broadcast_bytes"] = bytes.size();
+        if (!root && !bytes.empty()) {
+            PhaseTimer tr(rank_stats, "deserialize");
+            auto tree = deserialize_bsp(bytes, scene, "the broadcast BSP tree");
+            if (!tree) return fail(tree.error().what());
+            rplan.algo_options.tree = std::make_shared<const BspTree>(std::move(*tree));
+        }
+        // An empty broadcast: rank 0 could not build; every rank builds and meets the same error.
+    }
+    ProgressBar bar(!a.quiet && root);
     Stats algo_stats;
     auto renderer = [&] {
         PhaseTimer t(stats, "build");
-        return Renderer::create(*plan, scene, algo_stats);
+        PhaseTimer tr(rank_stats, "prepare");
+        return Renderer::create(rplan, scene, algo_stats);
     }();
     if (!renderer) return fail(renderer.error().what());
 
     // 4. The camera: flags, else the scene file's, else fitted to the bounding box.
     bool fitted = false;
     const CameraSpec spec = renderer->camera(fitted);
-    if (fitted && !a.quiet) std::printf("camera: %s\n", spec.flags().c_str());
-
+    if (fitted && !a.quiet && root) std::printf("camera: %s\n", spec.flags().c_str());
     const int nviews = a.views;
-    for (int v = 0; v < std::max(1, nviews); ++v) {
-        CameraSpec vs = spec;
+    const int nv = std::max(1, nviews);
+    std::vector<CameraSpec> views(static_cast<size_t>(nv), spec);
+    for (int v = 0; v < nv; ++v) {
+        CameraSpec& vs = views[size_t(v)];
         if (nviews > 0 && !vs.classic) {  // orbit the target about the up axis
             const Mat4 rot = glm::rotate(Mat4(1.0), 2.0 * glm::pi<double>() * v / nviews, vs.up);
             vs.eye = vs.target + Vec3(rot * Vec4(vs.eye - vs.target, 0.0));
         }
         if (auto cam = make_camera(vs, bounds); !cam) return fail(cam.error().what(), 2);  // a flag error
-        auto view = renderer->render(vs, {true, !a.depth.empty() || layer_depth});
+    }
+    // The bands of --tiles: whole rows, multiples of 16 (the tiles producer's tile side).
+    const int H = spec.height, tile_rows = (H + 15) / 16;
+    if (nbands > 1 && nbands > tile_rows)
+        return fail("--tiles " + std::to_string(nbands) + ": the image has " + std::to_string(H) + " rows, at most " +
+                        std::to_string(tile_rows) + " bands of 16 rows",
+                    2);
+    const int band_rows = 16 * ((tile_rows + nbands - 1) / nbands);
+    auto band_range = [&](int b) { return std::pair{std::min(H, b * band_rows), std::min(H, (b + 1) * band_rows)}; };
+
+    // The files of a whole view, encoded.
+    auto encode_view = [&](int v, const Frame& frame, const Image& depth, const RenderedView* view, Bundle& out) -> Status {
+        if (svg) out.push_back({view_name(a.output, v, nviews), encode_svg(view->map, *view->ctx)});
+        if (!a.areas.empty())
+            out.push_back({view_name(a.areas, v, nviews), visible_area_csv(visible_area_by_id(view->map, scene))});
+        if (exr) {
+            ExrImage e;
+            e.color = &frame.color;
+            e.alpha = layer_alpha ? &frame.alpha : nullptr;
+            e.depth = layer_depth ? &depth : nullptr;
+            e.ids = layer_ids ? &frame.ids : nullptr;
+            e.shadow = layer_shadow ? &frame.shadow : nullptr;
+            e.half = a.exr_type == "half";
+            auto bytes = encode_exr(e);
+            if (!bytes) return Error{view_name(a.output, v, nviews), 0, bytes.error().message};
+            out.push_back({view_name(a.output, v, nviews), std::move(*bytes)});
+        }
+        for (auto [path, img] : {std::pair{svg || exr ? std::string() : a.output, &frame.color}, std::pair{a.alpha, &frame.alpha},
+                                 std::pair{a.ids, &frame.ids}, std::pair{a.shadow_mask, &frame.shadow}, std::pair{a.depth, &depth}}) {
+            if (path.empty()) continue;
+            const std::string name = view_name(path, v, nviews);
+            if (extension(name) == "png") {
+                auto bytes = encode_png(*img);
+                if (!bytes) return Error{name, 0, bytes.error().message};
+                out.push_back({name, std::move(*bytes)});
+            } else {
+                out.push_back({name, encode_pfm(*img)});
+            }
+        }
+        return Ok{};
+    };
+
+    // 5. The tasks: view v, band b is task v * nbands + b. A task returns the encoded files of its
+    // view (one band) or its band's rows of the frame's layers; rank 0 writes every file through a
+    // temporary file and a rename.
+    auto work = [&](size_t task) -> Result<std::string> {
+        const int v = int(task / size_t(nbands)), b = int(task % size_t(nbands));
+        const auto [r0, r1] = band_range(b);
+        ViewRequest req{true, !a.depth.empty() || layer_depth};
+        if (nbands > 1) req.row_begin = r0, req.row_end = r1;
+        auto view = renderer->render(views[size_t(v)], req);
         if (!view) {  // a shadow error (e.g. too many lights): the input's
             const Error& e = view.error();
-            return fail(e.file.empty() && !a.input.empty() ? a.input + ": " + e.what() : e.what());
+            return Error{"", 0, e.file.empty() && !a.input.empty() ? a.input + ": " + e.what() : e.what()};
         }
-        Frame& frame = view->frame;
+        Bundle out;
+        if (nbands == 1) {
+            const auto te = std::chrono::steady_clock::now();
+            if (Status s = encode_view(v, view->frame, view->depth, &*view, out); !s) return s.error();
+            view->frame.stats["time"]["encode"] = since(te);
+        } else {
+            const Frame& f = view->frame;
+            out.push_back({"color", image_rows(f.color, r0, r1)});
+            out.push_back({"alpha", image_rows(f.alpha, r0, r1)});
+            out.push_back({"ids", image_rows(f.ids, r0, r1)});
+            if (f.shadow.width > 0) out.push_back({"shadow", image_rows(f.shadow, r0, r1)});
+        }
+        out.push_back({"", view->frame.stats.dump()});
+        return pack(out);
+    };
+    struct Assembly {
+        Frame frame;
+        int bands = 0;
+    };
+    std::map<int, Assembly> partial;  // rank 0: the views whose bands are arriving
+    auto write_all = [&](const Bundle& files) -> Status {
+        PhaseTimer t(stats, "output");
+        for (const auto& [path, bytes] : files)
+            if (!path.empty())
+                if (Status s = write_file_atomic(path, bytes); !s) return s;
+        return Ok{};
+    };
+    auto sink = [&](size_t task, std::string& bytes) -> Status {
+        const int v = int(task / size_t(nbands)), b = int(task % size_t(nbands));
+        Bundle parts = unpack(bytes);
+        bytes.clear();
+        for (const auto& [k, val] : parts)
+            if (k.empty()) merge_view_stats(stats, Stats::parse(val));
+        if (nviews == 0) stats["camera"] = views[size_t(v)].flags();
+        if (nbands == 1) {
+            parts.pop_back();  // the stats
+            return write_all(parts);
+        }
+        Assembly& as = partial[v];
+        if (as.bands == 0) {
+            as.frame.color = Image(spec.width, H, 3);
+            as.frame.alpha = Image(spec.width, H, 1);
+            as.frame.ids = Image(spec.width, H, 1, -1.f);
+        }
+        const int r0 = band_range(b).first;
+        for (const auto& [k, val] : parts) {
+            if (k == "shadow" && as.frame.shadow.width == 0) as.frame.shadow = Image(spec.width, H, 1);
+            Image* img = k == "color" ? &as.frame.color : k == "alpha" ? &as.frame.alpha : k == "ids" ? &as.frame.ids
+                       : k == "shadow" ? &as.frame.shadow : nullptr;
+            if (img) put_rows(*img, r0, val);
+        }
+        if (++as.bands < nbands) return Ok{};
+        Bundle files;
+        const auto te = std::chrono::steady_clock::now();
+        Status s = encode_view(v, as.frame, Image(), nullptr, files);
+        stats["time"]["encode"] = (stats["time"].contains("encode") ? stats["time"]["encode"].get<double>() : 0.0) + since(te);
+        partial.erase(v);
+        if (!s) return s;
+        return write_all(files);
+    };
+    size_t done_here = 0;
+    const auto tw = std::chrono::steady_clock::now();
+    const Status ran = group.run(size_t(nv) * size_t(nbands), work, sink, done_here);
+    rank_stats["time"]["tasks"] = since(tw);
+    rank_stats["tasks"] = done_here;
+    if (!ran) return fail(ran.error().what());
 
-        // 5. Output: every file through a temporary file and a rename.
-        {
-            PhaseTimer t(stats, "output");
-            if (svg) {
-                const Status s = write_svg(view_name(a.output, v, nviews), view->map, *view->ctx);
-                if (!s) return fail(s.error().what());
-            }
-            if (!a.areas.empty()) {
-                const Status s =
-                    write_file_atomic(view_name(a.areas, v, nviews), visible_area_csv(visible_area_by_id(view->map, scene)));
-                if (!s) return fail(s.error().what());
-            }
-            if (exr) {
-                ExrImage e;
-                e.color = &frame.color;
-                e.alpha = layer_alpha ? &frame.alpha : nullptr;
-                e.depth = layer_depth ? &view->depth : nullptr;
-                e.ids = layer_ids ? &frame.ids : nullptr;
-                e.shadow = layer_shadow ? &frame.shadow : nullptr;
-                e.half = a.exr_type == "half";
-                const Status s = write_exr(view_name(a.output, v, nviews), e);
-                if (!s) return fail(s.error().what());
-            }
-            for (auto [path, img] : {std::pair{svg || exr ? std::string() : a.output, &frame.color}, std::pair{a.alpha, &frame.alpha},
-                                     std::pair{a.ids, &frame.ids}, std::pair{a.shadow_mask, &frame.shadow},
-                                     std::pair{a.depth, &view->depth}}) {
-                if (path.empty()) continue;
-                const Status s = write_image(view_name(path, v, nviews), *img);
-                if (!s) return fail(s.error().what());
-            }
-        }
-        for (auto& [k, val] : frame.stats.items()) {
-            if (k == "time") {
-                for (auto& [tk, tv] : val.items()) stats["time"][tk] = (stats["time"].contains(tk) ? stats["time"][tk].get<double>() : 0.0) + tv.get<double>();
-            } else {
-                stats["render"][k] = val;
-            }
-        }
-        if (nviews == 0) stats["camera"] = vs.flags();
-    }
     for (auto& [k, val] : algo_stats.items()) {
         if (k == "time")
             for (auto& [tk, tv] : val.items()) stats["time"]["build_" + tk] = tv;
@@ -183,9 +393,17 @@ int cmd_render(const RenderArgs& a) {
                       {"zero_area", rep.zero_area},        {"duplicate", rep.duplicate},
                       {"degenerate_dropped", rep.degenerate_dropped}};
     stats["size"] = {spec.width, spec.height};
-    stats["pixels"] = (long long)spec.width * spec.height * std::max(1, nviews);
-    stats["views"] = std::max(1, nviews);
-    stats["time"]["total"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    stats["pixels"] = (long long)spec.width * spec.height * nv;
+    stats["views"] = nv;
+    if (nbands > 1) stats["tiles"] = {{"bands", nbands}, {"rows", band_rows}};
+    // Per rank: its phases and tasks; rank 0 gathers them.
+    rank_stats["time"]["total"] = since(t0);
+    const std::vector<std::string> ranks = group.gather(rank_stats.dump());
+    if (!root) return 0;
+    stats["time"]["total"] = since(t0);
+    stats["processes"] = {{"ranks", group.size()}, {"ranks_per_machine", group.local_size()}, {"share", a.share}};
+    stats["ranks"] = Stats::array();
+    for (const std::string& r : ranks) stats["ranks"].push_back(Stats::parse(r));
     if (a.demo && !a.quiet)
         std::printf("avis: rendered the built-in demo scene to %s (%dx%d, exact coverage%s, %.2f s); render a mesh with: "
                     "avis render MESH.off -o mesh.png --aa exact --shadows volume\n",

@@ -5,6 +5,7 @@
 #include "core/geometry.hpp"
 #include "core/texture.hpp"
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -77,5 +78,10 @@ struct Scene {
     Bounds bounds() const;
     int max_id() const;  // largest facet id, -1 if none
 };
+
+// A 64-bit content hash of the scene's geometry: the facet count and, per facet in order, its
+// rings (sizes and the bits of every coordinate). What a BSP tree is a function of, so a saved
+// tree can be checked against the scene it is loaded with (bsp/bsp.hpp, load_bsp).
+uint64_t geometry_hash(const Scene& scene);
 
 }  // namespace avis

@@ -30,6 +30,10 @@ foreach(src ${AVIS_TESTS})
   endif()
   target_compile_definitions(${name} PRIVATE AVIS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                              AVIS_BINARY="$<TARGET_FILE:avis>")
+  # The scale-out tests run the binary under mpirun when the build has MPI.
+  if(AVIS_MPI_BUILT AND AVIS_MPIEXEC)
+    target_compile_definitions(${name} PRIVATE AVIS_MPIEXEC="${AVIS_MPIEXEC}")
+  endif()
   catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES TIMEOUT 300)
   # Catch2 v2's discovery takes an executable that dies before main (a sanitizer report in a
   # static initializer, exit code 1) for one with a single test and then registers none: this
