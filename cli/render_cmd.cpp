@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cstring>
 #include <map>
+#include <sys/resource.h>
 #include <filesystem>
 #include <cmath>
 #include <cstdio>
@@ -106,6 +107,13 @@ void merge_view_stats(Stats& stats, const Stats& view) {
             stats["render"][k] = val;
         }
     }
+}
+
+// CPU seconds (user + system, every thread) of this process so far.
+double cpu_seconds() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 double since(std::chrono::steady_clock::time_point t0) {
@@ -398,6 +406,7 @@ int cmd_render(const RenderArgs& a, scaleout::Group& group) {
     if (nbands > 1) stats["tiles"] = {{"bands", nbands}, {"rows", band_rows}};
     // Per rank: its phases and tasks; rank 0 gathers them.
     rank_stats["time"]["total"] = since(t0);
+    rank_stats["cpu_seconds"] = cpu_seconds();
     const std::vector<std::string> ranks = group.gather(rank_stats.dump());
     if (!root) return 0;
     stats["time"]["total"] = since(t0);

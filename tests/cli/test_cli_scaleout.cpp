@@ -126,7 +126,7 @@ TEST_CASE("bad --bsp files, --tiles and --share values: one line, non-zero exit,
     check_fails(exact + " --share everything", "--share", out);
 }
 
-TEST_CASE("--tiles N: the bands of rows give the pixels of the whole image", "[cli][scaleout][tiles]") {
+TEST_CASE("bands of rows (--tiles N) give the pixels of the whole image", "[cli][scaleout][tiles]") {
     const fs::path mesh = write("scaleout.off", kScene);
     const std::string base = "render " + mesh.string() + " --aa exact --shadows volume --light 2,-1,4" + kView;
     REQUIRE(run_avis(base + outputs(tmpdir() / "whole")).code == 0);
