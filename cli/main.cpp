@@ -131,7 +131,7 @@ int main(int argc, char** argv) {
         if (!avis::scaleout::mpi_built()) {
             if (!n || std::atoi(n) > 1) {
                 const char* rk = std::getenv("OMPI_COMM_WORLD_RANK");
-                if (!rk || std::atoi(rk) != 0) print_errors(false);
+                if (rk && std::atoi(rk) != 0) print_errors(false);
                 return fail("started by an MPI launcher, but " + avis::scaleout::start_mpi(argc, argv).error().message, 2);
             }
         } else {

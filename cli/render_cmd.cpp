@@ -217,11 +217,12 @@ int cmd_render(const RenderArgs& a, scaleout::Group& group) {
     } else if (group.size() > 1 && a.share == "broadcast" && plan->algo == "bsp") {
         std::string bytes;
         if (root) {
-            PhaseTimer tr(rank_stats, "build");
             auto o = a.algo_options.bsp_heuristic.empty() ? Result<BspOptions>(BspOptions{}) : BspOptions::parse(a.algo_options.bsp_heuristic);
             if (o) {
                 o->seed = a.algo_options.seed;
+                const auto tb = std::chrono::steady_clock::now();
                 auto tree = build_bsp(scene, *o);
+                rank_stats["time"]["build"] = since(tb);
                 if (tree) {
                     const auto ts = std::chrono::steady_clock::now();
                     bytes = serialize_bsp(*tree, scene);
