@@ -16,6 +16,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <sys/resource.h>
@@ -180,13 +181,31 @@ int cmd_render(const RenderArgs& a, scaleout::Group& group) {
     rank_stats["rank"] = group.rank();
     rank_stats["time"] = Stats::object();
 
+    // Errors a rank may meet alone (its files, its memory) are agreed on: every rank tells rank 0,
+    // which prints the first, and every rank exits with its code; none is left waiting for the
+    // others. Returns 0 when every rank may go on.
+    auto agree = [&](int code, const std::string& what) -> int {
+        if (group.size() == 1) return code ? fail(what, code) : 0;
+        const std::vector<std::string> all = group.gather(code ? std::to_string(code) + " " + what : std::string());
+        std::string verdict;
+        for (size_t r = 0; r < all.size() && verdict.empty(); ++r)
+            if (!all[r].empty()) {
+                const size_t sp = all[r].find(' ');
+                verdict = all[r].substr(0, sp + 1) + (r == 0 ? "" : "rank " + std::to_string(r) + ": ") + all[r].substr(sp + 1);
+            }
+        group.broadcast(verdict);
+        if (verdict.empty()) return 0;
+        const size_t sp = verdict.find(' ');
+        return fail(verdict.substr(sp + 1), std::atoi(verdict.c_str()));
+    };
+
     // 2. Load.
     Scene scene;
     {
         PhaseTimer t(stats, "load");
         PhaseTimer tr(rank_stats, "load");
         auto s = load_for(*plan, a.input);
-        if (!s) return fail(s.error().what());
+        if (int c = agree(s ? 0 : 1, s ? std::string() : s.error().what())) return c;
         scene = std::move(*s);
     }
     if (!a.input.empty()) {  // the load rate, in bytes of the input file (a scene file: its own bytes)
@@ -206,7 +225,7 @@ int cmd_render(const RenderArgs& a, scaleout::Group& group) {
         PhaseTimer t(stats, "bsp_load");
         PhaseTimer tr(rank_stats, "bsp_load");
         auto tree = load_bsp(a.bsp_file, scene);
-        if (!tree) return fail(tree.error().what());
+        if (int c = agree(tree ? 0 : 1, tree ? std::string() : tree.error().what())) return c;
         if (!a.algo_options.bsp_heuristic.empty()) {
             auto o = BspOptions::parse(a.algo_options.bsp_heuristic);
             if (o && (o->str() != tree->options.str() || a.algo_options.seed != tree->options.seed))
@@ -236,12 +255,14 @@ int cmd_render(const RenderArgs& a, scaleout::Group& group) {
             group.broadcast(bytes);
         }
         stats["broadcast_bytes"] = bytes.size();
+        std::string error;
         if (!root && !bytes.empty()) {
             PhaseTimer tr(rank_stats, "deserialize");
             auto tree = deserialize_bsp(bytes, scene, "the broadcast BSP tree");
-            if (!tree) return fail(tree.error().what());
-            rplan.algo_options.tree = std::make_shared<const BspTree>(std::move(*tree));
+            if (tree) rplan.algo_options.tree = std::make_shared<const BspTree>(std::move(*tree));
+            else error = tree.error().what();
         }
+        if (int c = agree(error.empty() ? 0 : 1, error)) return c;
         // An empty broadcast: rank 0 could not build; every rank builds and meets the same error.
     }
     ProgressBar bar(!a.quiet && root);
@@ -251,7 +272,7 @@ int cmd_render(const RenderArgs& a, scaleout::Group& group) {
         PhaseTimer tr(rank_stats, "prepare");
         return Renderer::create(rplan, scene, algo_stats);
     }();
-    if (!renderer) return fail(renderer.error().what());
+    if (int c = agree(renderer ? 0 : 1, renderer ? std::string() : renderer.error().what())) return c;
 
     // 4. The camera: flags, else the scene file's, else fitted to the bounding box.
     bool fitted = false;

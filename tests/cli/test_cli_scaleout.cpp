@@ -144,10 +144,10 @@ namespace {
 
 // Runs `avis ARGS` on 2 ranks. Open MPI's own allocations at exit are not avis's leaks: a sanitizer
 // build checks everything else.
-Run run_mpi(const std::string& args) {
+Run run_mpi(const std::string& args, const std::string& program = AVIS_BINARY) {
     const fs::path o = tmpdir() / "mpi_stdout", e = tmpdir() / "mpi_stderr";
     const std::string cmd = "ASAN_OPTIONS=detect_leaks=0:halt_on_error=1 " + std::string(AVIS_MPIEXEC) +
-                            " --oversubscribe --allow-run-as-root -np 2 " + AVIS_BINARY + " " + args + " >" + o.string() +
+                            " --oversubscribe --allow-run-as-root -np 2 " + program + " " + args + " >" + o.string() +
                             " 2>" + e.string() + " </dev/null";
     const int st = std::system(cmd.c_str());
     return {WIFEXITED(st) ? WEXITSTATUS(st) : 128, slurp(o), slurp(e)};
@@ -212,6 +212,22 @@ TEST_CASE("mpirun -np 2: an error is one line from rank 0, non-zero exit, no out
         CHECK(r.err.find("avis: error: ", r.err.find("avis: error: ") + 1) == std::string::npos);  // once, from rank 0
         CHECK_FALSE(fs::exists(out));
     }
+}
+
+TEST_CASE("mpirun -np 2: an input only rank 1 cannot read stops every rank, named by rank 0", "[cli][scaleout][mpi][bad-input]") {
+    const fs::path mesh = write("scaleout.off", kScene);
+    const fs::path out = tmpdir() / "mpi_local.png";
+    fs::remove(out);
+    // Rank 1 is given a missing file, rank 0 a good one: rank 0 must not wait for rank 1 for ever.
+    const fs::path script = write("ranks.sh", "if [ \"$OMPI_COMM_WORLD_RANK\" = 1 ]; then f=" + (tmpdir() / "gone.off").string() +
+                                                 "; else f=" + mesh.string() + "; fi\nexec " + AVIS_BINARY + " render $f -q -o " +
+                                                 out.string() + "\n");
+    const Run r = run_mpi(script.string(), "/bin/sh");
+    INFO(r.err);
+    CHECK(r.code != 0);
+    CHECK(r.err.find("avis: error: rank 1: ") != std::string::npos);
+    CHECK(r.err.find("gone.off") != std::string::npos);
+    CHECK_FALSE(fs::exists(out));
 }
 #else
 TEST_CASE("a build without MPI refuses a launch of several processes", "[cli][scaleout][bad-input]") {
