@@ -2,9 +2,8 @@
 # Times the README's first command on a fresh Debian 12: a minimal Debian 12 (debootstrap
 # --variant=minbase, bookworm with its updates and security suites) in a folder, a clone of this
 # checkout's HEAD in it, then the README's first command run in a chroot, unchanged, as root.
-# Prints every line of its output with the seconds since the start, then one summary line: the
-# total, and its split into packages and configure (until the first compile), build (until the
-# avis target is built) and demo.
+# Prints its output, then one summary line: the total, and its split into packages (until the
+# build's CMake cache appears), configure and build (until the avis binary appears) and the demo.
 #   bash scripts/fresh_setup.sh [DIR]   (as root; DIR default /var/tmp/avis-fresh; the minimal
 #                                        system is cached there as bookworm-minbase.tgz)
 # Needs network access to deb.debian.org. The machine's other load counts: run it on a quiet one.
@@ -56,16 +55,26 @@ git -C "$root/root/avis" checkout -q "$(git rev-parse HEAD)"
 cmd=$(awk '/^```sh/ {getline; print; exit}' README.md)
 echo "fresh_setup: $cmd"
 start=$(date +%s.%N)
+# The phases, from what appears in the clone: the build's cache (packages installed, configure
+# begins), the avis binary (built), the demo. Polled twice a second.
+rm -f "$dir"/t_*
+(
+  set +e
+  seen() { [ -f "$dir/t_$1" ] || { [ -e "$2" ] && echo "$(date +%s.%N)" >"$dir/t_$1"; }; }
+  while sleep 0.5; do
+    seen configure "$root/root/avis/build/CMakeCache.txt"
+    seen built "$root/root/avis/build/cli/avis"
+  done
+) &
+watcher=$!
 status=0
 chroot "$root" /usr/bin/env -i HOME=/root PATH=/usr/sbin:/usr/bin:/sbin:/bin TERM=dumb \
-  /bin/bash -c "cd /root/avis && $cmd" 2>&1 |
-  awk -v start="$start" '
-    function now(   t) { "date +%s.%N" | getline t; close("date +%s.%N"); return t - start }
-    { t = now(); printf "%7.1f  %s\n", t, $0; fflush() }
-    /Building CXX/ && !build { build = t }
-    /Built target avis$/ { built = t }
-    /^avis: rendered/ { demo = t }
-    END { printf "fresh_setup: total %.0f s: packages and configure %.0f s, build %.0f s, demo %.1f s\n", t, build, built - build, demo - built > "/dev/stderr" }' ||
-  status=$?
+  /bin/bash -c "cd /root/avis && $cmd" || status=$?
+end=$(date +%s.%N)
+sleep 0.6
+kill "$watcher" 2>/dev/null || true
+t() { [ -f "$dir/t_$1" ] && cat "$dir/t_$1" || echo "$end"; }
+awk -v s="$start" -v c="$(t configure)" -v b="$(t built)" -v e="$end" 'BEGIN {
+  printf "fresh_setup: total %.0f s: packages %.0f s, configure and build %.0f s, demo %.1f s\n", e - s, c - s, b - c, e - b }'
 [ -s "$root/root/avis/demo.png" ] || { echo "fresh_setup: no demo.png" >&2; status=1; }
 exit "$status"
