@@ -240,8 +240,10 @@ Result<CheckReport> run_check(const CheckPlan& plan, const Scene& scene, const s
         if (failed) return Error{"", 0, input.empty() ? failed->what() : input + ": " + failed->what()};
         const Shadows& V = *vol;
         const Shadows& O = *ctx.shadows();  // the plan's: object
-        const VisibleMap exact = tiles_exact_map(ctx, st);
-        const VisibleMap a = V.split(exact, ctx, st), b = O.split(exact, ctx, st);
+        TilesOptions topt;
+        topt.threads = plan.settings.threads;
+        const VisibleMap exact = tiles_exact_map(ctx, st, topt);
+        const VisibleMap a = V.split(exact, ctx, st, plan.settings.threads), b = O.split(exact, ctx, st, plan.settings.threads);
         const int L = int(std::min<size_t>(ctx.lights().size(), kMaxShadowLights));
         // Shadowed area per (pixel, light, facet); both maps come from the same regions.
         auto areas = [&](const VisibleMap& vm) {

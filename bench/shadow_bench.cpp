@@ -249,7 +249,11 @@ int main(int argc, char** argv) {
         else if (a == "--methods") {
             methods.clear();
             std::stringstream ss(next());
-            for (std::string t; std::getline(ss, t, ',');) methods.push_back(t);
+            for (std::string t; std::getline(ss, t, ',');) {
+                if (t != "none" && t != "volume" && t != "map" && t != "object")
+                    return std::fprintf(stderr, "shadow_bench: --methods: unknown method '%s' (none, volume, map, object)\n", t.c_str()), 2;
+                methods.push_back(t);
+            }
         }
         else if (a == "--all-algos") all_algos = true;
         else {
@@ -298,7 +302,7 @@ int main(int argc, char** argv) {
         mj["mesh"] = m;
         mj["facets"] = scene.facets.size();
         mj["floor"] = floor;
-        add_bsp(scene, args, mj, algos);
+        if (samples) add_bsp(scene, args, mj, algos);  // the sample section's BSP rows only
         const Camera cam = *make_camera(fit_camera(scene.bounds(), size, size, 40, false), scene.bounds());
         struct Run {
             std::string algo, method;

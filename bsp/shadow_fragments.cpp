@@ -74,18 +74,19 @@ public:
         return true;
     }
 
-    // The partition of space into cells (nodes whose planes hold the light or, for a directional
-    // light, its direction; their leaves "out"): copied to the top of the tree.
     // Room for the records and fragments of `pieces` pieces (measured on bumpy spheres: about 16
     // records, 60 fragment vertices and 9 cut vertices per piece), so that the large arrays are
-    // not copied as they grow.
+    // not copied as they grow; beyond 2^20 pieces they grow as they fill.
     void reserve(size_t pieces) {
+        pieces = std::min<size_t>(pieces, size_t(1) << 20);
         rec_.reserve(16 * pieces);
         cut_.frags.reserve(16 * pieces);
         cut_.fv.reserve(64 * pieces);
         cut_.fc.reserve(64 * pieces);
     }
 
+    // The partition of space into cells (nodes whose planes hold the light or, for a directional
+    // light, its direction; their leaves "out"): copied to the top of the tree.
     void set_partition(const std::vector<SvNode>& nodes, int32_t root) {
         nodes_ = nodes;
         root_ = root;
@@ -287,7 +288,7 @@ private:
 // The partition of space into cells for the shadow trees: a kd-tree of planes through the light
 // (for a directional light, parallel to its direction), split at the median of the pieces'
 // representatives (the centroid's direction from the light, or the centroid across the light's
-// direction) until a cell has at most kCellPieces. Along a ray from the light no such plane is
+// direction) until a cell has at most LightPassOptions::cell_pieces pieces. Along a ray from the light no such plane is
 // crossed, so the part of a piece's volume in a cell is the volume of the piece's part in that
 // cell: each cell is a shadow problem of its own, with a tree of its own size. The planes are a
 // choice (their points are rounded doubles appended to the input points); the cut of the pieces by

@@ -62,9 +62,10 @@ int main(int argc, char** argv) {
                        "Write the fraction of each pixel covered and in the shadow of the first light (.pfm)");
     render->add_option("--shadow-counts", r.shadow_counts,
                        "Write the shadow-volume counter's terms for the first light at each pixel centre (any --shadows): "
-                       "F.pfm, 3 channels: C0 (volumes holding the eye), the shadow polygons in front of the visible "
-                       "point facing the eye (+1) and facing away (-1); F-hidden.pfm, 1 channel: the polygons behind it "
-                       "(inside the view volume). In the shadow where C0 + front - back > 0");
+                       "F.pfm, 3 channels: C0 (volumes holding the start of the pixel's ray), the shadow polygons in "
+                       "front of the visible point facing the eye (+1) and facing away (-1); F-hidden.pfm, 1 channel: "
+                       "the polygons behind it (inside the view volume); only C0 where no facet is visible; with "
+                       "--views N, F-NNN.pfm and F-hidden-NNN.pfm. In the shadow where C0 + front - back > 0");
     render->add_option("--seed", r.algo_options.seed, "Seed of the randomised heuristics")->capture_default_str();
 
     CheckArgs c;

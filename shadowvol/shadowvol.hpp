@@ -27,7 +27,7 @@ Result<ShadowsPtr> make_shadows(const RenderContext& ctx, const ShadowOptions& o
 // the view volume: the far plane clips them like facets). The
 // visible point is the z-buffer's (core fill, nearest opaque facet, ties to the facet first in the
 // scene); polygons of the visible facet's own volume and at its depth are in no layer; where no
-// facet is visible every polygon on the ray is in front. C0 + front - back > 0 is the counter's
+// facet is visible only C0 is written (the other layers are 0: there is no visible point). C0 + front - back > 0 is the counter's
 // shadow (a scene without lights has the headlight). Errors: more than kMaxShadowLights lights.
 struct ShadowCountImages {
     Image counts, hidden;

@@ -36,8 +36,8 @@ public:
     // at every sample), and the light's polygons filled at the sample, as counts(): strictly in
     // front of the visible point facing the eye (sign +1) and facing away (-1), the terms counts()
     // adds; strictly behind it (hidden by the visible surface). Polygons cast by the visible facet
-    // itself and those at its depth are in none. Where no facet is visible every polygon is in
-    // front. C0 + front - back is counts() where a facet is visible.
+    // itself and those at its depth are in none. Where no facet is visible only c0 is set (front,
+    // back and hidden are 0). C0 + front - back is counts() where a facet is visible.
     struct CountLayers {
         std::vector<int> c0, front, back, hidden;
     };

@@ -11,6 +11,7 @@
 #include "bsp/kernel.hpp"
 #include "bsp/prepare.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <utility>
@@ -52,7 +53,13 @@ public:
         const int s = filtered_side(filters_[P], points_[planes_[P].a], vf.c, vf.r);
         return s == 2 ? k_.side(v, P) : s;
     }
-    void next_stamp() { ++stamp_; }
+    // The stamp keeps 30 bits in the cache: when they run out, the cache is cleared.
+    void next_stamp() {
+        if (++stamp_ == (1u << 30)) {
+            std::fill(cache_.begin(), cache_.end(), 0u);
+            stamp_ = 1;
+        }
+    }
 
     // Sutherland-Hodgman on convex fragment f with exact signs against plane P (which must cut
     // it: vertices strictly on both sides); returns (front, back), new fragments of f's facet.

@@ -102,8 +102,10 @@ double check_against_counter(const Scene& sc, const Camera& cam, bool counter = 
     REQUIRE(tree.ok());
     const VisibleMap map = bsp_exact_map(*tree, ctx, stats);
     const VisibleMap a = (*vol)->split(map, ctx, stats), b = obj->split(map, ctx, stats);
-    {  // one worker: the same regions, bit for bit
-        const VisibleMap b1 = obj->split(map, ctx, stats, 1);
+    {  // one worker against three: the same regions, bit for bit
+        const VisibleMap b1 = obj->split(map, ctx, stats, 1), b3 = obj->split(map, ctx, stats, 3);
+        REQUIRE(b3.regions.size() == b.regions.size());
+        CHECK(b3.points == b.points);
         REQUIRE(b1.regions.size() == b.regions.size());
         CHECK(b1.points == b.points);
         for (size_t r = 0; r < b.regions.size(); ++r) {
