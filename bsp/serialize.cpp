@@ -197,15 +197,22 @@ Result<BspTree> deserialize_bsp(const std::string& bytes, const Scene& scene, co
             return bad("corrupt: a fragment refers to a facet, plane, vertex or node out of range");
     }
     t.nodes.resize(nn);
+    // Children come after their parent (the build appends them) and every node but the root is the
+    // child of exactly one node, so the nodes form one tree rooted at node 0.
+    std::vector<char> is_child(nn, 0);
     for (size_t i = 0; i < nn; ++i) {
         BspNode& d = t.nodes[i];
         d.plane = r.get<int32_t>(), d.front = r.get<int32_t>(), d.back = r.get<int32_t>(), d.first = r.get<uint32_t>();
         d.same = r.get<uint32_t>(), d.opposite = r.get<uint32_t>(), d.depth = r.get<int32_t>();
-        // Children come after their parent (the build appends them), so the nodes form a tree.
-        auto child = [&](int c) { return c == -1 || (c > int64_t(i) && uint64_t(c) < nn); };
-        if (d.plane < 0 || uint64_t(d.plane) >= npl || !child(d.front) || !child(d.back) ||
-            uint64_t(d.first) + d.same + d.opposite > nf)
-            return bad("corrupt: a node refers to a plane, child or fragment out of range");
+        auto child = [&](int c) {
+            if (c == -1) return true;
+            if (c <= int64_t(i) || uint64_t(c) >= nn || is_child[size_t(c)]) return false;
+            is_child[size_t(c)] = 1;
+            return true;
+        };
+        const bool children = child(d.front) && child(d.back);
+        if (d.plane < 0 || uint64_t(d.plane) >= npl || !children || uint64_t(d.first) + d.same + d.opposite > nf)
+            return bad("corrupt: a node refers to a plane, child or fragment out of range, or to a child of another node");
         for (uint32_t k = d.first; k < d.first + d.same + d.opposite; ++k)
             if (t.fragments[k].node != int(i)) return bad("corrupt: a node's fragments are not stored at that node");
     }

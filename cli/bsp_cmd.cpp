@@ -15,7 +15,8 @@ int cmd_bsp(const std::string& input, const std::string& heuristic, unsigned see
     auto o = heuristic.empty() ? Result<BspOptions>(BspOptions{}) : BspOptions::parse(heuristic);
     if (!o) return fail("--bsp-heuristic: " + o.error().what(), 2);
     o->seed = seed;
-    if (!save.empty() && extension(save) != "bsp") return fail("--save '" + save + "': expected a .bsp file", 2);
+    for (const std::string& e : {check_output("--save", save, {"bsp"}), check_output("--stats", stats, {"json"})})
+        if (!e.empty()) return fail(e, 2);
     auto scene = load_input(input);
     if (!scene) return fail(scene.error().what());
     auto tree = build_bsp(*scene, *o);

@@ -8,6 +8,7 @@
 
 #include <cstdlib>
 #include <iostream>
+#include <sstream>
 #include <thread>
 #include <memory>
 
@@ -118,17 +119,27 @@ int main(int argc, char** argv) {
     bsp->add_option("--stats", bsp_stats, "Also write the statistics (.json)");
     bsp->add_option("--save", bsp_save, "Also save the tree (.bsp, for avis render --bsp)");
 
+    // Under an MPI launcher the flags are parsed before MPI starts: only rank 0 prints their
+    // errors and the help (Open MPI's and PMIx's rank variables tell the others).
+    bool other_rank = false;
+    for (const char* v : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK"})
+        if (const char* rk = std::getenv(v); rk && std::atoi(rk) != 0) other_rank = true;
+    std::ostringstream muted;
+    std::ostream& out = other_rank ? muted : std::cout;
+    std::ostream& err = other_rank ? muted : std::cerr;
+    if (other_rank) print_errors(false);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
+        return app.exit(e, out, err);
     } catch (const CLI::CallForAllHelp& e) {
-        return app.exit(e);
+        return app.exit(e, out, err);
     } catch (const CLI::CallForVersion& e) {
-        return app.exit(e);
+        return app.exit(e, out, err);
     } catch (const CLI::ParseError& e) {
         return fail(e.what(), 2);
     }
+    print_errors(true);
     // Under an MPI launcher: `render` runs over the ranks (scaleout/), every other command on rank 0
     // only. A build without MPI refuses a launch of several processes (each would render alone).
     std::unique_ptr<avis::scaleout::Group> group;

@@ -132,14 +132,36 @@ double since(std::chrono::steady_clock::time_point t0) {
 int cmd_render(const RenderArgs& a, scaleout::Group& group) {
     const auto t0 = std::chrono::steady_clock::now();
     const bool root = group.rank() == 0;
+    // Errors a rank may meet alone (its files, its memory) are agreed on: every rank tells rank 0,
+    // which prints the first, and every rank exits with its code; none is left waiting for the
+    // others. Returns 0 when every rank may go on.
+    auto agree = [&](int code, const std::string& what) -> int {
+        if (group.size() == 1) return code ? fail(what, code) : 0;
+        const std::vector<std::string> all = group.gather(code ? std::to_string(code) + " " + what : std::string());
+        std::string verdict;
+        for (size_t r = 0; r < all.size() && verdict.empty(); ++r)
+            if (!all[r].empty()) {
+                const size_t sp = all[r].find(' ');
+                verdict = all[r].substr(0, sp + 1) + (r == 0 ? "" : "rank " + std::to_string(r) + ": ") + all[r].substr(sp + 1);
+            }
+        group.broadcast(verdict);
+        if (verdict.empty()) return 0;
+        const size_t sp = verdict.find(' ');
+        return fail(verdict.substr(sp + 1), std::atoi(verdict.c_str()));
+    };
+
     // 1. Every flag is checked before any work (api/render.cpp: the settings; here: the files).
+    // The checks read only the flags, so every rank meets the same verdict, but for the output
+    // directories: each rank looks at its own file system, so that verdict is agreed on.
     auto plan = plan_render(a);
     if (!plan) return fail(plan.error().what(), 2);
+    std::string first_bad_output;
     for (const std::string& e : {check_output("-o", a.output, {"png", "pfm", "exr", "svg"}), check_output("--alpha", a.alpha, {"pfm"}),
                                  check_output("--ids", a.ids, {"pfm"}), check_output("--shadow-mask", a.shadow_mask, {"pfm"}),
                                  check_output("--depth", a.depth, {"pfm"}), check_output("--stats", a.stats, {"json"}),
                                  check_output("--areas", a.areas, {"csv"}), check_output("--shadow-counts", a.shadow_counts, {"pfm"})})
-        if (!e.empty()) return fail(e, 2);
+        if (!e.empty() && first_bad_output.empty()) first_bad_output = e;
+    if (int c = agree(first_bad_output.empty() ? 0 : 2, first_bad_output)) return c;
     // Every output its own file: the derived names (--shadow-counts' hidden layer) included.
     {
         std::vector<std::pair<std::string, std::string>> outs{{"-o", a.output}, {"--alpha", a.alpha}, {"--ids", a.ids},
@@ -200,24 +222,6 @@ int cmd_render(const RenderArgs& a, scaleout::Group& group) {
     rank_stats["rank"] = group.rank();
     rank_stats["time"] = Stats::object();
 
-    // Errors a rank may meet alone (its files, its memory) are agreed on: every rank tells rank 0,
-    // which prints the first, and every rank exits with its code; none is left waiting for the
-    // others. Returns 0 when every rank may go on.
-    auto agree = [&](int code, const std::string& what) -> int {
-        if (group.size() == 1) return code ? fail(what, code) : 0;
-        const std::vector<std::string> all = group.gather(code ? std::to_string(code) + " " + what : std::string());
-        std::string verdict;
-        for (size_t r = 0; r < all.size() && verdict.empty(); ++r)
-            if (!all[r].empty()) {
-                const size_t sp = all[r].find(' ');
-                verdict = all[r].substr(0, sp + 1) + (r == 0 ? "" : "rank " + std::to_string(r) + ": ") + all[r].substr(sp + 1);
-            }
-        group.broadcast(verdict);
-        if (verdict.empty()) return 0;
-        const size_t sp = verdict.find(' ');
-        return fail(verdict.substr(sp + 1), std::atoi(verdict.c_str()));
-    };
-
     // 2. Load.
     Scene scene;
     {
@@ -247,9 +251,12 @@ int cmd_render(const RenderArgs& a, scaleout::Group& group) {
         if (int c = agree(tree ? 0 : 1, tree ? std::string() : tree.error().what())) return c;
         if (!a.algo_options.bsp_heuristic.empty()) {
             auto o = BspOptions::parse(a.algo_options.bsp_heuristic);
-            if (o && (o->str() != tree->options.str() || a.algo_options.seed != tree->options.seed))
-                return fail("--bsp '" + a.bsp_file + "': the tree was built with --bsp-heuristic " + tree->options.str() +
-                                " --seed " + std::to_string(tree->options.seed) + ", not the flags given", 2);
+            const bool other = o && (o->str() != tree->options.str() || a.algo_options.seed != tree->options.seed);
+            if (int c = agree(other ? 2 : 0, other ? "--bsp '" + a.bsp_file + "': the tree was built with --bsp-heuristic " +
+                                                        tree->options.str() + " --seed " + std::to_string(tree->options.seed) +
+                                                        ", not the flags given"
+                                                  : std::string()))
+                return c;
         }
         rplan.algo_options.tree = std::make_shared<const BspTree>(std::move(*tree));
     } else if (group.size() > 1 && a.share == "broadcast" && plan->algo == "bsp") {

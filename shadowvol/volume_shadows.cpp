@@ -182,41 +182,9 @@ int VolumeShadows::start_count(int light, double x, double y) const {
     return n;
 }
 
-std::vector<int> VolumeShadows::counts(int light, const std::vector<int>& winner, const std::vector<double>& depth,
-                                       int threads) const {
+template <class Start, class Hit>
+void VolumeShadows::count_rows(int light, int threads, Start&& start, Hit&& hit) const {
     const int W = cam_.width, H = cam_.height;
-    std::vector<int> c(size_t(W) * H, 0);
-    std::vector<int> mine;
-    for (size_t k = 0; k < vol_.polygons.size(); ++k)
-        if (vol_.polygons[k].light == light && !screen_[k].rings.empty()) mine.push_back(int(k));
-    const bool per_pixel = !vol_.per_pixel[light].empty();
-    parallel_rows(H, threads, [&](int y0, int y1) {
-        for (int j = y0; j < y1; ++j)
-            for (int i = 0; i < W; ++i) {
-                const size_t k = size_t(j) * W + i;
-                if (winner[k] < 0) continue;
-                c[k] = per_pixel ? start_count(light, i + 0.5, j + 0.5) : vol_.near_count[light];
-            }
-        for (int k : mine) {
-            if (yhi_[k] < y0 || ylo_[k] >= y1) continue;
-            const ShadowPolygon& poly = vol_.polygons[k];
-            fill(
-                screen_[k], W, y0, y1,
-                [&](int i, int j, double z, const Attr&) {
-                    const size_t s = size_t(j) * W + i;
-                    if (shadow_counts(scene_, poly, winner[s], z, depth[s])) c[s] += poly.sign;
-                },
-                false);
-        }
-    });
-    return c;
-}
-
-VolumeShadows::CountLayers VolumeShadows::count_layers(int light, const std::vector<int>& winner, const std::vector<double>& depth,
-                                                       int threads) const {
-    const int W = cam_.width, H = cam_.height;
-    const size_t n = size_t(W) * H;
-    CountLayers c{std::vector<int>(n, 0), std::vector<int>(n, 0), std::vector<int>(n, 0), std::vector<int>(n, 0)};
     std::vector<int> mine;
     for (size_t k = 0; k < vol_.polygons.size(); ++k)
         if (vol_.polygons[k].light == light && !screen_[k].rings.empty()) mine.push_back(int(k));
@@ -224,20 +192,41 @@ VolumeShadows::CountLayers VolumeShadows::count_layers(int light, const std::vec
     parallel_rows(H, threads, [&](int y0, int y1) {
         for (int j = y0; j < y1; ++j)
             for (int i = 0; i < W; ++i)
-                c.c0[size_t(j) * W + i] = per_pixel ? start_count(light, i + 0.5, j + 0.5) : vol_.near_count[light];
+                start(size_t(j) * W + i, [&] { return per_pixel ? start_count(light, i + 0.5, j + 0.5) : vol_.near_count[light]; });
         for (int k : mine) {
             if (yhi_[k] < y0 || ylo_[k] >= y1) continue;
             const ShadowPolygon& poly = vol_.polygons[k];
             fill(
-                screen_[k], W, y0, y1,
-                [&](int i, int j, double z, const Attr&) {
-                    const size_t s = size_t(j) * W + i;
-                    if (shadow_counts(scene_, poly, winner[s], z, depth[s])) ++(poly.sign > 0 ? c.front : c.back)[s];
-                    else if (poly.caster != winner[s] && z > depth[s]) ++c.hidden[s];
-                },
+                screen_[k], W, y0, y1, [&](int i, int j, double z, const Attr&) { hit(poly, size_t(j) * W + i, z); },
                 false);
         }
     });
+}
+
+std::vector<int> VolumeShadows::counts(int light, const std::vector<int>& winner, const std::vector<double>& depth,
+                                       int threads) const {
+    std::vector<int> c(size_t(cam_.width) * cam_.height, 0);
+    count_rows(
+        light, threads,
+        [&](size_t s, auto c0) {
+            if (winner[s] >= 0) c[s] = c0();
+        },
+        [&](const ShadowPolygon& poly, size_t s, double z) {
+            if (shadow_counts(scene_, poly, winner[s], z, depth[s])) c[s] += poly.sign;
+        });
+    return c;
+}
+
+VolumeShadows::CountLayers VolumeShadows::count_layers(int light, const std::vector<int>& winner, const std::vector<double>& depth,
+                                                       int threads) const {
+    const size_t n = size_t(cam_.width) * cam_.height;
+    CountLayers c{std::vector<int>(n, 0), std::vector<int>(n, 0), std::vector<int>(n, 0), std::vector<int>(n, 0)};
+    count_rows(
+        light, threads, [&](size_t s, auto c0) { c.c0[s] = c0(); },
+        [&](const ShadowPolygon& poly, size_t s, double z) {
+            if (shadow_counts(scene_, poly, winner[s], z, depth[s])) ++(poly.sign > 0 ? c.front : c.back)[s];
+            else if (poly.caster != winner[s] && z > depth[s]) ++c.hidden[s];
+        });
     return c;
 }
 

@@ -51,6 +51,11 @@ public:
     const ShadowVolumes& volumes() const { return vol_; }
 
 private:
+    // The counter's row loop, shared by counts() and count_layers(): for every row band, start(s,
+    // c0) at every sample s (c0() computes its C0), then hit(poly, s, z) at every sample s that a
+    // shadow polygon of `light` covers, z its depth there.
+    template <class Start, class Hit>
+    void count_rows(int light, int threads, Start&& start, Hit&& hit) const;
     const Camera& cam_;
     const Scene& scene_;
     ShadowVolumes vol_;

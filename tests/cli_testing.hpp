@@ -4,6 +4,9 @@
 
 #include "temp_dir.hpp"
 
+#include <catch2/catch.hpp>
+
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -44,6 +47,17 @@ inline fs::path write(const std::string& name, const std::string& text) {
     const fs::path p = tmpdir() / name;
     std::ofstream(p) << text;
     return p;
+}
+
+// A failed run: non-zero exit, one line on stderr naming `name`, and no output file.
+inline void check_fails(const std::string& args, const std::string& name, const fs::path& output) {
+    fs::remove(output);
+    const Run r = run_avis(args);
+    INFO("avis " << args << "\nstderr: " << r.err);
+    CHECK(r.code != 0);
+    CHECK(r.err.find(name) != std::string::npos);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    CHECK_FALSE(fs::exists(output));
 }
 
 }  // namespace avis::test

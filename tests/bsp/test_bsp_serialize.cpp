@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstring>
 
 using namespace avis;
@@ -146,6 +147,13 @@ TEST_CASE("a BSP file with an index out of range is refused even with a valid ch
     check_refused(poke(fragments, int32_t(scene.facets.size())), scene, "fragment refers");
     check_refused(poke(fragments + 12, 2), scene, "fragment refers");
     check_refused(poke(nodes + 4, 0), scene, "node refers");  // the root as its own child: not a tree
+    {  // both children of the root made one node: two references to it, not a tree
+        int32_t front = 0, back = 0;
+        std::memcpy(&front, bytes.data() + nodes + 4, 4);
+        std::memcpy(&back, bytes.data() + nodes + 8, 4);
+        REQUIRE(std::max(front, back) > 0);
+        check_refused(front > 0 ? poke(nodes + 8, front) : poke(nodes + 4, back), scene, "node refers");
+    }
     // A count that does not add up, and a non-finite coordinate.
     check_refused(poke(kArrays - 6 * 8, int32_t(P + 1)), scene, "counts do not match");
     std::string nan = bytes;

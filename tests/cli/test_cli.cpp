@@ -23,17 +23,6 @@ namespace {
 
 const char* kTetra = "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
 
-// A failed run: non-zero exit, one line on stderr naming `name`, and no output file.
-void check_fails(const std::string& args, const std::string& name, const fs::path& output) {
-    fs::remove(output);
-    const Run r = run_avis(args);
-    INFO("avis " << args << "\nstderr: " << r.err);
-    CHECK(r.code != 0);
-    CHECK(r.err.find(name) != std::string::npos);
-    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
-    CHECK_FALSE(fs::exists(output));
-}
-
 }  // namespace
 
 TEST_CASE("bad input files: one line naming the file, non-zero exit, no output", "[cli][bad-input]") {

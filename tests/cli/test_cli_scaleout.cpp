@@ -30,17 +30,6 @@ const char* kScene =
 
 const std::string kView = " --eye 3,-4,3 --target 0,0,0.5 --up 0,0,1 --size 64x48 -q";
 
-// A failed run: non-zero exit, one line on stderr naming `name`, and no output file.
-void check_fails(const std::string& args, const std::string& name, const fs::path& output) {
-    fs::remove(output);
-    const Run r = run_avis(args);
-    INFO("avis " << args << "\nstderr: " << r.err);
-    CHECK(r.code != 0);
-    CHECK(r.err.find(name) != std::string::npos);
-    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
-    CHECK_FALSE(fs::exists(output));
-}
-
 void check_same_file(const fs::path& a, const fs::path& b) {
     INFO(a << " against " << b);
     REQUIRE(fs::exists(a));
