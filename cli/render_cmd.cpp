@@ -321,8 +321,11 @@ int cmd_render(const RenderArgs& a, scaleout::Group& group) {
         return fail("--tiles " + std::to_string(nbands) + ": the image has " + std::to_string(H) + " rows, at most " +
                         std::to_string(tile_rows) + " bands of 16 rows",
                     2);
-    const int band_rows = 16 * ((tile_rows + nbands - 1) / nbands);
-    auto band_range = [&](int b) { return std::pair{std::min(H, b * band_rows), std::min(H, (b + 1) * band_rows)}; };
+    // Band b: the tile rows [b T / B, (b + 1) T / B) of the T tile rows, so no band is empty.
+    const int band_rows = 16 * ((tile_rows + nbands - 1) / nbands);  // the largest band's
+    auto band_range = [&](int b) {
+        return std::pair{std::min(H, 16 * (b * tile_rows / nbands)), std::min(H, 16 * ((b + 1) * tile_rows / nbands))};
+    };
 
     // The files of a whole view, encoded.
     auto encode_view = [&](int v, const Frame& frame, const Image& depth, const RenderedView* view, Bundle& out) -> Status {

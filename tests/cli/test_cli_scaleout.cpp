@@ -126,6 +126,17 @@ TEST_CASE("bands of rows (--tiles N) give the pixels of the whole image", "[cli]
         REQUIRE(r.code == 0);
         for (const char* f : {"c.png", "a.pfm", "i.pfm", "s.pfm"}) check_same_file(tmpdir() / "whole" / f, d / f);
     }
+    // 50 rows are 4 tile rows: 3 bands of 16, 16 and 18 rows (none empty), the same pixels.
+    const std::string base50 = "render " + mesh.string() + " --aa exact --shadows volume --light 2,-1,4" +
+                               " --eye 3,-4,3 --target 0,0,0.5 --up 0,0,1 --size 64x50 -q";
+    REQUIRE(run_avis(base50 + outputs(tmpdir() / "whole50")).code == 0);
+    for (int n : {3, 4}) {
+        const fs::path d = tmpdir() / ("bands50_" + std::to_string(n));
+        const Run r = run_avis(base50 + " --tiles " + std::to_string(n) + outputs(d));
+        INFO(r.err);
+        REQUIRE(r.code == 0);
+        for (const char* f : {"c.png", "a.pfm", "i.pfm", "s.pfm"}) check_same_file(tmpdir() / "whole50" / f, d / f);
+    }
 }
 
 #ifdef AVIS_MPIEXEC
