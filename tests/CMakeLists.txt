@@ -68,7 +68,14 @@ set_tests_properties(install:consumer PROPERTIES TIMEOUT 600)
 # The Python module (when built): tests/python/test_avis.py against the avis binary, with
 # PYTHONPATH set to the build tree's python/ (as the README says).
 if(AVIS_PYTHON_BUILT)
-  add_test(NAME python:test_avis COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_avis.py)
+  # Under pytest (Debian's python3-pytest, which the test set-up installs) when the interpreter has it.
+  execute_process(COMMAND ${Python_EXECUTABLE} -c "import pytest" RESULT_VARIABLE pytest_rc OUTPUT_QUIET ERROR_QUIET)
+  if(pytest_rc EQUAL 0)
+    add_test(NAME python:test_avis COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                                           ${CMAKE_CURRENT_SOURCE_DIR}/python/test_avis.py)
+  else()
+    add_test(NAME python:test_avis COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_avis.py)
+  endif()
   set_tests_properties(python:test_avis PROPERTIES TIMEOUT 600
                        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;AVIS_BINARY=$<TARGET_FILE:avis>;AVIS_README=${PROJECT_SOURCE_DIR}/README.md")
   add_dependencies(avis_test_suite _avis)
