@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -117,25 +118,22 @@ TEST_CASE("bad --bsp files, --tiles and --share values: one line, non-zero exit,
 
 TEST_CASE("bands of rows (--tiles N) give the pixels of the whole image", "[cli][scaleout][tiles]") {
     const fs::path mesh = write("scaleout.off", kScene);
-    const std::string base = "render " + mesh.string() + " --aa exact --shadows volume --light 2,-1,4" + kView;
-    REQUIRE(run_avis(base + outputs(tmpdir() / "whole")).code == 0);
-    for (int n : {2, 3}) {
-        const fs::path d = tmpdir() / ("bands" + std::to_string(n));
-        const Run r = run_avis(base + " --tiles " + std::to_string(n) + outputs(d));
-        INFO(r.err);
-        REQUIRE(r.code == 0);
-        for (const char* f : {"c.png", "a.pfm", "i.pfm", "s.pfm"}) check_same_file(tmpdir() / "whole" / f, d / f);
-    }
-    // 50 rows are 4 tile rows: 3 bands of 16, 16 and 18 rows (none empty), the same pixels.
-    const std::string base50 = "render " + mesh.string() + " --aa exact --shadows volume --light 2,-1,4" +
-                               " --eye 3,-4,3 --target 0,0,0.5 --up 0,0,1 --size 64x50 -q";
-    REQUIRE(run_avis(base50 + outputs(tmpdir() / "whole50")).code == 0);
-    for (int n : {3, 4}) {
-        const fs::path d = tmpdir() / ("bands50_" + std::to_string(n));
-        const Run r = run_avis(base50 + " --tiles " + std::to_string(n) + outputs(d));
-        INFO(r.err);
-        REQUIRE(r.code == 0);
-        for (const char* f : {"c.png", "a.pfm", "i.pfm", "s.pfm"}) check_same_file(tmpdir() / "whole50" / f, d / f);
+    const std::string scene = "render " + mesh.string() + " --aa exact --shadows volume --light 2,-1,4";
+    // 48 rows in 2 and 3 bands; 50 rows (4 tile rows) in 3 bands of 16, 16 and 18 rows and in 4,
+    // none empty.
+    const std::string view50 = " --eye 3,-4,3 --target 0,0,0.5 --up 0,0,1 --size 64x50 -q";
+    for (const auto& [view, name, bands] : {std::tuple{kView, "48", std::vector<int>{2, 3}},
+                                            std::tuple{view50, "50", std::vector<int>{3, 4}}}) {
+        const std::string base = scene + view;
+        const fs::path whole = tmpdir() / (std::string("whole") + name);
+        REQUIRE(run_avis(base + outputs(whole)).code == 0);
+        for (int n : bands) {
+            const fs::path d = tmpdir() / ("bands" + std::string(name) + "_" + std::to_string(n));
+            const Run r = run_avis(base + " --tiles " + std::to_string(n) + outputs(d));
+            INFO(r.err);
+            REQUIRE(r.code == 0);
+            for (const char* f : {"c.png", "a.pfm", "i.pfm", "s.pfm"}) check_same_file(whole / f, d / f);
+        }
     }
 }
 
