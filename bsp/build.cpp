@@ -30,6 +30,25 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// bsp::filtered_side over columns of filter boxes: S[i] is 1 or -1 where the static filter
+// decides the side of box i with respect to the plane (f, a), 0 where it cannot. Branch-free, so
+// that it vectorizes (with AVX2 where the processor has it).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void filter_sides(const bsp::PlaneFilter& f, const Vec3& a, const double* __restrict X, const double* __restrict Y,
+                  const double* __restrict Z, const double* __restrict RX, const double* __restrict RY,
+                  const double* __restrict RZ, int64_t* __restrict S, size_t n) {
+    for (size_t i = 0; i < n; ++i) {
+        const double ux = X[i] - a.x, uy = Y[i] - a.y, uz = Z[i] - a.z;
+        const double v = f.n.x * ux + f.n.y * uy + f.n.z * uz;
+        const double B = f.w.x * std::abs(ux) + f.w.y * std::abs(uy) + f.w.z * std::abs(uz) + f.m.x * RX[i] +
+                         f.m.y * RY[i] + f.m.z * RZ[i];
+        const int64_t ok = B > 1e-250;
+        S[i] = (ok & int64_t(v > B)) - (ok & int64_t(v < -B));
+    }
+}
+
 class Builder {
 public:
     Builder(BspTree& t, const BspOptions& opt)
@@ -56,13 +75,21 @@ public:
             const bool axis = opt_.axis_above > 0 && task.list.size() > opt_.axis_above &&
                               opt_.heuristic != H::first && opt_.heuristic != H::random;
             int32_t P = axis ? axis_plane(task.list) : -1;
+            scored_all_ = false;
             const uint32_t chosen = P >= 0 ? ~0u : task.list[choose(task.list)];
             if (P < 0) P = c_.frags[chosen].plane;
             front.clear(), back.clear(), same.clear(), opposite.clear();
             c_.next_stamp();
+            // The chosen candidate was scored on every fragment of the list: its exact sides are known.
+            if (scored_all_)
+                for (size_t i = 0; i < g_.vid.size(); ++i) c_.set_side(g_.vid[i], int(best_sign_[i]));
             for (uint32_t f : task.list) {
                 if (f == chosen || c_.frags[f].plane == P) {
                     same.push_back(f);
+                    continue;
+                }
+                if (const int b = c_.box_side(f, P); b != 2) {
+                    (b > 0 ? front : back).push_back(f);
                     continue;
                 }
                 int pos = 0, neg = 0;
@@ -191,33 +218,76 @@ private:
         return sample_;
     }
 
-    // Splits and |front - back| of plane P over `frags`; gives up once splits exceed `bound` (the
-    // best score so far: no candidate with more splits can beat it).
-    Score score(int32_t P, const std::vector<uint32_t>& frags, double bound) {
-        const bsp::PlaneFilter pf = t_.filters[P];
-        const Vec3 pa = t_.points[t_.planes[P].a];
-        Score s;
-        long front = 0, back = 0;
+    // The fragments a node's candidates are scored on, gathered once: their distinct vertices
+    // (filter boxes in columns, so that the static filter of a plane runs over them in one
+    // branch-free loop) and, per fragment, its plane and its vertices' positions in the columns.
+    struct Gathered {
+        std::vector<double> x, y, z, rx, ry, rz;
+        std::vector<uint32_t> vid;             // tree vertex of each column entry
+        std::vector<uint32_t> ref, begin;      // fragment j: columns ref[begin[j], begin[j + 1])
+        std::vector<int32_t> plane;
+    } g_;
+    std::vector<uint64_t> where_;  // per tree vertex: gather stamp << 32 | column
+    uint32_t gather_stamp_ = 0;
+
+    void gather(const std::vector<uint32_t>& frags) {
+        Gathered& g = g_;
+        for (auto* v : {&g.x, &g.y, &g.z, &g.rx, &g.ry, &g.rz}) v->clear();
+        g.vid.clear(), g.ref.clear(), g.begin.clear(), g.plane.clear();
+        if (where_.size() < t_.vertices.size()) where_.resize(t_.vertices.size() + t_.vertices.size() / 2, 0);
+        if (++gather_stamp_ == 0) std::fill(where_.begin(), where_.end(), 0), gather_stamp_ = 1;
         for (uint32_t f : frags) {
             const Frag& F = c_.frags[f];
-            if (F.plane == P) continue;
-            int pos = 0, neg = 0;
-            for (uint32_t i = 0; i < F.count && !(pos && neg); ++i) {
+            g.begin.push_back(uint32_t(g.ref.size()));
+            g.plane.push_back(F.plane);
+            for (uint32_t i = 0; i < F.count; ++i) {
                 const uint32_t v = c_.fv[F.first + i];
-                const bsp::VertexFilter& vf = t_.vfilters[v];
-                int x = bsp::filtered_side(pf, pa, vf.c, vf.r);
-                if (x == 2) x = c_.kernel().side(v, P);
-                pos += x > 0;
-                neg += x < 0;
+                uint64_t& w = where_[v];
+                if (uint32_t(w >> 32) != gather_stamp_) {
+                    w = uint64_t(gather_stamp_) << 32 | uint32_t(g.vid.size());
+                    const bsp::VertexFilter& vf = t_.vfilters[v];
+                    g.x.push_back(vf.c.x), g.y.push_back(vf.c.y), g.z.push_back(vf.c.z);
+                    g.rx.push_back(vf.r.x), g.ry.push_back(vf.r.y), g.rz.push_back(vf.r.z);
+                    g.vid.push_back(v);
+                }
+                g.ref.push_back(uint32_t(w));
             }
-            if (pos && neg) {
-                if (double(++s.splits) > bound) break;
-            } else if (pos) ++front;
+        }
+        g.begin.push_back(uint32_t(g.ref.size()));
+    }
+
+    // The exact side of every gathered vertex with respect to plane P (the static filter of
+    // bsp::filtered_side over the columns, the kernel where it cannot decide), then the splits
+    // and |front - back| of P over the gathered fragments (those on P itself not counted).
+    Score score(int32_t P, std::vector<int64_t>& sg) {
+        const bsp::PlaneFilter f = t_.filters[P];
+        const Vec3 a = t_.points[t_.planes[P].a];
+        const Gathered& g = g_;
+        const size_t nv = g.vid.size();
+        sg.resize(nv);
+        int64_t* S = sg.data();
+        filter_sides(f, a, g.x.data(), g.y.data(), g.z.data(), g.rx.data(), g.ry.data(), g.rz.data(), S, nv);
+        for (size_t i = 0; i < nv; ++i)
+            if (S[i] == 0) S[i] = c_.kernel().side(g.vid[i], P);
+        Score s;
+        long front = 0, back = 0;
+        const size_t nf = g.plane.size();
+        for (size_t j = 0; j < nf; ++j) {
+            if (g.plane[j] == P) continue;
+            int pos = 0, neg = 0;
+            for (uint32_t k = g.begin[j]; k < g.begin[j + 1]; ++k) {
+                const int64_t x = S[g.ref[k]];
+                pos |= x > 0, neg |= x < 0;
+            }
+            if (pos && neg) ++s.splits;
+            else if (pos) ++front;
             else if (neg) ++back;
         }
         s.imbalance = std::abs(front - back);
         return s;
     }
+    std::vector<int64_t> sign_, best_sign_;
+    bool scored_all_ = false;  // choose() scored the whole list: best_sign_ holds the chosen plane's sides
 
     // minsplit: fewest splits, then the smaller imbalance. balanced: the smallest
     // splits + weight |front - back| (balance, without paying for it with many fragments).
@@ -243,15 +313,14 @@ private:
         std::vector<size_t> cand(k);
         for (size_t i = 0; i < k; ++i) cand[i] = k == n ? i : rng_() % n;
         const std::vector<uint32_t>& on = sample(list);
+        gather(on);
         size_t best = cand[0];
         Score best_s{~size_t(0), 0};
         for (size_t c : cand) {
-            const double bound = c == cand[0] ? std::numeric_limits<double>::infinity()
-                                 : by_splits      ? double(best_s.splits)
-                                                  : double(best_s.splits) + opt_.weight * double(best_s.imbalance);
-            const Score s = score(c_.frags[list[c]].plane, on, bound);
-            if (c == cand[0] || better(s, best_s, by_splits)) best = c, best_s = s;
+            const Score s = score(c_.frags[list[c]].plane, sign_);
+            if (c == cand[0] || better(s, best_s, by_splits)) best = c, best_s = s, std::swap(sign_, best_sign_);
         }
+        scored_all_ = &on == &list;
         return best;
     }
 

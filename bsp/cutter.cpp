@@ -2,6 +2,8 @@
 #include "bsp/internal/cutter.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace avis::bsp {
 
@@ -12,7 +14,32 @@ uint32_t Cutter::add_piece(const Piece& p) {
         fc.push_back(line(p.ring[i], p.ring[(i + 1) % p.ring.size()]));
     }
     frags.push_back(f);
+    boxes.push_back(box_of(f.first, f.count));
     return uint32_t(frags.size() - 1);
+}
+
+// The centre is the middle of the vertices' centres; each half-width the larger distance from it
+// to a centre, rounded up, plus the largest vertex radius, rounded up (an unbounded vertex makes
+// the box unbounded, and the filter then decides nothing).
+Cutter::Box Cutter::box_of(uint32_t first, uint32_t count) const {
+    constexpr double inf = std::numeric_limits<double>::infinity(), big = std::numeric_limits<double>::max();
+    Vec3 lo = vfilters_[fv[first]].c, hi = lo, R(0);
+    bool bounded = true;
+    for (uint32_t i = 0; i < count; ++i) {
+        const VertexFilter& f = vfilters_[fv[first + i]];
+        for (int k = 0; k < 3; ++k) {
+            bounded = bounded && std::abs(f.c[k]) <= big && f.r[k] <= big;  // false for NaN
+            lo[k] = std::min(lo[k], f.c[k]), hi[k] = std::max(hi[k], f.c[k]), R[k] = std::max(R[k], f.r[k]);
+        }
+    }
+    Box b;
+    for (int k = 0; k < 3; ++k) {
+        const double c = lo[k] + (hi[k] - lo[k]) * 0.5;
+        const double w = std::nextafter(std::max(hi[k] - c, c - lo[k]), inf);
+        b.c[k] = bounded ? c : 0;
+        b.r[k] = bounded ? std::nextafter(w + R[k], inf) : inf;
+    }
+    return b;
 }
 
 int32_t Cutter::line(int32_t a, int32_t b) {
@@ -73,6 +100,7 @@ std::pair<uint32_t, uint32_t> Cutter::split(uint32_t f, int32_t P) {
         fc.insert(fc.end(), rc[s].begin(), rc[s].end());
         ids[s] = uint32_t(frags.size());
         frags.push_back(out[s]);
+        boxes.push_back(box_of(out[s].first, out[s].count));
     }
     return {ids[0], ids[1]};
 }

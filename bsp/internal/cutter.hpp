@@ -48,6 +48,11 @@ public:
         c = stamp_ << 2 | uint32_t(s + 1);
         return s;
     }
+    // Records the exact side s of vertex v with respect to this stamp's plane (known already).
+    void set_side(uint32_t v, int s) {
+        if (v >= cache_.size()) cache_.resize(vertices_.size() + vertices_.size() / 2, 0);
+        cache_[v] = stamp_ << 2 | uint32_t(s + 1);
+    }
     int side_uncached(uint32_t v, int32_t P) const {
         const VertexFilter& vf = vfilters_[v];
         const int s = filtered_side(filters_[P], points_[planes_[P].a], vf.c, vf.r);
@@ -61,6 +66,19 @@ public:
         }
     }
 
+    // A box around every vertex of a fragment: its exact vertices lie within c +- r (r rounded
+    // up), so the static filter of one box decides the side of the whole fragment when the
+    // plane does not come near it.
+    struct Box {
+        Vec3 c, r;
+    };
+    // The side of the whole fragment f with respect to plane P when its box certifies it (1 or
+    // -1: every vertex strictly on that side), else 2 (decide vertex by vertex).
+    int box_side(uint32_t f, int32_t P) const {
+        const Box& b = boxes[f];
+        return filtered_side(filters_[P], points_[planes_[P].a], b.c, b.r);
+    }
+
     // Sutherland-Hodgman on convex fragment f with exact signs against plane P (which must cut
     // it: vertices strictly on both sides); returns (front, back), new fragments of f's facet.
     std::pair<uint32_t, uint32_t> split(uint32_t f, int32_t P);
@@ -68,6 +86,7 @@ public:
     const Kernel& kernel() const { return k_; }
 
     std::vector<Frag> frags;
+    std::vector<Box> boxes;    // per fragment
     std::vector<uint32_t> fv;  // fragments' vertices
     std::vector<int32_t> fc;   // carrier of the edge from each vertex to the next (>= 0 a plane, < 0 a line)
 
@@ -84,6 +103,7 @@ private:
         }
     };
 
+    Box box_of(uint32_t first, uint32_t count) const;
     int32_t line(int32_t a, int32_t b);
     // The vertex where the edge with carrier c of a fragment on plane S meets plane P.
     uint32_t cut_vertex(int32_t c, int32_t S, int32_t P);
