@@ -26,6 +26,10 @@ namespace {
 using bsp::Kernel;
 using bsp::Vertex;
 
+constexpr size_t kDefer = 128;
+// Nodes of at least this many fragments classify them in parallel.
+constexpr size_t kParallelClassify = 4096;
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -49,15 +53,70 @@ void filter_sides(const bsp::PlaneFilter& f, const Vec3& a, const double* __rest
     }
 }
 
+// splitmix64: a deferred subtree's random stream from the seed and the subtree's node.
+uint64_t mix(uint64_t x) {
+    x += 0x9E3779B97F4A7C15ull;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+    return x ^ (x >> 31);
+}
+
+// A subtree the top of the tree left for later: its node (allocated, empty) and its fragments
+// (ids in the top builder's cutter); once built, its own vertices (first the copies of the tree
+// vertices it uses, `global` their ids, then its new ones), nodes, fragments and ring, merged into
+// the tree in the order the subtrees were left.
+struct Subtree {
+    int node;
+    std::vector<uint32_t> list;
+    std::vector<Vertex> vertices;
+    std::vector<bsp::VertexFilter> vfilters;
+    std::vector<uint32_t> global;
+    std::vector<BspNode> nodes;
+    std::vector<BspFragment> fragments;
+    std::vector<uint32_t> ring;
+    size_t splits = 0;
+};
+
+// Builds the top of the tree into the tree itself, leaving the subtrees of at most `defer`
+// fragments (deferred_), or one such subtree into its own arrays. Subtrees share nothing mutable,
+// so they are built in parallel; the output does not depend on the number of threads.
 class Builder {
 public:
-    Builder(BspTree& t, const BspOptions& opt)
-        : t_(t), c_(t.points, t.planes, t.filters, t.vertices, t.vfilters), opt_(opt), rng_(opt.seed) {}
+    // The top of the tree.
+    Builder(BspTree& t, const BspOptions& opt, size_t defer)
+        : t_(t), vertices_(t.vertices), vfilters_(t.vfilters), nodes_(t.nodes), fragments_(t.fragments), ring_(t.ring),
+          c_(t.points, t.planes, t.filters, t.vertices, t.vfilters), opt_(opt), rng_(opt.seed), defer_(defer) {}
+
+    // Subtree s of the top builder `top`.
+    Builder(BspTree& t, Subtree& s, const Builder& top, const BspOptions& opt)
+        : t_(t), vertices_(s.vertices), vfilters_(s.vfilters), nodes_(s.nodes), fragments_(s.fragments), ring_(s.ring),
+          c_(t.points, t.planes, t.filters, s.vertices, s.vfilters), opt_(opt), rng_(mix(opt.seed ^ mix(uint64_t(s.node)))),
+          defer_(0) {
+        c_.share_lines(top.c_);
+        const bsp::Cutter& tc = top.c_;
+        std::vector<uint32_t>& ids = s.global;
+        for (uint32_t f : s.list)
+            for (uint32_t i = 0; i < tc.frags[f].count; ++i) ids.push_back(tc.fv[tc.frags[f].first + i]);
+        std::sort(ids.begin(), ids.end());
+        ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+        for (uint32_t g : ids) vertices_.push_back(t.vertices[g]), vfilters_.push_back(t.vfilters[g]);
+        std::vector<uint32_t> local;
+        for (uint32_t f : s.list) {
+            const Frag& F = tc.frags[f];
+            local.clear();
+            for (uint32_t i = 0; i < F.count; ++i)
+                local.push_back(uint32_t(std::lower_bound(ids.begin(), ids.end(), tc.fv[F.first + i]) - ids.begin()));
+            c_.add_fragment(F, local.data(), tc.fc.data() + F.first, tc.boxes[f]);
+        }
+    }
 
     void add_piece(const bsp::Piece& p) { c_.add_piece(p); }
+    size_t splits() const { return splits_; }
+    std::vector<Subtree> deferred_;
 
-    Status build() {
-        if (c_.frags.empty()) return Ok{};
+    // Builds from a root at depth `depth0`.
+    void build(int depth0) {
+        if (c_.frags.empty()) return;
         struct Task {
             int node;
             std::vector<uint32_t> list;
@@ -65,12 +124,17 @@ public:
         std::vector<Task> stack;
         std::vector<uint32_t> all(c_.frags.size());
         for (uint32_t i = 0; i < all.size(); ++i) all[i] = i;
-        t_.nodes.push_back(BspNode{});
-        stack.push_back({0, std::move(all)});
+        nodes_.push_back(BspNode{});
+        nodes_.back().depth = depth0;
+        stack.push_back({int(nodes_.size() - 1), std::move(all)});
         std::vector<uint32_t> front, back, same, opposite;
         while (!stack.empty()) {
             Task task = std::move(stack.back());
             stack.pop_back();
+            if (defer_ > 0 && task.node != 0 && task.list.size() <= defer_) {
+                deferred_.push_back(Subtree{task.node, std::move(task.list)});
+                continue;
+            }
             using H = BspOptions::Heuristic;
             const bool axis = opt_.axis_above > 0 && task.list.size() > opt_.axis_above &&
                               opt_.heuristic != H::first && opt_.heuristic != H::random;
@@ -83,36 +147,34 @@ public:
             // The chosen candidate was scored on every fragment of the list: its exact sides are known.
             if (scored_all_)
                 for (size_t i = 0; i < g_.vid.size(); ++i) c_.set_side(g_.vid[i], int(best_sign_[i]));
-            for (uint32_t f : task.list) {
-                if (f == chosen || c_.frags[f].plane == P) {
-                    same.push_back(f);
-                    continue;
+            auto place = [&](uint32_t f, Place p) {
+                switch (p) {
+                    case Place::same: same.push_back(f); break;
+                    case Place::opposite: opposite.push_back(f); break;
+                    case Place::front: front.push_back(f); break;
+                    case Place::back: back.push_back(f); break;
+                    case Place::split: {
+                        auto [a, b] = c_.split(f, P);
+                        front.push_back(a);
+                        back.push_back(b);
+                        ++splits_;
+                    }
                 }
-                if (const int b = c_.box_side(f, P); b != 2) {
-                    (b > 0 ? front : back).push_back(f);
-                    continue;
-                }
-                int pos = 0, neg = 0;
-                const Frag& F = c_.frags[f];
-                for (uint32_t i = 0; i < F.count; ++i) {
-                    const int s = c_.side(c_.fv[F.first + i], P);
-                    pos += s > 0;
-                    neg += s < 0;
-                }
-                if (!pos && !neg) (c_.kernel().orientation(F.plane, P) > 0 ? same : opposite).push_back(f);
-                else if (!neg) front.push_back(f);
-                else if (!pos) back.push_back(f);
-                else {
-                    auto [a, b] = c_.split(f, P);
-                    front.push_back(a);
-                    back.push_back(b);
-                    ++t_.stats.splits;
-                }
+            };
+            const size_t n = task.list.size();
+            if (n >= kParallelClassify) {
+                // Classified in parallel (without the per-vertex cache), placed and cut in order.
+                places_.resize(n);
+                tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024), [&](const tbb::blocked_range<size_t>& r) {
+                    for (size_t i = r.begin(); i < r.end(); ++i) places_[i] = classify<false>(task.list[i], P, chosen);
+                });
+                for (size_t i = 0; i < n; ++i) place(task.list[i], places_[i]);
+            } else {
+                for (uint32_t f : task.list) place(f, classify<true>(f, P, chosen));
             }
-            if (t_.vertices.size() >= (size_t(1) << 31)) return Error{"", 0, "too many vertices for the BSP"};
-            BspNode& node = t_.nodes[task.node];
+            BspNode& node = nodes_[task.node];
             node.plane = P;
-            node.first = uint32_t(t_.fragments.size());
+            node.first = uint32_t(fragments_.size());
             node.same = uint32_t(same.size());
             node.opposite = uint32_t(opposite.size());
             for (const auto* l : {&same, &opposite})
@@ -122,18 +184,76 @@ public:
             task.list.shrink_to_fit();
             for (auto* l : {&back, &front}) {
                 if (l->empty()) continue;
-                const int child = int(t_.nodes.size());
-                t_.nodes.push_back(BspNode{});
-                t_.nodes[child].depth = depth + 1;
-                (l == &front ? t_.nodes[task.node].front : t_.nodes[task.node].back) = child;
+                const int child = int(nodes_.size());
+                nodes_.push_back(BspNode{});
+                nodes_[child].depth = depth + 1;
+                (l == &front ? nodes_[task.node].front : nodes_[task.node].back) = child;
                 stack.push_back({child, std::move(*l)});
             }
+        }
+    }
+
+    // Appends the built subtrees to the tree (this is the top builder), in order: a subtree's root
+    // becomes the node it was left at, its other nodes follow the tree's; its new vertices become
+    // tree vertices, one per construction (two subtrees may construct the same vertex on the
+    // plane between their cells).
+    Status merge(std::vector<Subtree>& subs) {
+        size_t nodes = 0, fragments = 0, ring = 0, vertices = 0;
+        for (const Subtree& s : subs)
+            nodes += s.nodes.size(), fragments += s.fragments.size(), ring += s.ring.size(),
+                vertices += s.vertices.size() - s.global.size();
+        t_.nodes.reserve(t_.nodes.size() + nodes), t_.fragments.reserve(t_.fragments.size() + fragments);
+        t_.ring.reserve(t_.ring.size() + ring);
+        t_.vertices.reserve(t_.vertices.size() + vertices), t_.vfilters.reserve(t_.vfilters.size() + vertices);
+        std::vector<uint32_t> g;
+        for (Subtree& s : subs) {
+            g.resize(s.vertices.size());
+            for (size_t v = 0; v < s.vertices.size(); ++v)
+                g[v] = v < s.global.size() ? s.global[v] : c_.intern(s.vertices[v], s.vfilters[v]);
+            if (t_.vertices.size() >= (size_t(1) << 31)) return Error{"", 0, "too many vertices for the BSP"};
+            const int base = int(t_.nodes.size()) - 1;
+            auto id = [&](int n) { return n < 0 ? n : n == 0 ? s.node : base + n; };
+            const uint32_t fbase = uint32_t(t_.fragments.size()), rbase = uint32_t(t_.ring.size());
+            for (size_t n = 0; n < s.nodes.size(); ++n) {
+                BspNode x = s.nodes[n];
+                x.front = id(x.front), x.back = id(x.back), x.first += fbase;
+                if (n == 0) t_.nodes[s.node] = x;
+                else t_.nodes.push_back(x);
+            }
+            for (BspFragment f : s.fragments) {
+                f.first += rbase, f.node = id(f.node);
+                t_.fragments.push_back(f);
+            }
+            for (uint32_t v : s.ring) t_.ring.push_back(g[v]);
+            splits_ += s.splits;
+            s = Subtree{};
         }
         return Ok{};
     }
 
 private:
     using Frag = bsp::Cutter::Frag;
+
+    // Where fragment f goes at a node of plane P (`chosen`: the partition fragment, or ~0u for an
+    // axis plane): kept at the node facing like P or the other way, in front, behind, or cut.
+    // Exact: the fragment's box, then each vertex (through the per-vertex cache when `cached`).
+    enum class Place : uint8_t { same, opposite, front, back, split };
+    template <bool cached>
+    Place classify(uint32_t f, int32_t P, uint32_t chosen) {
+        const Frag& F = c_.frags[f];
+        if (f == chosen || F.plane == P) return Place::same;
+        if (const int b = c_.box_side(f, P); b != 2) return b > 0 ? Place::front : Place::back;
+        int pos = 0, neg = 0;
+        for (uint32_t i = 0; i < F.count; ++i) {
+            const uint32_t v = c_.fv[F.first + i];
+            const int s = cached ? c_.side(v, P) : c_.side_uncached(v, P);
+            pos += s > 0;
+            neg += s < 0;
+        }
+        if (!pos && !neg) return c_.kernel().orientation(F.plane, P) > 0 ? Place::same : Place::opposite;
+        return !neg ? Place::front : !pos ? Place::back : Place::split;
+    }
+    std::vector<Place> places_;
     // An axis-aligned plane x_axis = x0 for a large node: along the widest axis of the fragments'
     // vertices, the bin boundary (of 64) with the fewest fragments straddling it among those that
     // leave at least 30% on each side; x0 strictly between two coordinates of the fragments'
@@ -147,7 +267,7 @@ private:
         for (size_t i = 0; i < list.size(); ++i) {
             const Frag& F = c_.frags[list[i]];
             Bounds b;
-            for (uint32_t k = 0; k < F.count; ++k) b.add(t_.vfilters[c_.fv[F.first + k]].c);
+            for (uint32_t k = 0; k < F.count; ++k) b.add(vfilters_[c_.fv[F.first + k]].c);
             boxes_[i] = b;
             all.add(b.lo), all.add(b.hi);
         }
@@ -176,7 +296,7 @@ private:
         for (uint32_t f : list) {
             const Frag& F = c_.frags[f];
             for (uint32_t k = 0; k < F.count; ++k) {
-                const double x = t_.vfilters[c_.fv[F.first + k]].c[axis];
+                const double x = vfilters_[c_.fv[F.first + k]].c[axis];
                 if (x <= x0) below = std::max(below, x);
                 else above = std::min(above, x);
             }
@@ -199,8 +319,8 @@ private:
 
     void emit(uint32_t f, int node) {
         const Frag& F = c_.frags[f];
-        t_.fragments.push_back({F.facet, F.plane, uint32_t(t_.ring.size()), F.count, node});
-        t_.ring.insert(t_.ring.end(), c_.fv.begin() + F.first, c_.fv.begin() + F.first + F.count);
+        fragments_.push_back({F.facet, F.plane, uint32_t(ring_.size()), F.count, node});
+        ring_.insert(ring_.end(), c_.fv.begin() + F.first, c_.fv.begin() + F.first + F.count);
     }
 
     struct Score {
@@ -234,7 +354,7 @@ private:
         Gathered& g = g_;
         for (auto* v : {&g.x, &g.y, &g.z, &g.rx, &g.ry, &g.rz}) v->clear();
         g.vid.clear(), g.ref.clear(), g.begin.clear(), g.plane.clear();
-        if (where_.size() < t_.vertices.size()) where_.resize(t_.vertices.size() + t_.vertices.size() / 2, 0);
+        if (where_.size() < vertices_.size()) where_.resize(vertices_.size() + vertices_.size() / 2, 0);
         if (++gather_stamp_ == 0) std::fill(where_.begin(), where_.end(), 0), gather_stamp_ = 1;
         for (uint32_t f : frags) {
             const Frag& F = c_.frags[f];
@@ -245,7 +365,7 @@ private:
                 uint64_t& w = where_[v];
                 if (uint32_t(w >> 32) != gather_stamp_) {
                     w = uint64_t(gather_stamp_) << 32 | uint32_t(g.vid.size());
-                    const bsp::VertexFilter& vf = t_.vfilters[v];
+                    const bsp::VertexFilter& vf = vfilters_[v];
                     g.x.push_back(vf.c.x), g.y.push_back(vf.c.y), g.z.push_back(vf.c.z);
                     g.rx.push_back(vf.r.x), g.ry.push_back(vf.r.y), g.rz.push_back(vf.r.z);
                     g.vid.push_back(v);
@@ -324,10 +444,17 @@ private:
         return best;
     }
 
-    BspTree& t_;
+    BspTree& t_;  // points, planes and filters (the top builder adds axis planes); the top's output
+    std::vector<Vertex>& vertices_;
+    std::vector<bsp::VertexFilter>& vfilters_;
+    std::vector<BspNode>& nodes_;
+    std::vector<BspFragment>& fragments_;
+    std::vector<uint32_t>& ring_;
     bsp::Cutter c_;
     BspOptions opt_;
     std::mt19937_64 rng_;
+    size_t defer_;
+    size_t splits_ = 0;
     std::vector<uint32_t> sample_;
 };
 
@@ -432,10 +559,24 @@ Result<BspTree> build_bsp(const Scene& scene, const BspOptions& options) {
 
     t0 = std::chrono::steady_clock::now();
     {
-        Builder b(t, options);
+        // Subtrees of at most this many fragments are built in parallel: never more than the
+        // axis-plane threshold, so that only the top builder adds planes.
+        const size_t defer = options.axis_above > 0 ? std::min<size_t>(options.axis_above, kDefer) : kDefer;
+        Builder b(t, options, defer);
         for (const bsp::Piece& p : pieces) b.add_piece(p);
         pieces.clear();
-        if (Status s = b.build(); !s) return s.error();
+        b.build(0);
+        if (t.vertices.size() >= (size_t(1) << 31)) return Error{"", 0, "too many vertices for the BSP"};
+        std::vector<Subtree> subs = std::move(b.deferred_);
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, subs.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t i = r.begin(); i < r.end(); ++i) {
+                Builder sb(t, subs[i], b, options);
+                sb.build(t.nodes[subs[i].node].depth);
+                subs[i].splits = sb.splits();
+            }
+        });
+        if (Status s = b.merge(subs); !s) return s.error();
+        t.stats.splits += b.splits();
     }
     t.stats.time_build = seconds_since(t0);
 

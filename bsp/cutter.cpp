@@ -49,18 +49,38 @@ int32_t Cutter::line(int32_t a, int32_t b) {
     return -1 - id;  // carriers: >= 0 a plane, < 0 a line
 }
 
+uint32_t Cutter::add_fragment(const Frag& F, const uint32_t* v, const int32_t* c, const Box& b) {
+    Frag f = F;
+    f.first = uint32_t(fv.size());
+    fv.insert(fv.end(), v, v + F.count);
+    fc.insert(fc.end(), c, c + F.count);
+    frags.push_back(f);
+    boxes.push_back(b);
+    return uint32_t(frags.size() - 1);
+}
+
+// An edge vertex by its segment (either order) and plane; a triple vertex by the fragment's plane
+// and the pair {carrier, cutting plane} (either order).
+Cutter::VertexKey Cutter::key_of(const Vertex& v) {
+    if (v.kind == Vertex::edge) return {Vertex::edge, std::min(v.a, v.b), std::max(v.a, v.b), v.c};
+    return {Vertex::triple, v.a, std::min(v.b, v.c), std::max(v.b, v.c)};
+}
+
+uint32_t Cutter::intern(const Vertex& v, const VertexFilter& f) {
+    const auto [id, fresh] = vertex_ids_.try_emplace(key_of(v), uint32_t(vertices_.size()));
+    if (fresh) vertices_.push_back(v), vfilters_.push_back(f);
+    return id;
+}
+
 uint32_t Cutter::cut_vertex(int32_t c, int32_t S, int32_t P) {
     Vertex v;
-    VertexKey key;
     if (c < 0) {
-        const auto& l = lines_[-1 - c];
+        const auto& l = lines()[-1 - c];
         v = {Vertex::edge, l[0], l[1], P};
-        key = {Vertex::edge, std::min(l[0], l[1]), std::max(l[0], l[1]), P};
     } else {
         v = {Vertex::triple, S, c, P};
-        key = {Vertex::triple, S, std::min(c, P), std::max(c, P)};
     }
-    const auto [id, fresh] = vertex_ids_.try_emplace(key, uint32_t(vertices_.size()));
+    const auto [id, fresh] = vertex_ids_.try_emplace(key_of(v), uint32_t(vertices_.size()));
     if (fresh) {
         vertices_.push_back(v);
         vfilters_.push_back(k_.box(v));

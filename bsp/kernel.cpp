@@ -119,6 +119,18 @@ PlaneFilter plane_filter(const Vec3& a, const Vec3& b, const Vec3& c) {
     return filter_of(n);
 }
 
+bool proper_plane_filter(const Vec3& a, const Vec3& b, const Vec3& c, PlaneFilter& f) {
+    V3<IA> n;
+    {
+        CGAL::Protect_FPU_rounding<true> guard;
+        n = normal<IA>(a, b, c);
+    }
+    auto nonzero = [](const IA& x) { return sgn(x) == 1 || sgn(x) == -1; };
+    if (!nonzero(n.x) && !nonzero(n.y) && !nonzero(n.z)) return false;
+    f = filter_of(n);
+    return true;
+}
+
 PlaneFilter plane_filter_direction(const Vec3& a, const Vec3& b, const Vec3& d) {
     V3<IA> n;
     {

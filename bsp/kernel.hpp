@@ -91,6 +91,9 @@ inline int direction_side(const Vec3& a, const Vec3& b, const Vec3& c, const Vec
 }
 // The filter data of the plane through a, b, c.
 PlaneFilter plane_filter(const Vec3& a, const Vec3& b, const Vec3& c);
+// The filter data of the plane through a, b, c in f, when interval arithmetic shows that the
+// points are not collinear (true); false when it cannot tell (collinear_points decides).
+bool proper_plane_filter(const Vec3& a, const Vec3& b, const Vec3& c, PlaneFilter& f);
 // The filter data of the plane through a, b parallel to direction d (normal (b - a) x d).
 PlaneFilter plane_filter_direction(const Vec3& a, const Vec3& b, const Vec3& d);
 

@@ -3,6 +3,7 @@
 // facet, never from constructed points, oriented like the facet's outer ring.
 #include "bsp/prepare.hpp"
 
+#include "bsp/internal/flat_map.hpp"
 #include "bsp/kernel.hpp"
 #include "core/predicates.hpp"
 
@@ -13,7 +14,6 @@
 
 #include <cstring>
 #include <list>
-#include <unordered_map>
 
 namespace avis::bsp {
 namespace {
@@ -60,6 +60,20 @@ public:
     Preparer(BspTree& t, std::vector<Piece>& pieces) : t_(t), pieces_(pieces) {}
 
     Status facet(const Facet& f, int index) {
+        // A triangle of three distinct points that are certainly not collinear: one piece, its
+        // plane's filter from the same interval normal that shows it.
+        if (f.rings.size() == 1 && f.rings[0].size() == 3 && finite(f.rings[0][0]) && finite(f.rings[0][1]) &&
+            finite(f.rings[0][2])) {
+            const int32_t a = point(f.rings[0][0]), b = point(f.rings[0][1]), c = point(f.rings[0][2]);
+            if (t_.points.size() >= (size_t(1) << 31)) return Error{"", 0, "too many points for the BSP"};
+            PlaneFilter pf;
+            if (a != b && b != c && c != a && proper_plane_filter(P(a), P(b), P(c), pf)) {
+                t_.planes.push_back({a, b, c});
+                t_.filters.push_back(pf);
+                pieces_.push_back({index, int32_t(t_.planes.size() - 1), {a, b, c}});
+                return Ok{};
+            }
+        }
         // Point ids, consecutive duplicates dropped, rings with < 3 vertices dropped.
         std::vector<std::vector<int32_t>> rings;
         for (const Ring3& r : f.rings) {
@@ -107,9 +121,9 @@ private:
     const Vec3& P(int32_t id) const { return t_.points[id]; }
 
     int32_t point(const Vec3& p) {
-        auto [it, fresh] = ids_.try_emplace(PointKey{bits(p.x), bits(p.y), bits(p.z)}, int32_t(t_.points.size()));
+        const auto [id, fresh] = ids_.try_emplace(PointKey{bits(p.x), bits(p.y), bits(p.z)}, int32_t(t_.points.size()));
         if (fresh) t_.points.push_back(p + Vec3(0.0));
-        return it->second;
+        return id;
     }
 
     int32_t plane(int32_t a, int32_t b, int32_t c) {
@@ -237,7 +251,7 @@ private:
 
     BspTree& t_;
     std::vector<Piece>& pieces_;
-    std::unordered_map<PointKey, int32_t, PointHash> ids_;
+    FlatMap<PointKey, int32_t, PointHash> ids_;
 };
 
 }  // namespace

@@ -112,12 +112,14 @@ int main(int argc, char** argv) {
 
     std::string bsp_input, bsp_heuristic, bsp_stats, bsp_save;
     unsigned bsp_seed = 1;
+    int bsp_threads = 0;
     CLI::App* bsp = app.add_subcommand("bsp", "Build the BSP tree of a mesh or scene file and print its statistics");
     bsp->add_option("input", bsp_input, "Mesh or scene file")->required();
     bsp->add_option("--bsp-heuristic", bsp_heuristic, "first | random | minsplit:K | balanced[:K]");
     bsp->add_option("--seed", bsp_seed, "Seed of the randomised heuristics")->capture_default_str();
     bsp->add_option("--stats", bsp_stats, "Also write the statistics (.json)");
     bsp->add_option("--save", bsp_save, "Also save the tree (.bsp, for avis render --bsp)");
+    bsp->add_option("--threads", bsp_threads, "Worker threads (0: all cores); the tree does not depend on it")->capture_default_str();
 
     // Under an MPI launcher the flags are parsed before MPI starts: only rank 0 prints their
     // errors and the help (Open MPI's and PMIx's rank variables tell the others).
@@ -179,20 +181,18 @@ int main(int argc, char** argv) {
         if (r.threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, r.threads);
         return cmd_render(r, *group);
     }
-    if (check->parsed()) {
-        if (c.threads < 0) return fail("--threads must be >= 0", 2);
+    // The command run with at most `threads` worker threads (0: all cores).
+    auto with_threads = [](int threads, auto&& command) {
+        if (threads < 0) return fail("--threads must be >= 0", 2);
         std::unique_ptr<tbb::global_control> gc;
-        if (c.threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, c.threads);
-        return cmd_check(c);
-    }
-    if (bench->parsed()) {
-        if (bn.threads < 0) return fail("--threads must be >= 0", 2);
-        std::unique_ptr<tbb::global_control> gc;
-        if (bn.threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, bn.threads);
-        return cmd_bench(bn);
-    }
+        if (threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
+        return command();
+    };
+    if (check->parsed()) return with_threads(c.threads, [&] { return cmd_check(c); });
+    if (bench->parsed()) return with_threads(bn.threads, [&] { return cmd_bench(bn); });
     if (info->parsed()) return cmd_info(info_input);
-    if (bsp->parsed()) return cmd_bsp(bsp_input, bsp_heuristic, bsp_seed, bsp_stats, bsp_save);
+    if (bsp->parsed())
+        return with_threads(bsp_threads, [&] { return cmd_bsp(bsp_input, bsp_heuristic, bsp_seed, bsp_stats, bsp_save); });
     std::cout << app.help();
     return 0;
 }

@@ -24,11 +24,12 @@ namespace avis::exacttest {
 // each against the BSP's map; with `oracle`, the sweep's map against the oracle too. Facets listed
 // in `tied` are world-space coplanar: which of them is seen where they overlap is a tie
 // (core/depth_tie.hpp), left to each algorithm's rule, so only their summed area is compared.
-// Returns the producers' statistics (Warnock's in "warnock_exact").
-inline Stats check_producers(const Scene& scene, const Camera& cam, bool oracle, const std::vector<int>& tied = {}) {
+// Returns the producers' statistics (Warnock's in "warnock_exact"). The BSP is built with `bsp_options`.
+inline Stats check_producers(const Scene& scene, const Camera& cam, bool oracle, const std::vector<int>& tied = {},
+                             const BspOptions& bsp_options = {}) {
     const RenderContext ctx(scene, cam, ShadingMode::flat);
     Stats st;
-    auto tree = build_bsp(scene);
+    auto tree = build_bsp(scene, bsp_options);
     REQUIRE(tree.ok());
     const VisibleMap bsp = bsp_exact_map(*tree, ctx, st);
     const VisibleMap scan = scanline_exact_map(ctx, st);

@@ -21,6 +21,12 @@ namespace avis::bsp {
 
 class Cutter {
 public:
+    // A box around every vertex of a fragment: its exact vertices lie within c +- r (r rounded
+    // up), so the static filter of one box decides the side of the whole fragment when the
+    // plane does not come near it.
+    struct Box {
+        Vec3 c, r;
+    };
     struct Frag {
         int facet;
         int32_t plane;
@@ -37,6 +43,14 @@ public:
 
     // A convex piece of input points as a fragment; returns its index.
     uint32_t add_piece(const Piece& p);
+    // A fragment of another cutter with vertices v (ids in this cutter's vertices), carriers c and
+    // box b; the carriers' lines must be this cutter's (share_lines).
+    uint32_t add_fragment(const Frag& F, const uint32_t* v, const int32_t* c, const Box& b);
+    // Cuts read the input segments (lines) of `from`, which must outlive this cutter and add no
+    // line meanwhile.
+    void share_lines(const Cutter& from) { shared_lines_ = &from.lines(); }
+    // The vertex constructed as v (by its construction key): an existing one, or v added.
+    uint32_t intern(const Vertex& v, const VertexFilter& f);
 
     // The side of vertex v with respect to plane P (exact: the static filter, then the kernel),
     // cached per vertex until next_stamp(): within one stamp, P must be the same plane.
@@ -66,12 +80,6 @@ public:
         }
     }
 
-    // A box around every vertex of a fragment: its exact vertices lie within c +- r (r rounded
-    // up), so the static filter of one box decides the side of the whole fragment when the
-    // plane does not come near it.
-    struct Box {
-        Vec3 c, r;
-    };
     // The side of the whole fragment f with respect to plane P when its box certifies it (1 or
     // -1: every vertex strictly on that side), else 2 (decide vertex by vertex).
     int box_side(uint32_t f, int32_t P) const {
@@ -104,6 +112,8 @@ private:
     };
 
     Box box_of(uint32_t first, uint32_t count) const;
+    const std::vector<std::array<int32_t, 2>>& lines() const { return shared_lines_ ? *shared_lines_ : lines_; }
+    static VertexKey key_of(const Vertex& v);
     int32_t line(int32_t a, int32_t b);
     // The vertex where the edge with carrier c of a fragment on plane S meets plane P.
     uint32_t cut_vertex(int32_t c, int32_t S, int32_t P);
@@ -115,6 +125,7 @@ private:
     std::vector<VertexFilter>& vfilters_;
     Kernel k_;
     std::vector<std::array<int32_t, 2>> lines_;
+    const std::vector<std::array<int32_t, 2>>* shared_lines_ = nullptr;
     struct LineHash {
         size_t operator()(uint64_t k) const {
             k *= 0x9E3779B97F4A7C15ull;

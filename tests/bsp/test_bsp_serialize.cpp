@@ -2,8 +2,10 @@
 // for array (the recomputed filters bit for bit) and renders the same samples; a truncated,
 // corrupt or foreign file, or one whose indices are out of range, is refused with its name.
 #include "bsp_testing.hpp"
+#include "core/generators.hpp"
 
 #include <catch2/catch.hpp>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <cstring>
@@ -92,6 +94,27 @@ TEST_CASE("a serialized BSP tree round-trips exactly and renders the same sample
             CHECK(a.id == b.id);
             CHECK(same_bytes(a.color, b.color));
         }
+    }
+}
+
+TEST_CASE("the BSP tree does not depend on the number of threads", "[bsp][threads]") {
+    // Large enough that the root's fragments are classified in parallel and that the subtrees
+    // below the axis-aligned planes are built in parallel and merged.
+    const Scene scene = gen::bumpy_sphere(6000, 3);
+    for (const char* h : {"balanced", "minsplit:4"}) {
+        INFO(h);
+        const BspOptions o = *BspOptions::parse(h);
+        auto build = [&](int threads) {
+            tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
+            auto t = build_bsp(scene, o);
+            REQUIRE(t);
+            return std::move(*t);
+        };
+        const BspTree one = build(1), two = build(2), three = build(3);
+        CHECK(one.stats.axis_planes > 0);
+        CHECK(one.fragments.size() >= scene.facets.size());
+        check_same(one, two);
+        check_same(one, three);
     }
 }
 

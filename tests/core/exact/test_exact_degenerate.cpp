@@ -120,8 +120,10 @@ TEST_CASE("exact producers: BSP fragments a few ulps from convex once projected"
     spec.width = 32;
     spec.height = 24;
     const Camera cam = make_camera(spec, s.bounds()).value();
-    // The scene still has such a fragment (the default tree).
-    const BspTree tree = build_bsp(s).value();
+    // The scene still has such fragments in the tree built without axis-aligned planes.
+    BspOptions o;
+    o.axis_above = 0;
+    const BspTree tree = build_bsp(s, o).value();
     const RenderContext ctx(s, cam, ShadingMode::flat);
     size_t crossing = 0;
     for (const BspFragment& fr : tree.fragments) {
@@ -133,5 +135,5 @@ TEST_CASE("exact producers: BSP fragments a few ulps from convex once projected"
         crossing += r.size() >= 3 && !is_convex(r);
     }
     CHECK(crossing > 0);
-    check_producers(s, cam, false);
+    check_producers(s, cam, false, {}, o);
 }
