@@ -111,6 +111,10 @@ public:
     }
 
     void add_piece(const bsp::Piece& p) { c_.add_piece(p); }
+    void reserve(size_t pieces, size_t corners) {
+        c_.reserve(pieces, corners);
+        nodes_.reserve(2 * pieces), fragments_.reserve(2 * pieces), ring_.reserve(2 * corners + 4 * pieces);
+    }
     size_t splits() const { return splits_; }
     std::vector<Subtree> deferred_;
 
@@ -162,6 +166,7 @@ public:
                 }
             };
             const size_t n = task.list.size();
+            front.reserve(n), back.reserve(n);  // the lists moved into the children: one allocation each
             if (n >= kParallelClassify) {
                 // Classified in parallel (without the per-vertex cache), placed and cut in order.
                 places_.resize(n);
@@ -563,6 +568,9 @@ Result<BspTree> build_bsp(const Scene& scene, const BspOptions& options) {
         // axis-plane threshold, so that only the top builder adds planes.
         const size_t defer = options.axis_above > 0 ? std::min<size_t>(options.axis_above, kDefer) : kDefer;
         Builder b(t, options, defer);
+        size_t corners = 0;
+        for (const bsp::Piece& p : pieces) corners += p.ring.size();
+        b.reserve(pieces.size(), corners);
         for (const bsp::Piece& p : pieces) b.add_piece(p);
         pieces.clear();
         b.build(0);

@@ -117,6 +117,8 @@ public:
         return Ok{};
     }
 
+    void reserve(size_t points) { ids_.reserve(points); }
+
 private:
     const Vec3& P(int32_t id) const { return t_.points[id]; }
 
@@ -260,6 +262,8 @@ Status prepare_pieces(const Scene& scene, BspTree& tree, std::vector<Piece>& pie
     if (scene.facets.size() >= (size_t(1) << 31)) return Error{"", 0, "too many facets for the BSP"};
     Preparer prep(tree, pieces);
     tree.points.reserve(scene.facets.size() + 3);
+    tree.planes.reserve(scene.facets.size()), tree.filters.reserve(scene.facets.size()), pieces.reserve(scene.facets.size());
+    prep.reserve(scene.facets.size());
     for (size_t i = 0; i < scene.facets.size(); ++i) {
         Status s = prep.facet(scene.facets[i], int(i));
         if (!s) return s;

@@ -41,6 +41,13 @@ public:
         : points_(points), planes_(planes), filters_(filters), vertices_(vertices), vfilters_(vfilters),
           k_(points, planes, filters, vertices, vfilters) {}
 
+    // Room for about `pieces` input pieces of `corners` vertices in all, and what cutting them
+    // usually adds (about as many fragments and cut vertices again).
+    void reserve(size_t pieces, size_t corners) {
+        frags.reserve(2 * pieces), boxes.reserve(2 * pieces), fv.reserve(2 * corners + 4 * pieces), fc.reserve(2 * corners + 4 * pieces);
+        lines_.reserve(corners), line_ids_.reserve(corners), vertex_ids_.reserve(pieces);
+        vertices_.reserve(vertices_.size() + pieces), vfilters_.reserve(vfilters_.size() + pieces);
+    }
     // A convex piece of input points as a fragment; returns its index.
     uint32_t add_piece(const Piece& p);
     // A fragment of another cutter with vertices v (ids in this cutter's vertices), carriers c and

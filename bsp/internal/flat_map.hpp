@@ -31,6 +31,10 @@ public:
     }
 
     size_t size() const { return used_; }
+    // Room for n keys without growing.
+    void reserve(size_t n) {
+        while (2 * n > slots_.size()) grow();
+    }
 
 private:
     struct Slot {
