@@ -166,7 +166,6 @@ public:
                 }
             };
             const size_t n = task.list.size();
-            front.reserve(n), back.reserve(n);  // the lists moved into the children: one allocation each
             if (n >= kParallelClassify) {
                 // Classified in parallel (without the per-vertex cache), placed and cut in order.
                 places_.resize(n);
