@@ -2,12 +2,14 @@
 // heuristic on the libcgal demo meshes and on random triangle soups, with the fitted scaling
 // exponent of build time and fragments against the facet count. With --corpus: the default
 // heuristic on every .off mesh of DIR instead, and the distribution of fragments per facet over
-// them (quantiles, a histogram, how many are at most 1.6). Prints JSON.
+// them (quantiles, a histogram, how many are at most 1.6). Then the build's wall time on 1 and 2
+// threads (bunny00 and a closed bumpy sphere of 1M facets). Prints JSON.
 //
 //   bsp_bench [--meshes DIR] [--max-soup N] [--heuristics h1,h2,...] [--sample N] [--sample-fraction F] [--axis-above N] [--only MESH] [--quick]
 //   bsp_bench --corpus [--meshes DIR] [--sample N] [--sample-fraction F] [--axis-above N]
 #include "bench/machine.hpp"
 #include "bsp/bsp.hpp"
+#include "core/generators.hpp"
 #include "core/io/io.hpp"
 
 #include <nlohmann/json.hpp>
@@ -19,6 +21,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <random>
 #include <sstream>
 
@@ -165,7 +168,8 @@ int main(int argc, char** argv) {
             return 2;
         }
     }
-    tbb::global_control one_core(tbb::global_control::max_allowed_parallelism, 1);  // the target is one core
+    // The heuristics, the corpus and the soups on one core; the thread section on 1 and 2.
+    auto one_core = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, 1);
 
     nlohmann::ordered_json out;
     out["machine"] = machine_info();
@@ -219,6 +223,36 @@ int main(int argc, char** argv) {
     }
     out["soup_scaling"] = {{"heuristic", def.str()}, {"time_exponent", slope(ns, times)},
                            {"fragments_exponent", slope(ns, frags)}};
+
+    // The default heuristic's wall time on 1 and 2 threads (the same tree: the build does not depend
+    // on the thread count), on bunny00 and on a closed bumpy sphere of 1M facets (100k with --quick).
+    one_core.reset();
+    std::vector<std::pair<std::string, Scene>> scenes;
+    if (only.empty() || only == "bunny00")
+        if (auto b = load_mesh(dir + "/bunny00.off")) scenes.emplace_back("bunny00", std::move(*b));
+    const int bumpy = quick ? 100000 : 1000000;
+    scenes.emplace_back("bumpy:" + std::to_string(bumpy), gen::bumpy_sphere(bumpy));
+    for (const auto& [name, scene] : scenes) {
+        nlohmann::ordered_json row;
+        row["facets"] = scene.facets.size();
+        double t1 = 0;
+        for (int threads : {1, 2}) {
+            tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
+            const nlohmann::ordered_json j = run(scene, def, quick ? 1 : 3);
+            if (j.contains("error")) {
+                row["error"] = j["error"];
+                break;
+            }
+            const double t = j["time_total"].get<double>();
+            if (threads == 1) t1 = t;
+            row["threads_" + std::to_string(threads)] = {{"seconds", t}, {"phases", j["time"]},
+                                                         {"fragments_per_facet", j["fragments_per_facet"]}};
+            std::fprintf(stderr, "threads %d %-16s %-12s fragments/facet %.3f  %.3f s\n", threads, name.c_str(),
+                         def.str().c_str(), j["fragments_per_facet"].get<double>(), t);
+            if (threads == 2) row["speedup"] = t1 / t;
+        }
+        out["threads"][name] = row;
+    }
     std::cout << out.dump(2) << "\n";
     return 0;
 }
