@@ -11,9 +11,15 @@ K::Point_2 p2(const Vec2& v) { return {v.x, v.y}; }
 K::Point_3 p3(const Vec3& v) { return {v.x, v.y, v.z}; }
 }  // namespace
 
-int orient2d(const Vec2& a, const Vec2& b, const Vec2& c) { return int(CGAL::orientation(p2(a), p2(b), p2(c))); }
+// Two equal points make the determinant exactly zero: answered without the filters (which
+// cannot certify a zero and fall through to exact arithmetic).
+int orient2d(const Vec2& a, const Vec2& b, const Vec2& c) {
+    if (a == b || b == c || a == c) return 0;
+    return int(CGAL::orientation(p2(a), p2(b), p2(c)));
+}
 
 int orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+    if (a == b || a == c || a == d || b == c || b == d || c == d) return 0;
     return int(CGAL::orientation(p3(a), p3(b), p3(c), p3(d)));
 }
 
