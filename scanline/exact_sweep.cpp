@@ -386,6 +386,8 @@ struct Builder {
             const double sh = hi_x(s);
             for (size_t v = u + 1; v < order.size() && lo_x(segs[order[v]]) <= sh; ++v) {
                 const Seg& t = segs[order[v]];
+                // A proper crossing is strictly inside both segments' y ranges (a above b in each).
+                if (!(std::max(s.a.y, t.a.y) < std::min(s.b.y, t.b.y))) continue;
                 const int o1 = exact::orient2d(s.a, s.b, t.a), o2 = exact::orient2d(s.a, s.b, t.b);
                 const int o3 = exact::orient2d(t.a, t.b, s.a), o4 = exact::orient2d(t.a, t.b, s.b);
                 if (o1 * o2 >= 0 || o3 * o4 >= 0) continue;  // no proper crossing (touching: at an endpoint)
