@@ -12,6 +12,7 @@
 #include "bsp/prepare.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <chrono>
@@ -266,15 +267,22 @@ private:
     // the kernel decides every side exactly, as for a facet's plane. The doubles only choose the
     // plane. Returns -1 when no boundary qualifies (then a fragment's plane is chosen).
     int32_t axis_plane(const std::vector<uint32_t>& list) {
-        Bounds all;
         boxes_.resize(list.size());
-        for (size_t i = 0; i < list.size(); ++i) {
-            const Frag& F = c_.frags[list[i]];
-            Bounds b;
-            for (uint32_t k = 0; k < F.count; ++k) b.add(vfilters_[c_.fv[F.first + k]].c);
-            boxes_[i] = b;
-            all.add(b.lo), all.add(b.hi);
-        }
+        auto boxes = [&](size_t i0, size_t i1) {
+            for (size_t i = i0; i < i1; ++i) {
+                const Frag& F = c_.frags[list[i]];
+                Bounds b;
+                for (uint32_t k = 0; k < F.count; ++k) b.add(vfilters_[c_.fv[F.first + k]].c);
+                boxes_[i] = b;
+            }
+        };
+        if (list.size() >= kParallelClassify)
+            tbb::parallel_for(tbb::blocked_range<size_t>(0, list.size(), 1024),
+                              [&](const tbb::blocked_range<size_t>& r) { boxes(r.begin(), r.end()); });
+        else
+            boxes(0, list.size());
+        Bounds all;
+        for (const Bounds& b : boxes_) all.add(b.lo), all.add(b.hi);
         const Vec3 ext = all.size();
         const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : ext.y >= ext.z ? 1 : 2;
         const double lo = all.lo[axis], w = ext[axis];
@@ -297,8 +305,17 @@ private:
         double x0 = lo + w * double(best) / B;
         // Strictly between two coordinates of the fragments' vertices.
         double below = -std::numeric_limits<double>::infinity(), above = std::numeric_limits<double>::infinity();
-        for (uint32_t f : list) {
-            const Frag& F = c_.frags[f];
+        for (size_t i = 0; i < list.size(); ++i) {
+            // A box on one side gives its extreme coordinate there; a straddling one, its vertices'.
+            if (boxes_[i].hi[axis] <= x0) {
+                below = std::max(below, boxes_[i].hi[axis]);
+                continue;
+            }
+            if (boxes_[i].lo[axis] > x0) {
+                above = std::min(above, boxes_[i].lo[axis]);
+                continue;
+            }
+            const Frag& F = c_.frags[list[i]];
             for (uint32_t k = 0; k < F.count; ++k) {
                 const double x = vfilters_[c_.fv[F.first + k]].c[axis];
                 if (x <= x0) below = std::max(below, x);
@@ -493,31 +510,35 @@ std::vector<char> needs_exact(const BspTree& t) {
     // Constructed against input points: a range search in the lexicographic order, group by group
     // (a box wider than 64 groups is rounded exactly).
     auto P = [&](uint32_t v) -> const Vec3& { return t.vfilters[v].c; };
-    std::sort(in.begin(), in.end(), [&](uint32_t a, uint32_t b) { return lex(P(a), P(b)); });
+    tbb::parallel_sort(in.begin(), in.end(), [&](uint32_t a, uint32_t b) { return lex(P(a), P(b)); });
     auto first_not_before = [&](size_t b, size_t e, const Vec3& key) {
         return size_t(std::lower_bound(in.begin() + b, in.begin() + e, key, [&](uint32_t v, const Vec3& k) { return lex(P(v), k); }) - in.begin());
     };
     auto first_after = [&](size_t b, size_t e, const Vec3& key) {
         return size_t(std::upper_bound(in.begin() + b, in.begin() + e, key, [&](const Vec3& k, uint32_t v) { return lex(k, P(v)); }) - in.begin());
     };
-    for (uint32_t c : cons) {
-        if (ex[c]) continue;
-        const Vec3 l = lo(c), h = hi(c);
-        int groups = 0;
-        for (size_t i = first_not_before(0, in.size(), {l.x, -inf, -inf}); i < in.size() && P(in[i]).x <= h.x && !ex[c];) {
-            const double x = P(in[i]).x;
-            const size_t xe = first_after(i, in.size(), {x, inf, inf});
-            for (size_t j = first_not_before(i, xe, {x, l.y, -inf}); j < xe && P(in[j]).y <= h.y && !ex[c];) {
-                const double y = P(in[j]).y;
-                const size_t ye = first_after(j, xe, {x, y, inf});
-                const size_t k = first_not_before(j, ye, {x, y, l.z});
-                if ((k < ye && P(in[k]).z <= h.z) || ++groups > 64) ex[c] = 1;
-                j = ye;
+    // Each constructed vertex alone (it writes its own flag only): in parallel.
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, cons.size(), 4096), [&](const tbb::blocked_range<size_t>& range) {
+        for (size_t ci = range.begin(); ci < range.end(); ++ci) {
+            const uint32_t c = cons[ci];
+            if (ex[c]) continue;
+            const Vec3 l = lo(c), h = hi(c);
+            int groups = 0;
+            for (size_t i = first_not_before(0, in.size(), {l.x, -inf, -inf}); i < in.size() && P(in[i]).x <= h.x && !ex[c];) {
+                const double x = P(in[i]).x;
+                const size_t xe = first_after(i, in.size(), {x, inf, inf});
+                for (size_t j = first_not_before(i, xe, {x, l.y, -inf}); j < xe && P(in[j]).y <= h.y && !ex[c];) {
+                    const double y = P(in[j]).y;
+                    const size_t ye = first_after(j, xe, {x, y, inf});
+                    const size_t k = first_not_before(j, ye, {x, y, l.z});
+                    if ((k < ye && P(in[k]).z <= h.z) || ++groups > 64) ex[c] = 1;
+                    j = ye;
+                }
+                if (++groups > 64) ex[c] = 1;
+                i = xe;
             }
-            if (++groups > 64) ex[c] = 1;
-            i = xe;
         }
-    }
+    });
 
     // Constructed against constructed: a sweep along the axis where the boxes spread most; past a
     // budget of comparisons (many boxes in one slab), every constructed vertex is rounded exactly.
@@ -529,7 +550,7 @@ std::vector<char> needs_exact(const BspTree& t) {
         const Vec3 s = b.size();
         axis = s.x >= s.y && s.x >= s.z ? 0 : s.y >= s.z ? 1 : 2;
     }
-    std::sort(cons.begin(), cons.end(), [&](uint32_t a, uint32_t b) { return lo(a)[axis] < lo(b)[axis] || (lo(a)[axis] == lo(b)[axis] && a < b); });
+    tbb::parallel_sort(cons.begin(), cons.end(), [&](uint32_t a, uint32_t b) { return lo(a)[axis] < lo(b)[axis] || (lo(a)[axis] == lo(b)[axis] && a < b); });
     size_t budget = 64 * cons.size() + 1000000;
     for (size_t i = 0; i < cons.size(); ++i) {
         const uint32_t a = cons[i];
