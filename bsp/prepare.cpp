@@ -12,6 +12,9 @@
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
+#include <tbb/parallel_for.h>
+
+#include <array>
 #include <cstring>
 #include <list>
 
@@ -60,20 +63,6 @@ public:
     Preparer(BspTree& t, std::vector<Piece>& pieces) : t_(t), pieces_(pieces) {}
 
     Status facet(const Facet& f, int index) {
-        // A triangle of three distinct points that are certainly not collinear: one piece, its
-        // plane's filter from the same interval normal that shows it.
-        if (f.rings.size() == 1 && f.rings[0].size() == 3 && finite(f.rings[0][0]) && finite(f.rings[0][1]) &&
-            finite(f.rings[0][2])) {
-            const int32_t a = point(f.rings[0][0]), b = point(f.rings[0][1]), c = point(f.rings[0][2]);
-            if (t_.points.size() >= (size_t(1) << 31)) return Error{"", 0, "too many points for the BSP"};
-            PlaneFilter pf;
-            if (a != b && b != c && c != a && proper_plane_filter(P(a), P(b), P(c), pf)) {
-                t_.planes.push_back({a, b, c});
-                t_.filters.push_back(pf);
-                pieces_.push_back({index, int32_t(t_.planes.size() - 1), {a, b, c}});
-                return Ok{};
-            }
-        }
         // Point ids, consecutive duplicates dropped, rings with < 3 vertices dropped.
         std::vector<std::vector<int32_t>> rings;
         for (const Ring3& r : f.rings) {
@@ -118,6 +107,27 @@ public:
     }
 
     void reserve(size_t points) { ids_.reserve(points); }
+
+    // A triangle of three distinct points whose plane is certain (see prepare_pieces): one piece.
+    void triangle(const std::array<int32_t, 3>& v, const PlaneFilter& f, int index) {
+        t_.planes.push_back({v[0], v[1], v[2]});
+        t_.filters.push_back(f);
+        pieces_.push_back({index, int32_t(t_.planes.size() - 1), {v[0], v[1], v[2]}});
+    }
+
+    // The points of f in ring order (the ids facet() gives them), or its first non-finite
+    // coordinate's error.
+    Status points(const Facet& f, std::array<int32_t, 3>* triangle) {
+        size_t k = 0;
+        for (const Ring3& r : f.rings)
+            for (const Vec3& p : r) {
+                if (!finite(p)) return Error{"", 0, "facet " + std::to_string(f.id) + ": non-finite coordinate"};
+                const int32_t id = point(p);
+                if (triangle && k < 3) (*triangle)[k++] = id;
+            }
+        if (t_.points.size() >= (size_t(1) << 31)) return Error{"", 0, "too many points for the BSP"};
+        return Ok{};
+    }
 
 private:
     const Vec3& P(int32_t id) const { return t_.points[id]; }
@@ -264,9 +274,36 @@ Status prepare_pieces(const Scene& scene, BspTree& tree, std::vector<Piece>& pie
     tree.points.reserve(scene.facets.size() + 3);
     tree.planes.reserve(scene.facets.size()), tree.filters.reserve(scene.facets.size()), pieces.reserve(scene.facets.size());
     prep.reserve(scene.facets.size());
-    for (size_t i = 0; i < scene.facets.size(); ++i) {
-        Status s = prep.facet(scene.facets[i], int(i));
-        if (!s) return s;
+    // In three passes with the result of one facet after another: the points of every facet in
+    // order (so they get the ids facet() would give them); in parallel, the plane of each
+    // triangle of three distinct points when interval arithmetic shows it is not degenerate;
+    // then the pieces in facet order (the other facets through facet()).
+    const size_t n = scene.facets.size();
+    struct Triangle {
+        std::array<int32_t, 3> v{-1, -1, -1};
+        bool proper = false;
+        PlaneFilter f;
+    };
+    std::vector<Triangle> tri(n);
+    for (size_t i = 0; i < n; ++i) {
+        const Facet& f = scene.facets[i];
+        const bool is_triangle = f.rings.size() == 1 && f.rings[0].size() == 3;
+        if (Status s = prep.points(f, is_triangle ? &tri[i].v : nullptr); !s) return s;
+    }
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i < r.end(); ++i) {
+            Triangle& t = tri[i];
+            const auto& [a, b, c] = t.v;
+            t.proper = a >= 0 && a != b && b != c && c != a &&
+                       proper_plane_filter(tree.points[a], tree.points[b], tree.points[c], t.f);
+        }
+    });
+    for (size_t i = 0; i < n; ++i) {
+        if (tri[i].proper) {
+            prep.triangle(tri[i].v, tri[i].f, int(i));
+            continue;
+        }
+        if (Status s = prep.facet(scene.facets[i], int(i)); !s) return s;
     }
     tree.stats.input_facets = scene.facets.size();
     tree.stats.pieces = pieces.size();
