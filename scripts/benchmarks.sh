@@ -383,6 +383,20 @@ if bj:
     if sc:
         md.append("Random triangle soups (%s): build time grows as n^%s, fragments as n^%s.\n\n" % (
             sc.get("heuristic"), fmt(sc.get("time_exponent")), fmt(sc.get("fragments_exponent"))))
+    th = bj.get("threads", {})
+    if th:
+        md.append("### The build on 1 and 2 threads\n")
+        md.append("The default heuristic, wall time of the whole build (prepare, build, round), the best of the "
+                  "runs; the tree is the same on any number of threads.\n\n")
+        t = []
+        for name, r in th.items():
+            if "error" in r: continue
+            one, two = r.get("threads_1", {}), r.get("threads_2", {})
+            ph = lambda x: "%s / %s / %s" % tuple(fmt(x.get("phases", {}).get(k)) for k in ("prepare", "build", "round"))
+            t.append([name, r.get("facets", ""), fmt(one.get("fragments_per_facet")), fmt(one.get("seconds")), ph(one),
+                      fmt(two.get("seconds")), ph(two), fmt(r.get("speedup"))])
+        md.append(table(["scene", "facets", "fragments / facet", "1 thread (s)", "prepare / build / round",
+                         "2 threads (s)", "prepare / build / round", "speed-up"], t) + "\n")
 
 bc = (load("bsp_corpus.json") or {}).get("corpus", {})
 dist = bc.get("distribution")
