@@ -410,20 +410,25 @@ private:
         filter_sides(f, a, g.x.data(), g.y.data(), g.z.data(), g.rx.data(), g.ry.data(), g.rz.data(), S, nv);
         for (size_t i = 0; i < nv; ++i)
             if (S[i] == 0) S[i] = c_.kernel().side(g.vid[i], P);
+        // Per fragment (not on P itself): cut, in front or behind; branch-free (the outcomes are
+        // unpredictable).
         Score s;
         long front = 0, back = 0;
+        size_t splits = 0;
         const size_t nf = g.plane.size();
+        const uint32_t* ref = g.ref.data();
         for (size_t j = 0; j < nf; ++j) {
-            if (g.plane[j] == P) continue;
-            int pos = 0, neg = 0;
-            for (uint32_t k = g.begin[j]; k < g.begin[j + 1]; ++k) {
-                const int64_t x = S[g.ref[k]];
+            int64_t pos = 0, neg = 0;
+            for (uint32_t k = g.begin[j], e = g.begin[j + 1]; k < e; ++k) {
+                const int64_t x = S[ref[k]];
                 pos |= x > 0, neg |= x < 0;
             }
-            if (pos && neg) ++s.splits;
-            else if (pos) ++front;
-            else if (neg) ++back;
+            const int64_t counted = g.plane[j] != P;
+            splits += size_t(counted & pos & neg);
+            front += counted & pos & (neg ^ 1);
+            back += counted & neg & (pos ^ 1);
         }
+        s.splits = splits;
         s.imbalance = std::abs(front - back);
         return s;
     }
