@@ -45,7 +45,7 @@ public:
     // usually adds (about as many fragments and cut vertices again).
     void reserve(size_t pieces, size_t corners) {
         frags.reserve(2 * pieces), boxes.reserve(2 * pieces), fv.reserve(2 * corners + 4 * pieces), fc.reserve(2 * corners + 4 * pieces);
-        lines_.reserve(corners), line_ids_.reserve(corners), vertex_ids_.reserve(pieces);
+        lines_.reserve(corners / 2), line_ids_.reserve(corners / 2), vertex_ids_.reserve(pieces);  // an edge of a closed mesh: two corners
         vertices_.reserve(vertices_.size() + pieces), vfilters_.reserve(vfilters_.size() + pieces);
     }
     // A convex piece of input points as a fragment; returns its index.

@@ -33,7 +33,9 @@ public:
     size_t size() const { return used_; }
     // Room for n keys without growing.
     void reserve(size_t n) {
-        while (2 * n > slots_.size()) grow();
+        size_t want = slots_.empty() ? 64 : slots_.size();
+        while (2 * n > want) want *= 2;
+        if (want > slots_.size()) grow(want);
     }
 
 private:
@@ -43,8 +45,9 @@ private:
         bool full = false;
     };
 
-    void grow() {
-        std::vector<Slot> old(slots_.empty() ? 64 : 2 * slots_.size());
+    void grow() { grow(slots_.empty() ? 64 : 2 * slots_.size()); }
+    void grow(size_t slots) {
+        std::vector<Slot> old(slots);
         old.swap(slots_);
         const size_t mask = slots_.size() - 1;
         for (const Slot& s : old) {
