@@ -1,5 +1,6 @@
-// The Shadows of one camera over object-space fragments (bsp/shadow_fragments.hpp): every
-// shadowed fragment projected once (clipped by the view volume, the convex hull of its projected
+// The Shadows of one camera over object-space fragments (bsp/shadow_fragments.hpp): a facet in a
+// light's shadow whole takes the light's bit without geometry; every shadowed fragment of a facet
+// partly in shadow is projected once (clipped by the view volume, the convex hull of its projected
 // vertices) and binned into tiles; a VisibleMap region of facet F is cut by the edge lines of F's
 // shadowed fragments over it (core's half-plane cutter), the part inside one of light j's gets bit j.
 #include "bsp/shadow_fragments.hpp"
@@ -34,10 +35,22 @@ public:
         : frag_(std::move(frag)), W_(ctx.camera().width), H_(ctx.camera().height) {
         const auto t0 = std::chrono::steady_clock::now();
         const Camera& cam = ctx.camera();
+        // A facet all of whose fragments are in light j's shadow is in it whole: bit j of whole_,
+        // no geometry. Only the shadowed fragments of facets partly in shadow are projected.
+        whole_.assign(ctx.scene().facets.size(), 0);
+        std::vector<char> mixed;
         for (size_t j = 0; j < frag_->per_light.size(); ++j) {
             const LightFragments& lf = frag_->per_light[j];
+            mixed.assign(whole_.size(), 0);
+            for (size_t f = 0; f + 1 < lf.facet_first.size() && f < whole_.size(); ++f) {
+                const uint32_t b = lf.facet_first[f], e = lf.facet_first[f + 1];
+                uint32_t shadowed = 0;
+                for (uint32_t k = b; k < e; ++k) shadowed += lf.fragments[k].shadowed;
+                if (shadowed > 0 && shadowed == e - b) whole_[f] |= 1u << j;
+                else if (shadowed > 0) mixed[f] = 1;
+            }
             for (const LightFragments::Fragment& f : lf.fragments) {
-                if (!f.shadowed) continue;
+                if (!f.shadowed || size_t(f.facet) >= mixed.size() || !mixed[size_t(f.facet)]) continue;
                 ScreenFrag s;
                 if (!project_hull(cam, lf.points.data() + f.first, f.count, s)) continue;
                 if (s.x1 < 0 || s.y1 < 0 || s.x0 > W_ || s.y0 > H_) continue;
@@ -83,6 +96,7 @@ public:
                 for (int i = 0; i < W; ++i) {
                     const size_t k = size_t(j) * W + i;
                     if (winner[k] < 0) continue;
+                    mask[k] = whole_[size_t(winner[k])];
                     const Vec2 q(i + 0.5, j + 0.5);
                     const auto [b, e] = candidates(i, j, winner[k]);
                     for (uint32_t c = b; c < e; ++c) {
@@ -152,9 +166,10 @@ private:
                     emit(p, reg, nullptr, reg.shadow);
                     continue;
                 }
+                const uint32_t whole = s_.whole_[size_t(reg.facet)];
                 const auto [b, e] = s_.candidates(i, j, reg.facet);
                 if (b == e) {
-                    emit(p, reg, nullptr, 0);
+                    emit(p, reg, nullptr, whole);
                     continue;
                 }
                 map_.ring(p, reg, ring_);
@@ -162,7 +177,7 @@ private:
                 for (const Vec2& q : ring_) x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
                 lines_.clear();
                 pieces_.clear();
-                pieces_.push_back({{}, 0});
+                pieces_.push_back({{}, whole});
                 for (size_t k = 0; k < ring_.size(); ++k) {
                     pieces_.back().v.push_back({ring_[k], int32_t(lines_.size())});
                     lines_.push_back(halfplane::canonical(ring_[k], ring_[(k + 1) % ring_.size()]));
@@ -274,6 +289,7 @@ private:
     std::shared_ptr<const ShadowFragments> frag_;
     int W_, H_;
     std::vector<ScreenFrag> frags_;
+    std::vector<uint32_t> whole_;  // per facet: the lights whose shadow covers it whole
     int tx_ = 0, ty_ = 0;
     std::vector<uint32_t> tile_first_;
     std::vector<std::pair<int, uint32_t>> tile_;  // per tile, (facet, fragment) sorted
