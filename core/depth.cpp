@@ -22,13 +22,10 @@ Image depth_image(const RenderContext& ctx, int threads) {
         for (const std::vector<int>* list : {&proj.opaque, &proj.transparent})
             for (int f : *list) {
                 if (!proj.in_rows(f, y0, y1)) continue;
-                fill(
-                    proj.facets[size_t(f)], W, y0, y1,
-                    [&](int i, int j, double z, const Attr&) {
-                        double& d = ndc[size_t(j) * W + i];
-                        if (z < d) d = z;
-                    },
-                    false);
+                fill_depth(ctx, proj, f, &proj.tri[size_t(f) * 3], W, y0, y1, [&](int i, int j, double z, const Attr&) {
+                    double& d = ndc[size_t(j) * W + i];
+                    if (z < d) d = z;
+                });
             }
     });
     // ndc (x, y, z) back to view space: the inverse projection (perspective, parallel or off-axis).

@@ -113,6 +113,17 @@ void project_ring(const Camera& cam, const ClipRing& r, ScreenFacet& out) {
     out.rings.push_back(std::move(s));
 }
 
+bool project_triangle(const Camera& cam, const Vec3* w, Vec3* out) {
+    Vec4 c[3];
+    for (int i = 0; i < 3; ++i) {
+        c[i] = cam.clip(w[i]);
+        for (int k = 0; k < 6; ++k)
+            if (!(plane_value(c[i], k) >= 0)) return false;
+    }
+    for (int i = 0; i < 3; ++i) out[i] = cam.raster(c[i]);
+    return true;
+}
+
 bool project_facet(const Camera& cam, const std::vector<ClipRing>& rings, int facet_index, int id, ScreenFacet& out) {
     out.facet = facet_index;
     out.id = id;

@@ -70,6 +70,10 @@ bool project_hull(const Camera& cam, const Vec3* w, size_t n, ProjectedHull& out
 // Clips one ring and appends its projection to out.rings when at least 3 vertices remain.
 void project_ring(const Camera& cam, const ClipRing& ring, ScreenFacet& out);
 
+// The raster points of the triangle w[0..2] when it lies inside the view volume (no clipping): the
+// points project_ring gives its vertices. False, out untouched, when some vertex is outside.
+bool project_triangle(const Camera& cam, const Vec3* w, Vec3* out);
+
 // Projects `facet` with `cam`: clip ring by ring, drop rings with fewer than 3 vertices.
 // Returns false when nothing of the facet is inside the view volume.
 bool project_facet(const Camera& cam, const std::vector<ClipRing>& rings, int facet_index, int id,

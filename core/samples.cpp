@@ -10,33 +10,50 @@
 
 namespace avis {
 
-ProjectedScene project_scene(const RenderContext& ctx) {
+ProjectedScene project_scene(const RenderContext& ctx, ProjectMode mode) {
     const Scene& scene = ctx.scene();
-    const int H = ctx.camera().height;
+    const Camera& cam = ctx.camera();
+    const int H = cam.height;
     const int F = int(scene.facets.size());
     ProjectedScene ps;
+    reserve_huge(ps.facets, size_t(F));
     ps.facets.resize(F);
     ps.ylo.assign(F, 0);
     ps.yhi.assign(F, -1);
+    reserve_huge(ps.tri, size_t(F) * 3);
+    ps.tri.assign(size_t(F) * 3, Vec3(std::numeric_limits<double>::quiet_NaN()));
+    std::vector<char> in_view(size_t(F), 0);
     tbb::parallel_for(0, F, [&](int f) {
-        if (!ctx.project(f, ps.facets[f])) return;
+        const Facet& facet = scene.facets[size_t(f)];
+        Vec3* t = &ps.tri[size_t(f) * 3];
         double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-        for (const ScreenRing& r : ps.facets[f].rings)
-            for (const ScreenVertex& v : r) {
-                lo = std::min(lo, v.p.y);
-                hi = std::max(hi, v.p.y);
-            }
+        if (mode == ProjectMode::compact && facet.rings.size() == 1 && facet.rings[0].size() == 3 &&
+            !ctx.material(f).transparent() && project_triangle(cam, facet.rings[0].data(), t)) {
+            ps.facets[f].facet = f;
+            ps.facets[f].id = facet.id;
+            for (int k = 0; k < 3; ++k) lo = std::min(lo, t[k].y), hi = std::max(hi, t[k].y);
+        } else {
+            if (!ctx.project(f, ps.facets[f])) return;
+            if (ps.facets[f].rings.size() == 1 && ps.facets[f].rings[0].size() == 3)
+                for (int k = 0; k < 3; ++k) t[k] = ps.facets[f].rings[0][k].p;
+            for (const ScreenRing& r : ps.facets[f].rings)
+                for (const ScreenVertex& v : r) {
+                    lo = std::min(lo, v.p.y);
+                    hi = std::max(hi, v.p.y);
+                }
+        }
+        in_view[size_t(f)] = 1;
         ps.ylo[f] = std::max(0, int(std::floor(lo)) - 1);
         ps.yhi[f] = std::min(H - 1, int(std::ceil(hi)) + 1);
     });
     for (int f = 0; f < F; ++f)
-        if (ps.ylo[f] <= ps.yhi[f] && !ps.facets[f].rings.empty())
+        if (ps.ylo[f] <= ps.yhi[f] && in_view[size_t(f)])
             (ctx.material(f).transparent() ? ps.transparent : ps.opaque).push_back(f);
     return ps;
 }
 
 const ProjectedScene& RenderContext::projected() const {
-    if (!projected_) projected_ = std::make_shared<const ProjectedScene>(project_scene(*this));
+    if (!projected_) projected_ = std::make_shared<const ProjectedScene>(project_scene(*this, ProjectMode::compact));
     return *projected_;
 }
 
@@ -88,11 +105,14 @@ long long shade_visible(const RenderContext& ctx, const ProjectedScene& proj, co
                 img.cover[k] = 1;
             }
         } else {
+            ScreenFacet again;  // a compact facet projected again with its attributes
             for (int f : proj.opaque) {
                 if (!won[size_t(f)] || !proj.in_rows(f, y0, y1)) continue;
                 const int id = proj.facets[f].id;
                 const bool textured = ctx.textured() && ctx.texture(f);
-                fill(proj.facets[f], W, y0, y1, [&](int i, int j, double, const Attr& a) {
+                const bool compact = proj.facets[f].rings.empty();
+                if (compact) ctx.project(f, again);
+                fill(compact ? again : proj.facets[f], W, y0, y1, [&](int i, int j, double, const Attr& a) {
                     const size_t k = size_t(j - row0) * W + i;
                     if (winner[k] != f) return;
                     const uint32_t mask = shadow ? (*shadow)[k] : 0u;

@@ -54,13 +54,26 @@ SampleImage render_zbuffer(const RenderContext& ctx, Stats& stats, int threads) 
             for (int b = b0; b < b1; ++b) ++start[size_t(b) + 1];
         }
         for (int b = 0; b < blocks; ++b) start[size_t(b) + 1] += start[size_t(b)];
-        std::vector<int> in_block(start.back());
+        // Each entry carries the facet's triangle (ProjectedScene::tri), so that a block reads its
+        // facets in one sequential pass instead of gathering them across the scene.
+        struct Binned {
+            Vec3 p[3];
+            int f;
+        };
+        std::vector<Binned> in_block;
+        reserve_huge(in_block, start.back());
+        in_block.resize(start.back());
         {
             std::vector<size_t> cursor(start.begin(), start.end() - 1);
             for (int f : proj.opaque) {
                 int b0, b1;
                 block_span(f, b0, b1);
-                for (int b = b0; b < b1; ++b) in_block[cursor[size_t(b)]++] = f;
+                const Vec3* t = &proj.tri[size_t(f) * 3];
+                for (int b = b0; b < b1; ++b) {
+                    Binned& e = in_block[cursor[size_t(b)]++];
+                    e.p[0] = t[0], e.p[1] = t[1], e.p[2] = t[2];
+                    e.f = f;
+                }
             }
         }
         parallel_rows(H, threads, [&](int r0, int r1) {
@@ -68,18 +81,16 @@ SampleImage render_zbuffer(const RenderContext& ctx, Stats& stats, int threads) 
             const int b = r0 / kRowBlock;
             long long w = 0, n = 0;
             for (size_t q = start[size_t(b)]; q < start[size_t(b) + 1]; ++q) {
-                const int f = in_block[q];
-                fill(
-                    proj.facets[f], W, y0, y1,
-                    [&](int i, int j, double z, const Attr&) {
-                        ++n;
-                        const size_t k = size_t(j - row0) * W + i;
-                        if (!(z < depth[k])) return;
-                        depth[k] = z;
-                        winner[k] = f;
-                        ++w;
-                    },
-                    false);
+                const int f = in_block[q].f;
+                fill_depth(ctx, proj, f, in_block[q].p, W, y0, y1,
+                                    [&](int i, int j, double z, const Attr&) {
+                                        ++n;
+                                        const size_t k = size_t(j - row0) * W + i;
+                                        if (!(z < depth[k])) return;
+                                        depth[k] = z;
+                                        winner[k] = f;
+                                        ++w;
+                                    });
             }
             writes += w;
             tested += n;

@@ -44,13 +44,10 @@ Result<ShadowCountImages> shadow_count_images(const RenderContext& ctx, int thre
     parallel_rows(H, threads, [&](int y0, int y1) {
         for (int f : proj.opaque) {
             if (!proj.in_rows(f, y0, y1)) continue;
-            fill(
-                proj.facets[size_t(f)], W, y0, y1,
-                [&](int i, int j, double z, const Attr&) {
-                    const size_t k = size_t(j) * W + i;
-                    if (z < depth[k]) depth[k] = z, winner[k] = f;
-                },
-                false);
+            fill_depth(ctx, proj, f, &proj.tri[size_t(f) * 3], W, y0, y1, [&](int i, int j, double z, const Attr&) {
+                const size_t k = size_t(j) * W + i;
+                if (z < depth[k]) depth[k] = z, winner[k] = f;
+            });
         }
     });
     const shadow::VolumeShadows vs(ctx, stats);

@@ -6,6 +6,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <random>
+
 using namespace avis;
 
 namespace {
@@ -154,4 +157,54 @@ TEST_CASE("fill interpolates depth linearly and attributes perspective-correctly
         const double iw = 1 - 0.75 * y / 16;          // linear in raster space
         CHECK(a.uv.x == Approx((0.25 * y / 16) / iw).margin(1e-12));  // u/w linear, then divided
     });
+}
+
+TEST_CASE("the triangle path of the depth fill makes the edge table's calls, in its order", "[fill]") {
+    // Random triangles, some with vertices on pixel centres, shared y or x, slivers and parts off
+    // the raster, filled in row blocks: fill_triangle_depth against fill_edges over for_each_edge.
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-4.0, 36.0), zz(-1.0, 1.0);
+    std::uniform_int_distribution<int> grid(-2, 34);
+    struct Call {
+        int i, j;
+        double z;
+        bool operator==(const Call& o) const { return i == o.i && j == o.j && z == o.z; }
+    };
+    int paths = 0;
+    for (int t = 0; t < 4000; ++t) {
+        Vec3 p[3];
+        for (Vec3& v : p) {
+            const int kind = int(rng() % 4);
+            v.x = kind == 0 ? grid(rng) + 0.5 : kind == 1 ? double(grid(rng)) : u(rng);
+            v.y = kind == 0 ? grid(rng) + 0.5 : kind == 1 ? double(grid(rng)) : u(rng);
+            v.z = zz(rng);
+        }
+        if (t % 7 == 0) p[2].y = p[1].y;            // a horizontal edge
+        if (t % 11 == 0) p[2] = p[0] + (p[1] - p[0]) * 0.5 + Vec3(1e-9, 0, 0);  // a sliver
+        ScreenFacet f;
+        f.rings.emplace_back(3);
+        for (int k = 0; k < 3; ++k) f.rings[0][size_t(k)].p = p[k];
+        for (int y0 = 0; y0 < 32; y0 += 16) {
+            const int y1 = y0 + 16;
+            std::vector<Call> table, fast;
+            std::vector<DepthEdge> edges;
+            std::vector<DepthEdge*> active;
+            for_each_edge(f, y0, y1, [&](const DepthEdge& d, const ScreenVertex&, const ScreenVertex&, double, double) {
+                edges.push_back(d);
+            });
+            detail::fill_edges(edges, active, 30, y1, [&](int i, int j, double z, const Attr&) { table.push_back({i, j, z}); });
+            auto record = [&](int i, int j, double z, const Attr&) { fast.push_back({i, j, z}); };
+            REQUIRE(detail::fill_triangle_depth(p, 30, y0, y1, record));
+            REQUIRE(fast == table);
+            std::vector<Call> through_fill;
+            fill(f, 30, y0, y1, [&](int i, int j, double z, const Attr&) { through_fill.push_back({i, j, z}); }, false);
+            REQUIRE(through_fill == table);
+            paths += !table.empty();
+        }
+    }
+    CHECK(paths > 2000);
+    // Not finite: left to the edge table.
+    Vec3 bad[3] = {Vec3(std::nan(""), 1, 0), Vec3(5, 9, 0), Vec3(9, 2, 0)};
+    auto none = [](int, int, double, const Attr&) {};
+    CHECK_FALSE(detail::fill_triangle_depth(bad, 30, 0, 16, none));
 }

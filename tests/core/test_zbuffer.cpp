@@ -9,6 +9,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <limits>
+
 using namespace avis;
 using namespace avis::test;
 
@@ -239,4 +242,50 @@ TEST_CASE("supersampling in bands of rows gives the pixels of the whole sample g
             CHECK(a.alpha.data == b.alpha.data);
             CHECK(a.ids.data == b.ids.data);
         }
+}
+
+TEST_CASE("the compact projection: the full one's triangles, rows and lists; its facets projected again", "[zbuffer]") {
+    // A camera inside the random triangles' box, so that some triangles are clipped (kept whole)
+    // and others are inside (compact).
+    const Scene sc = random_triangles(60, 3);
+    const Camera cam = camera(sc, 64, 48, {0.3, 0.4, 2.2}, {0.3, 0, 0}, false);
+    const RenderContext ctx(sc, cam, ShadingMode::phong);
+    const ProjectedScene full = project_scene(ctx), compact = project_scene(ctx, ProjectMode::compact);
+    CHECK(full.opaque == compact.opaque);
+    CHECK(full.transparent == compact.transparent);
+    CHECK(full.ylo == compact.ylo);
+    CHECK(full.yhi == compact.yhi);
+    REQUIRE(full.tri.size() == compact.tri.size());
+    int kept = 0, light = 0;
+    for (int f : full.opaque) {
+        for (int k = 0; k < 3; ++k) {
+            const Vec3 a = full.tri[size_t(f) * 3 + k], b = compact.tri[size_t(f) * 3 + k];
+            CHECK(((a.x == b.x && a.y == b.y && a.z == b.z) || (std::isnan(a.x) && std::isnan(b.x))));
+        }
+        CHECK(compact.facets[size_t(f)].id == full.facets[size_t(f)].id);
+        if (!compact.facets[size_t(f)].rings.empty()) {
+            ++kept;
+            continue;
+        }
+        ++light;
+        ScreenFacet again;
+        REQUIRE(ctx.project(f, again));
+        REQUIRE(again.rings.size() == full.facets[size_t(f)].rings.size());
+        for (size_t v = 0; v < again.rings[0].size(); ++v) {
+            const ScreenVertex &p = again.rings[0][v], &q = full.facets[size_t(f)].rings[0][v];
+            CHECK((p.p == q.p && p.inv_w == q.inv_w && p.attr_w.normal == q.attr_w.normal && p.attr_w.world == q.attr_w.world));
+        }
+    }
+    CHECK(kept > 0);
+    CHECK(light > 0);
+    // The z-buffer (compact, through its context) and the same pass over the full projection agree.
+    const SampleImage img = zb(sc, cam, 1, ShadingMode::phong);
+    std::vector<double> depth(size_t(cam.width) * cam.height, std::numeric_limits<double>::infinity());
+    std::vector<int> winner(depth.size(), -1);
+    for (int f : full.opaque)
+        fill(full.facets[size_t(f)], cam.width, 0, cam.height, [&](int i, int j, double z, const Attr&) {
+            const size_t k = size_t(j) * cam.width + i;
+            if (z < depth[k]) depth[k] = z, winner[k] = f;
+        }, false);
+    for (size_t k = 0; k < winner.size(); ++k) CHECK(img.id[k] == (winner[k] < 0 ? -1 : full.facets[size_t(winner[k])].id));
 }
