@@ -6,6 +6,7 @@
 //
 //   bsp_bench [--meshes DIR] [--max-soup N] [--heuristics h1,h2,...] [--sample N] [--sample-fraction F] [--axis-above N] [--only MESH] [--quick]
 //   bsp_bench --corpus [--meshes DIR] [--sample N] [--sample-fraction F] [--axis-above N]
+#include "core/memory.hpp"
 #include "bench/machine.hpp"
 #include "bsp/bsp.hpp"
 #include "core/io/io.hpp"
@@ -136,6 +137,7 @@ nlohmann::ordered_json corpus(const std::string& dir, const BspOptions& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    avis::reuse_freed_memory();
     std::string dir = "/tmp/cgaldata/data/meshes";
     size_t max_soup = 1000000;
     bool quick = false, all = false;

@@ -15,6 +15,7 @@
 // objects are found once, timed as "closed_objects_seconds", outside best_time); `--cull-both`
 // alternates runs without and with culling (best_time, best_time_culled). "cpu" is the process's
 // CPU time of a run, steadier than wall time on a shared machine.
+#include "core/memory.hpp"
 #include "machine.hpp"
 
 #include "core/backface.hpp"
@@ -43,6 +44,7 @@ double since(std::chrono::steady_clock::time_point t) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    avis::reuse_freed_memory();
     if (argc < 2) {
         std::fprintf(stderr, "usage: exact_bench MESH|--gen KIND:N [WxH] [--order depth|bsp|tiles] [--cull|--cull-both] "
                              "[--shading flat|gouraud|phong] [--repeat N] [--threads N] [--write-off PATH]\n");

@@ -15,6 +15,7 @@
 // gen:icosphere:5, a closed sphere of 20 * 4^5 triangles).
 // The camera is avis's (core/camera.hpp): the flags as for `avis render`, else fitted (fov 40).
 // --threads applies to avis, Embree and llvmpipe alike (LP_NUM_THREADS); default 1.
+#include "core/memory.hpp"
 #include "machine.hpp"
 #include "peers/peers.hpp"
 
@@ -56,6 +57,7 @@ struct Row {
 }  // namespace
 
 int main(int argc, char** argv) {
+    avis::reuse_freed_memory();
     const char* usage = "usage: peers_bench MESH|gen:KIND:N [WxH] [--eye X,Y,Z --target X,Y,Z --up X,Y,Z --fov DEG] [--ns 2,4] "
                         "[--frames N] [--repeat N] [--threads N]\n";
     if (argc < 2) {

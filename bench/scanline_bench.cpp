@@ -8,6 +8,7 @@
 //   scanline_bench [--meshes DIR] [--sizes 256,512,1024] [--repeat N] [--threads N] [--csv FILE] [--quick]
 //                  [--only SCENE_SUBSTRING] [--no-bsp]
 // The BSP painter is skipped at larger sizes of a scene once one of its renders took over 20 s.
+#include "core/memory.hpp"
 #include "bench_common.hpp"
 
 #include "core/generators.hpp"
@@ -59,6 +60,7 @@ struct Row {
 }  // namespace
 
 int main(int argc, char** argv) {
+    avis::reuse_freed_memory();
     CommonArgs args;
     std::vector<int> sizes{256, 512, 1024};
     for (int i = 1; i < argc; ++i) {

@@ -22,6 +22,7 @@
 //                [--threads N] [--csv FILE] [--quick] [--only MESH_SUBSTRING] [--no-bsp] [--no-floor]
 //                [--exact-sizes 512,2048] [--exact-volume] [--light-pass-facets 1000,10000,100000]
 //                [--no-samples] [--lights 1,2,4] [--methods none,object] [--all-algos]
+#include "core/memory.hpp"
 #include "bench_common.hpp"
 
 #include "bsp/shadow_fragments.hpp"
@@ -227,6 +228,7 @@ nlohmann::ordered_json light_count_runs(const Scene& staged, const std::vector<i
 }  // namespace
 
 int main(int argc, char** argv) {
+    avis::reuse_freed_memory();
     CommonArgs args;
     int size = 512;
     std::vector<int> map_sizes{256, 512, 1024, 2048, 4096};

@@ -1,5 +1,6 @@
 // avis: the command line. A thin layer: parse flags, call the libraries, print errors.
 #include "cli/commands.hpp"
+#include "core/memory.hpp"
 #include "scaleout/group.hpp"
 
 #include <CLI/CLI.hpp>
@@ -15,6 +16,7 @@
 using namespace avis::cli;
 
 int main(int argc, char** argv) {
+    avis::reuse_freed_memory();
     CLI::App app{"avis: exact hidden-surface rendering (z-buffer, BSP, scanline, shadow volumes, exact coverage)"};
     app.require_subcommand(0, 1);
     app.set_version_flag("--version", std::string("avis ") + AVIS_VERSION);

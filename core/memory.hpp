@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include <malloc.h>
 #include <sys/mman.h>
 
 namespace avis {
@@ -35,6 +36,18 @@ void reserve_huge(std::vector<T>& v, size_t n) {
 template <class T>
 void grow_huge(std::vector<T>& v, size_t extra) {
     if (v.size() + extra > v.capacity()) reserve_huge(v, std::max(2 * v.capacity(), v.size() + extra));
+}
+
+// Keeps the memory a frame frees for the next one (a process that renders many frames: avis, the
+// benchmarks): large blocks come from the heap instead of fresh mappings, and the heap is never
+// trimmed, so the next frame's buffers reuse pages already faulted in (a first touch costs about
+// 12 us per 4 KiB page on the virtual machines measured) instead of faulting again. The peak memory
+// is the same; the memory is returned at exit. Call once, first thing in main.
+inline void reuse_freed_memory() {
+#if defined(__GLIBC__)
+    mallopt(M_MMAP_THRESHOLD, 1 << 30);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
 }
 
 }  // namespace avis
