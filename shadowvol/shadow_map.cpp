@@ -6,6 +6,7 @@
 #include "shadowvol/internal/sample_rows.hpp"
 
 #include "core/fill.hpp"
+#include "core/memory.hpp"
 #include "core/render.hpp"
 #include "core/exact/visible_map.hpp"
 
@@ -14,6 +15,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <tuple>
 
 namespace avis::shadow {
@@ -130,31 +132,77 @@ ShadowMap::ShadowMap(const RenderContext& ctx, const ShadowOptions& opt, Stats& 
                 }
             }
         }
-        // Pass 1: the depth image from the light, every facet.
+        // Pass 1: the depth image from the light, every facet, in row blocks of kRowBlock texel rows.
+        // A triangle inside the light's view volume is rasterised from its three raster points
+        // (project_triangle, core fill's triangle path: the depths fill would give), other facets
+        // are clipped and filled whole; each block's facets are binned with their points, so that
+        // a block reads them in one pass. The texel keeps the least depth: the order does not matter.
         for (View& v : vs) {
+            reserve_huge(v.depth, size_t(size) * size);
             v.depth.assign(size_t(size) * size, INFINITY);
-            std::vector<ScreenFacet> sf(scene.facets.size());
-            std::vector<int> lo(scene.facets.size(), 0), hi(scene.facets.size(), -1);
+            struct Item {
+                Vec3 p[3];  // p[0].x NaN: others[f] instead
+                int f;
+            };
+            std::vector<ScreenFacet> others;
+            std::vector<Item> items;
+            std::vector<std::pair<int, int>> rows;
+            reserve_huge(items, scene.facets.size());
             for (size_t f = 0; f < scene.facets.size(); ++f) {
-                std::vector<ClipRing> rings;
-                for (const Ring3& r : scene.facets[f].rings) {
-                    ClipRing cr;
-                    for (const Vec3& p : r) cr.push_back({v.cam.clip(p), Attr{}});
-                    rings.push_back(std::move(cr));
+                const Facet& facet = scene.facets[f];
+                Item it;
+                if (facet.rings.size() == 1 && facet.rings[0].size() == 3 && project_triangle(v.cam, facet.rings[0].data(), it.p)) {
+                    it.f = int(f);
+                    double lo = INFINITY, hi = -INFINITY;
+                    for (const Vec3& q : it.p) lo = std::min(lo, q.y), hi = std::max(hi, q.y);
+                    if (!(lo <= hi)) continue;
+                    rows.emplace_back(std::max(0, int(std::floor(lo - 0.5))), std::min(size - 1, int(std::ceil(hi))));
+                } else {
+                    std::vector<ClipRing> rings;
+                    for (const Ring3& r : facet.rings) {
+                        ClipRing cr;
+                        for (const Vec3& q : r) cr.push_back({v.cam.clip(q), Attr{}});
+                        rings.push_back(std::move(cr));
+                    }
+                    ScreenFacet sf;
+                    if (!project_facet(v.cam, rings, int(f), 0, sf)) continue;
+                    rows.push_back(sample_rows(sf, size));
+                    it.p[0].x = std::numeric_limits<double>::quiet_NaN();
+                    it.f = int(others.size());
+                    others.push_back(std::move(sf));
                 }
-                if (!project_facet(v.cam, rings, int(f), 0, sf[f])) continue;
-                std::tie(lo[f], hi[f]) = sample_rows(sf[f], size);
+                items.push_back(it);
+            }
+            const int blocks = (size + kRowBlock - 1) / kRowBlock;
+            std::vector<size_t> start(size_t(blocks) + 1, 0);
+            for (const auto& [lo, hi] : rows)
+                for (int b = lo / kRowBlock; lo <= hi && b <= hi / kRowBlock; ++b) ++start[size_t(b) + 1];
+            for (int b = 0; b < blocks; ++b) start[size_t(b) + 1] += start[size_t(b)];
+            std::vector<Item> binned;
+            reserve_huge(binned, start.back());
+            binned.resize(start.back());
+            {
+                std::vector<size_t> cursor(start.begin(), start.end() - 1);
+                for (size_t q = 0; q < items.size(); ++q)
+                    for (int b = rows[q].first / kRowBlock; rows[q].first <= rows[q].second && b <= rows[q].second / kRowBlock; ++b)
+                        binned[cursor[size_t(b)]++] = items[q];
             }
             parallel_rows(size, threads, [&](int y0, int y1) {
-                for (size_t f = 0; f < sf.size(); ++f) {
-                    if (sf[f].rings.empty() || hi[f] < y0 || lo[f] >= y1) continue;
-                    fill(
-                        sf[f], size, y0, y1,
-                        [&](int i, int j, double z, const Attr&) {
-                            double& d = v.depth[size_t(j) * size + i];
-                            if (z < d) d = z;
-                        },
-                        false);
+                const int b = y0 / kRowBlock;
+                auto texel = [&](int i, int j, double z, const Attr&) {
+                    double& d = v.depth[size_t(j) * size + i];
+                    if (z < d) d = z;
+                };
+                for (size_t q = start[size_t(b)]; q < start[size_t(b) + 1]; ++q) {
+                    const Item& it = binned[q];
+                    if (std::isnan(it.p[0].x)) {
+                        fill(others[size_t(it.f)], size, y0, y1, texel, false);
+                    } else if (!detail::fill_triangle_depth(it.p, size, y0, y1, texel)) {
+                        ScreenFacet three;
+                        three.rings.emplace_back(3);
+                        for (int k = 0; k < 3; ++k) three.rings[0][size_t(k)].p = it.p[k];
+                        fill(three, size, y0, y1, texel, false);
+                    }
                 }
             });
         }
