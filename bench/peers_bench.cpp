@@ -1,5 +1,5 @@
 // peers_bench MESH|gen:KIND:N [WxH] [--eye X,Y,Z --target X,Y,Z --up X,Y,Z --fov DEG] [--ns 2,4] [--frames N]
-//             [--repeat N] [--threads N]:
+//             [--repeat N] [--threads N] [--no-exact]:
 // avis against its peers (bench/peers) on one scene and camera, flat shading, and prints JSON:
 // - avis: the exact coverage (`--algo bsp --aa exact`: the BSP built once, then the view:
 //   bsp_exact_map + render_exact; `--algo tiles --aa exact`, the default: tiles_exact_map +
@@ -15,6 +15,8 @@
 // gen:icosphere:5, a closed sphere of 20 * 4^5 triangles).
 // The camera is avis's (core/camera.hpp): the flags as for `avis render`, else fitted (fov 40).
 // --threads applies to avis, Embree and llvmpipe alike (LP_NUM_THREADS); default 1.
+// --no-exact skips avis's exact coverage (the BSP build of a large mesh takes long): the alpha
+// reference is then avis's z-buffer at 1 spp.
 #include "core/memory.hpp"
 #include "machine.hpp"
 #include "peers/peers.hpp"
@@ -59,7 +61,7 @@ struct Row {
 int main(int argc, char** argv) {
     avis::reuse_freed_memory();
     const char* usage = "usage: peers_bench MESH|gen:KIND:N [WxH] [--eye X,Y,Z --target X,Y,Z --up X,Y,Z --fov DEG] [--ns 2,4] "
-                        "[--frames N] [--repeat N] [--threads N]\n";
+                        "[--frames N] [--repeat N] [--threads N] [--no-exact]\n";
     if (argc < 2) {
         std::fputs(usage, stderr);
         return 2;
@@ -68,7 +70,7 @@ int main(int argc, char** argv) {
     int W = 1024, H = 1024, repeat = 3, threads = 1, frames = 5;
     std::vector<int> ns = {2, 4};
     CameraSpec spec;
-    bool have_eye = false, have_target = false;
+    bool have_eye = false, have_target = false, no_exact = false;
     for (int i = 2; i < argc; ++i) {
         const std::string a = argv[i];
         const bool more = i + 1 < argc;
@@ -86,6 +88,7 @@ int main(int argc, char** argv) {
         else if (a == "--frames" && more) ok = (frames = std::atoi(argv[++i])) >= 1;
         else if (a == "--repeat" && more) ok = (repeat = std::atoi(argv[++i])) >= 1;
         else if (a == "--threads" && more) ok = (threads = std::atoi(argv[++i])) >= 0;
+        else if (a == "--no-exact") no_exact = true;
         else ok = std::sscanf(a.c_str(), "%dx%d", &W, &H) == 2 && W > 0 && H > 0;
         if (!ok) {
             std::fprintf(stderr, "peers_bench: bad argument '%s'\n%s", a.c_str(), usage);
@@ -127,7 +130,7 @@ int main(int argc, char** argv) {
 
     // avis: the exact coverage through the BSP (the tree once), then the z-buffer at 1 spp and ssaa:n.
     Frame exact, zb1, tiles_frame;
-    {
+    if (!no_exact) {
         const auto tb = std::chrono::steady_clock::now();
         auto tree = build_bsp(*scene);
         const double build = since(tb);
@@ -151,7 +154,7 @@ int main(int argc, char** argv) {
         }
         rows.push_back(r);
     }
-    {
+    if (!no_exact) {
         Row r{"avis", "exact (tiles)"};
         r.seconds = 1e300;
         for (int k = 0; k < repeat; ++k) {
@@ -188,14 +191,17 @@ int main(int argc, char** argv) {
             if (wall < r.seconds) r.seconds = wall, r.cpu_seconds = cpu;
         }
         if (n == 1) zb1 = fr;
+        if (n == 1 && no_exact) exact = fr;  // the alpha reference without the exact coverage
         r.ids = peers::ids_agreement(fr.ids, zb1.ids);
         r.alpha = peers::alpha_mean_abs_diff(fr.alpha, exact.alpha);
         rows.push_back(r);
     }
-    rows[0].ids = peers::ids_agreement(exact.ids, zb1.ids);
-    rows[0].alpha = 0;
-    rows[1].ids = peers::ids_agreement(tiles_frame.ids, zb1.ids);  // the tiles row
-    rows[1].alpha = peers::alpha_mean_abs_diff(tiles_frame.alpha, exact.alpha);
+    if (!no_exact) {
+        rows[0].ids = peers::ids_agreement(exact.ids, zb1.ids);
+        rows[0].alpha = 0;
+        rows[1].ids = peers::ids_agreement(tiles_frame.ids, zb1.ids);  // the tiles row
+        rows[1].alpha = peers::alpha_mean_abs_diff(tiles_frame.alpha, exact.alpha);
+    }
 
     nlohmann::ordered_json peer_info;
     std::vector<std::string> notes;
@@ -283,7 +289,8 @@ int main(int argc, char** argv) {
     out["threads"] = threads;
     out["repeat"] = repeat;
     out["ids_reference"] = "avis zbuffer at 1 spp (fraction of pixel centres with the same facet id, background included)";
-    out["alpha_reference"] = "avis exact coverage (mean |alpha difference| per pixel)";
+    out["alpha_reference"] = no_exact ? "avis zbuffer at 1 spp (--no-exact; mean |alpha difference| per pixel)"
+                                      : "avis exact coverage (mean |alpha difference| per pixel)";
     out["rows"] = nlohmann::ordered_json::array();
     for (const Row& r : rows) {
         nlohmann::ordered_json j{{"renderer", r.renderer}, {"mode", r.mode}, {"seconds", r.seconds}};
