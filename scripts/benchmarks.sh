@@ -60,6 +60,10 @@ fi
 # 1. The exact coverage, the z-buffer and their peers on bunny00 at 1024^2 from one camera.
 run peers_bunny00.json "$B/bench/peers_bench" "$DATA/bunny00.off" 1024x1024 "${CAMERA[@]}" --ns 2,4 \
     --repeat "$REPEAT" --frames "$FRAMES" --threads "$THREADS"
+# 1b. The z-buffer and its peers on a 1M-facet mesh (bumpy sphere) at 1024^2, without avis's exact
+#     coverage (--no-exact: the BSP build of 1M facets takes long).
+run peers_bumpy1M.json "$B/bench/peers_bench" "gen:bumpy:1000000" 1024x1024 --ns 4 --no-exact \
+    --repeat "$REPEAT" --frames "$FRAMES" --threads "$THREADS"
 # 2. The same on a generated closed sphere (icosphere: 20 * 4^level triangles) at rising facet counts.
 for l in $LEVELS; do
   run "peers_icosphere_$l.json" "$B/bench/peers_bench" "gen:icosphere:$l" 1024x1024 --eye 1.2,0.5,1.6 --target 0,0,0 \
@@ -211,6 +215,8 @@ def peers_section(j, name, title):
 md.append("## Exact coverage and the sampled renderers against the peers\n")
 j = load("peers_bunny00.json")
 if j: md.append(peers_section(j, "peers_bunny00.json", "bunny00, 1024^2"))
+j = load("peers_bumpy1M.json")
+if j: md.append(peers_section(j, "peers_bumpy1M.json", "A 1M-facet bumpy sphere, 1024^2, z-buffer only (`--no-exact`: alpha against the z-buffer at 1 spp)"))
 
 # The closed sphere at rising facet counts: one row per level.
 levels = sorted((int(re.match(r"peers_icosphere_(\d+)\.json", f).group(1)) for f in os.listdir(out)
