@@ -69,12 +69,27 @@ struct BenchArgs {
     AlgoOptions algo_options;
 };
 
+// `avis draw INPUT -o out.svg|pdf`: the exact hidden-line drawing (core/exact/hidden_lines.hpp).
+struct DrawArgs : CameraArgs {
+    std::string input;
+    std::string output = "out.svg";
+    std::string stats;            // --stats F.json: counts and phase times
+    double crease_angle = 30;     // degrees
+    bool hidden = false;          // also the hidden lines, dashed, in a layer of their own
+    bool no_intersections = false;
+    double stroke_width = 1;      // px
+    int precision = -1;           // decimals of the coordinates; -1: the shortest exact
+    int threads = 0;
+    bool quiet = false;
+};
+
 // Renders on the processes of `group` (one, or the ranks of an MPI launch): the same files for any
 // number of ranks, written by rank 0.
 int cmd_render(const RenderArgs& args, scaleout::Group& group);
 int cmd_bench(const BenchArgs& args);
 int cmd_check(const CheckArgs& args);
 int cmd_info(const std::string& input);
+int cmd_draw(const DrawArgs& args);
 // `avis bsp INPUT`: builds the BSP tree of INPUT and prints its statistics.
 // With `save`, also writes the tree there (docs/BSP_FORMAT.md), for `avis render --bsp`.
 int cmd_bsp(const std::string& input, const std::string& heuristic, unsigned seed, const std::string& stats,

@@ -106,6 +106,24 @@ int main(int argc, char** argv) {
     bench->add_flag("-q,--quiet", bn.quiet, "No progress lines");
     bench->add_flag("--peers", bn.peers, "Run Embree and llvmpipe beside avis (a build with -DAVIS_BENCH_PEERS=ON)");
 
+    DrawArgs dr;
+    CLI::App* draw = app.add_subcommand(
+        "draw", "Exact hidden-line drawing of a mesh or scene: the visible silhouettes, creases, boundaries and "
+                "intersection lines as SVG or PDF strokes");
+    draw->add_option("input", dr.input, "Mesh (.obj .off .ply .stl .om) or scene file (.json)")->required();
+    draw->add_option("-o,--output", dr.output, "Output drawing: .svg, or .pdf (when built with cairo)")->capture_default_str();
+    add_camera_options(*draw, dr);
+    draw->add_option("--crease-angle", dr.crease_angle, "Draw the edges whose two facets meet at more than this angle (degrees)")
+        ->capture_default_str();
+    draw->add_flag("--hidden", dr.hidden, "Also draw the hidden parts, dashed, in a layer of their own");
+    draw->add_flag("--no-intersections", dr.no_intersections, "Do not draw the intersection lines of piercing facets");
+    draw->add_option("--stroke-width", dr.stroke_width, "Stroke width of the visible lines (px; hidden ones: half)")->capture_default_str();
+    draw->add_option("--precision", dr.precision, "Decimals of the SVG coordinates (-1: the shortest that round-trips)")
+        ->capture_default_str();
+    draw->add_option("--stats", dr.stats, "Write the counts (lines, strokes, length) and phase times (.json)");
+    draw->add_option("--threads", dr.threads, "Worker threads (0: all cores); the output does not depend on it")->capture_default_str();
+    draw->add_flag("-q,--quiet", dr.quiet, "No camera line, no summary");
+
     std::string info_input;
     CLI::App* info = app.add_subcommand("info", "Print what a mesh or scene file holds");
     info->add_option("input", info_input, "Mesh or scene file")->required();
@@ -192,6 +210,12 @@ int main(int argc, char** argv) {
         return cmd_bench(bn);
     }
     if (info->parsed()) return cmd_info(info_input);
+    if (draw->parsed()) {
+        if (dr.threads < 0) return fail("--threads must be >= 0", 2);
+        std::unique_ptr<tbb::global_control> gc;
+        if (dr.threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, dr.threads);
+        return cmd_draw(dr);
+    }
     if (bsp->parsed()) return cmd_bsp(bsp_input, bsp_heuristic, bsp_seed, bsp_stats, bsp_save);
     std::cout << app.help();
     return 0;
