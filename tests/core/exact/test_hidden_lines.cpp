@@ -1,0 +1,283 @@
+// The exact hidden-line drawing (core/exact/hidden_lines.hpp) against a brute-force exact oracle:
+// every piece's midpoint has the piece's visibility, and the points just before and after every
+// event between two pieces have the visibility of the piece on their side (the oracle: the open
+// segment from the eye to the point crosses no facet's interior, rational arithmetic,
+// tests/occlusion_oracle.hpp, with the line's own facets removed).
+#include "core/exact/hidden_lines.hpp"
+
+#include "core/camera.hpp"
+#include "core/generators.hpp"
+#include "core/io/io.hpp"
+#include "occlusion_oracle.hpp"
+#include "support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <map>
+
+using namespace avis;
+
+namespace {
+
+Camera view(const Scene& sc, Vec3 eye, Vec3 target, bool ortho = false, int w = 400, int h = 300) {
+    return test::camera(sc, w, h, eye, target, ortho);
+}
+
+Facet quad(int id, Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
+    Facet f;
+    f.id = id;
+    f.rings = {{a, b, c, d}};
+    return f;
+}
+
+// The oracle's visibility of the point at t of line l: 1 visible, 0 hidden, -1 a tie.
+int oracle(const Scene& sc, const Camera& cam, const LineDrawing& d, const FeatureLine& l, double t) {
+    Scene s = sc;
+    std::vector<int32_t> own(d.owners.begin() + l.owner_first, d.owners.begin() + l.owner_first + l.owner_count);
+    std::sort(own.rbegin(), own.rend());
+    for (int32_t f : own) s.facets.erase(s.facets.begin() + f);
+    Light light;
+    if (cam.ortho()) {
+        light.kind = Light::Kind::directional;
+        light.position = cam.to_eye(Vec3(0));
+    } else {
+        light.position = cam.eye;
+    }
+    const Vec3 p = l.a + t * (l.b - l.a);
+    switch (shadow::occlusion(s, light, p)) {
+        case shadow::Occlusion::lit: return 1;
+        case shadow::Occlusion::shadow: return 0;
+        default: return -1;
+    }
+}
+
+// Checks a drawing made with hidden pieces: per line, pieces cover [0, 1] in order, alternate,
+// and agree with the oracle at their midpoints and on both sides of every event. `skip`: lines
+// whose facets lie in one plane with an occluder (the oracle calls those ties; checked apart).
+void check_against_oracle(const Scene& sc, const Camera& cam, const LineDrawing& d) {
+    std::map<uint32_t, std::vector<LinePiece>> by_line;
+    for (const LinePiece& p : d.pieces) by_line[p.line].push_back(p);
+    REQUIRE(!by_line.empty());
+    for (const auto& [li, ps] : by_line) {
+        const FeatureLine& l = d.lines[li];
+        INFO("line " << li << " kind " << line_kind_name(l.kind) << " from " << to_string(l.a) << " to " << to_string(l.b));
+        REQUIRE(ps.front().t0 == 0);
+        REQUIRE(ps.back().t1 == 1);
+        REQUIRE(ps.front().end0);
+        REQUIRE(ps.back().end1);
+        for (size_t k = 0; k < ps.size(); ++k) {
+            const LinePiece& p = ps[k];
+            INFO("piece " << k << " [" << p.t0 << ", " << p.t1 << "] visible " << p.visible);
+            REQUIRE(p.t0 < p.t1);
+            CHECK(oracle(sc, cam, d, l, 0.5 * (p.t0 + p.t1)) == int(p.visible));
+            if (k + 1 < ps.size()) {
+                const LinePiece& q = ps[k + 1];
+                REQUIRE(q.t0 == p.t1);
+                REQUIRE(q.visible != p.visible);
+                REQUIRE(!p.end1);
+                REQUIRE(!q.end0);
+                const double delta = std::min({1e-7, 0.25 * (p.t1 - p.t0), 0.25 * (q.t1 - q.t0)});
+                CHECK(oracle(sc, cam, d, l, p.t1 - delta) == int(p.visible));
+                CHECK(oracle(sc, cam, d, l, p.t1 + delta) == int(q.visible));
+            }
+        }
+    }
+}
+
+LineDrawing draw(const Scene& sc, const Camera& cam, int threads = 0) {
+    LineOptions o;
+    o.hidden = true;
+    o.threads = threads;
+    return draw_lines(sc, cam, o);
+}
+
+size_t pieces_of(const LineDrawing& d, bool visible) {
+    return size_t(std::count_if(d.pieces.begin(), d.pieces.end(), [&](const LinePiece& p) { return p.visible == visible; }));
+}
+
+Scene cube() {
+    const std::vector<Vec3> v = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+    const std::vector<int> idx = {0, 3, 2, 1, 4, 5, 6, 7, 0, 1, 5, 4, 2, 3, 7, 6, 1, 2, 6, 5, 0, 4, 7, 3};
+    return *mesh_from_arrays("cube", v, idx, {0, 4, 8, 12, 16, 20, 24});
+}
+
+}  // namespace
+
+TEST_CASE("a cube: 9 visible edges and 3 hidden ones, in perspective and parallel views", "[hidden_lines]") {
+    const Scene sc = cube();
+    for (bool ortho : {false, true}) {
+        INFO("ortho " << ortho);
+        const Camera cam = view(sc, {2.1, 1.7, 3.3}, {0.5, 0.5, 0.5}, ortho);
+        const LineDrawing d = draw(sc, cam);
+        CHECK(d.count[size_t(LineKind::silhouette)] == 6);
+        CHECK(d.count[size_t(LineKind::crease)] == 6);
+        CHECK(pieces_of(d, true) == 9);
+        CHECK(pieces_of(d, false) == 3);
+        check_against_oracle(sc, cam, d);
+        // The visible strokes: the outline (a closed hexagon) and the three edges at the front corner.
+        size_t vis = 0;
+        for (const Stroke& s : d.strokes) vis += s.visible ? s.points.size() - 1 : 0;
+        CHECK(vis == 9);
+    }
+}
+
+TEST_CASE("a concave facet with a hole in front of a triangle: the triangle's edges seen through the hole and the notch",
+          "[hidden_lines]") {
+    Scene sc;
+    Facet f;
+    f.id = 0;
+    f.rings = {{{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {0.3, 1, 0}, {0, 0.6, 0}, {-0.3, 1, 0}, {-1, 1, 0}},
+               {{-0.5, -0.5, 0}, {-0.5, 0.2, 0}, {0.2, 0.2, 0}, {0.2, -0.5, 0}}};
+    sc.facets.push_back(f);
+    sc.facets.push_back(test::triangle(1, {-0.8, -0.8, -1}, {0.9, -0.3, -1}, {-0.1, 1.6, -1}));
+    const Camera cam = view(sc, {0.3, 0.2, 4}, {0, 0, 0});
+    const LineDrawing d = draw(sc, cam);
+    CHECK(d.count[size_t(LineKind::boundary)] == 7 + 4 + 3);
+    // Each of the triangle's edges changes visibility (hole, notch, outer boundary).
+    size_t changes = 0;
+    for (size_t k = 0; k + 1 < d.pieces.size(); ++k) changes += d.pieces[k].line == d.pieces[k + 1].line;
+    CHECK(changes >= 6);
+    check_against_oracle(sc, cam, d);
+}
+
+TEST_CASE("two piercing facets: their intersection line is drawn, partly hidden by a third facet", "[hidden_lines]") {
+    Scene sc;
+    sc.facets.push_back(quad(0, {-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}));
+    sc.facets.push_back(quad(1, {-0.5, 0.2, -1}, {0.5, 0.2, -1}, {0.5, 0.2, 1}, {-0.5, 0.2, 1}));
+    sc.facets.push_back(test::triangle(2, {-0.1, 0.1, 1.5}, {0.3, 0.1, 1.5}, {0.1, 1.2, 1.5}));
+    const Camera cam = view(sc, {0.3, 2, 3}, {0, 0, 0});
+    const LineDrawing d = draw(sc, cam);
+    CHECK(d.count[size_t(LineKind::intersection)] >= 1);
+    double xmin = 1e9, xmax = -1e9;
+    for (const FeatureLine& l : d.lines) {
+        if (l.kind != LineKind::intersection) continue;
+        REQUIRE(l.owner_count == 2);
+        CHECK(d.owners[l.owner_first] == 0);
+        CHECK(d.owners[l.owner_first + 1] == 1);
+        xmin = std::min({xmin, l.a.x, l.b.x});
+        xmax = std::max({xmax, l.a.x, l.b.x});
+    }
+    CHECK(xmin == -0.5);  // the vertical edges of facet 1 crossing z = 0
+    CHECK(xmax == 0.5);
+    // The triangle in front hides a part of the intersection line.
+    bool hidden_intersection = false;
+    for (const LinePiece& p : d.pieces) hidden_intersection |= !p.visible && d.lines[p.line].kind == LineKind::intersection;
+    CHECK(hidden_intersection);
+    check_against_oracle(sc, cam, d);
+}
+
+TEST_CASE("a T-junction: the edge behind ends exactly where it passes under the front edge", "[hidden_lines]") {
+    Scene sc;
+    sc.facets.push_back(quad(0, {-0.5, -0.5, 0}, {0.5, -0.5, 0}, {0.5, 0.5, 0}, {-0.5, 0.5, 0}));
+    sc.facets.push_back(quad(1, {0, -1, -1}, {1.5, -1, -1}, {1.5, 0.25, -1}, {0, 0.25, -1}));
+    for (bool ortho : {true, false}) {
+        INFO("ortho " << ortho);
+        const Camera cam = view(sc, {0, 0, 5}, {0, 0, 0}, ortho);
+        const LineDrawing d = draw(sc, cam);
+        check_against_oracle(sc, cam, d);
+        if (!ortho) continue;
+        // Parallel view along z: the top edge of the back quad is hidden for x < 0.5, a third of it.
+        bool found = false;
+        for (size_t k = 0; k < d.pieces.size(); ++k) {
+            const FeatureLine& l = d.lines[d.pieces[k].line];
+            if (!(l.a.y == 0.25 && l.b.y == 0.25 && l.a.z == -1)) continue;
+            found = true;
+            const bool from_left = l.a.x < l.b.x;
+            const LinePiece& p = d.pieces[k];
+            const LinePiece& q = d.pieces[k + 1];
+            REQUIRE(q.line == p.line);
+            CHECK(p.visible == !from_left);
+            const double x = l.a.x + p.t1 * (l.b.x - l.a.x);
+            CHECK(std::fabs(x - 0.5) < 1e-12);
+            break;
+        }
+        CHECK(found);
+    }
+}
+
+TEST_CASE("coplanar overlaps: the facet earlier in the scene wins, as in the visible map", "[hidden_lines]") {
+    for (bool a_first : {true, false}) {
+        Scene sc;
+        Facet a = quad(0, {-1, -1, 0}, {0.5, -1, 0}, {0.5, 0.5, 0}, {-1, 0.5, 0});
+        Facet b = quad(1, {-0.5, -0.5, 0}, {1, -0.5, 0}, {1, 1, 0}, {-0.5, 1, 0});
+        if (!a_first) std::swap(a, b), a.id = 0, b.id = 1;
+        sc.facets = {a, b};
+        const Camera cam = view(sc, {0.2, 0.3, 4}, {0, 0, 0});
+        const LineDrawing d = draw(sc, cam);
+        // Facet 0's edges are all visible; the two edges of facet 1 that cross facet 0 are hidden
+        // inside it and visible outside, the other two visible.
+        size_t hidden = 0, split = 0;
+        for (size_t li = 0; li < d.lines.size(); ++li) {
+            std::vector<LinePiece> ps;
+            for (const LinePiece& p : d.pieces)
+                if (p.line == li) ps.push_back(p);
+            const int owner = d.owners[d.lines[li].owner_first];
+            if (owner == 0) {
+                CHECK(ps.size() == 1);
+                CHECK(ps[0].visible);
+            } else {
+                split += ps.size() == 2;
+                for (const LinePiece& p : ps) hidden += !p.visible;
+            }
+        }
+        CHECK(split == 2);
+        CHECK(hidden == 2);
+    }
+}
+
+TEST_CASE("a line exactly behind an edge shared by two facets is hidden", "[hidden_lines]") {
+    // Parallel view along z: the square's diagonal (shared by its two triangles) covers the back
+    // triangle's first edge exactly.
+    Scene sc;
+    sc.facets.push_back(test::triangle(0, {-1, -1, 0}, {1, -1, 0}, {1, 1, 0}));
+    sc.facets.push_back(test::triangle(1, {-1, -1, 0}, {1, 1, 0}, {-1, 1, 0}));
+    sc.facets.push_back(test::triangle(2, {-0.5, -0.5, -1}, {0.5, 0.5, -1}, {0.5, -0.4, -1}));
+    const Camera cam = view(sc, {0, 0, 5}, {0, 0, 0}, true);
+    const LineDrawing d = draw(sc, cam);
+    CHECK(d.count[size_t(LineKind::boundary)] == 4 + 3);
+    for (const LinePiece& p : d.pieces) {
+        const int owner = d.owners[d.lines[p.line].owner_first];
+        CHECK(p.visible == (owner != 2));
+    }
+}
+
+TEST_CASE("a soup of piercing triangles: every piece agrees with the oracle, for any thread count", "[hidden_lines]") {
+    const Scene sc = gen::random_triangles(24, 7, 0.7);
+    const Camera cam = view(sc, {0.4, 0.5, 4}, {0, 0, 0});
+    const LineDrawing d1 = draw(sc, cam, 1), d3 = draw(sc, cam, 3);
+    CHECK(d1.count[size_t(LineKind::intersection)] > 0);
+    REQUIRE(d1.pieces.size() == d3.pieces.size());
+    for (size_t k = 0; k < d1.pieces.size(); ++k) {
+        CHECK(d1.pieces[k].t0 == d3.pieces[k].t0);
+        CHECK(d1.pieces[k].t1 == d3.pieces[k].t1);
+        CHECK(d1.pieces[k].visible == d3.pieces[k].visible);
+    }
+    check_against_oracle(sc, cam, d1);
+    // The strokes cover the visible pieces once: their length is the pieces' projected length.
+    double len = 0;
+    for (const LinePiece& p : d1.pieces)
+        if (p.visible) len += glm::length(line_point(d1, cam, p, p.t1) - line_point(d1, cam, p, p.t0));
+    CHECK(std::fabs(len - d1.visible_length) <= 1e-9 * len);
+}
+
+TEST_CASE("the SVG: a visible layer, a dashed hidden layer, facet ids, no fills", "[hidden_lines]") {
+    const Scene sc = cube();
+    const Camera cam = view(sc, {2.1, 1.7, 3.3}, {0.5, 0.5, 0.5});
+    const LineDrawing d = draw(sc, cam);
+    LineStyle st;
+    st.precision = 2;
+    const std::string s = encode_lines_svg(d, st);
+    CHECK(s.find("inkscape:label=\"visible\"") != std::string::npos);
+    CHECK(s.find("inkscape:label=\"hidden\"") != std::string::npos);
+    CHECK(s.find("stroke-dasharray") != std::string::npos);
+    CHECK(s.find("data-ids=\"") != std::string::npos);
+    CHECK(s.find("fill=\"none\"") != std::string::npos);
+    CHECK(s.find("fill=\"#") == std::string::npos);
+    // Two decimals at most.
+    const size_t m = s.find(" d=\"M");
+    REQUIRE(m != std::string::npos);
+    const std::string num = s.substr(m + 5, s.find(' ', m + 5) - m - 5);
+    const size_t dot = num.find('.');
+    CHECK((dot == std::string::npos || num.size() - dot - 1 <= 2));
+}
