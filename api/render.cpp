@@ -90,6 +90,7 @@ Result<RenderedView> Renderer::render(const CameraSpec& spec, const ViewRequest&
         v.ctx = std::make_unique<RenderContext>(*scene_, *v.camera, opt.shading);
         v.ctx->set_texture_filter(opt.texture_filter);
         v.ctx->set_rows(request.row_begin, request.row_end);
+        v.ctx->set_keep_edge_lines(request.edge_lines);
         Stats exact_stats;
         if (opt.shadows) v.ctx->set_shadows(opt.shadows(*v.ctx, exact_stats));
         ExactView ev = exact_view(prepared_.exact, *v.ctx, {request.frame, opt.threads}, exact_stats);

@@ -76,6 +76,7 @@ struct ViewRequest {
     bool frame = true;  // exact plans: resolve the map into pixels (false: the map only)
     bool depth = false; // also compute RenderedView::depth
     bool shadow_counts = false;  // also compute RenderedView::shadow_counts and shadow_hidden
+    bool edge_lines = false;     // exact plans: keep the lines of the region edges (VisibleMap::lines, for SVG)
     // Exact plans: the rows of the raster asked for, [row_begin, row_end) (-1: the last row). A
     // producer that renders bands of rows (tiles) computes only those; the frame's pixels in them
     // are those of the whole view, bit for bit; the others are not meant to be read.

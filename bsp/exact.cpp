@@ -72,6 +72,7 @@ VisibleMap bsp_exact_map(const BspTree& tree, const RenderContext& ctx, Stats& s
     const Camera& cam = ctx.camera();
     const Scene& scene = ctx.scene();
     CoverageAccumulator acc(cam.width, cam.height);
+    acc.set_keep_lines(ctx.keep_edge_lines());
     size_t visited = 0, projected = 0, subtrees_culled = 0, back_faces = 0, back_skipped = 0;
     std::vector<uint8_t> back;
     if (closed) {

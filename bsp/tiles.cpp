@@ -18,6 +18,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -442,6 +443,7 @@ VisibleMap run_tile(const RenderContext& ctx, const Projection& pr, const uint32
                     int T, const BspOptions& bo, CoverageAccumulator& acc, TileStats& ts) {
     const Camera& cam = ctx.camera();
     acc.set_window(x0, y0, T, T);
+    acc.set_keep_lines(ctx.keep_edge_lines());
     const std::vector<uint32_t> cand(bin, bin + count);
     run_window(ctx, pr, cand, x0, y0, std::min(cam.width, x0 + T), std::min(cam.height, y0 + T), bo, acc, ts);
     ts.coverage = acc.stats();
@@ -467,12 +469,18 @@ void append_band(std::vector<VisibleMap>& maps, int y0, int y1, int T, int threa
     grow_huge(map.points, points - map.points.size());
     grow_huge(map.regions, regions - map.regions.size());
     map.points.resize(points);
+    bool lines = !map.lines.empty();
+    for (const VisibleMap& m : maps) lines |= !m.lines.empty();
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    if (lines) map.lines.resize(points, MapLine{{nan, nan}, {nan, nan}});  // a tile without lines: unknown
     map.layers.resize(layers);
     map.regions.resize(regions);
     const int W = map.width;
     parallel_for_each(nt, threads, [&](size_t c) {
         VisibleMap& m = maps[c];
         std::copy(m.points.begin(), m.points.end(), map.points.begin() + point0[c]);
+        if (lines && m.lines.size() == m.points.size())
+            std::copy(m.lines.begin(), m.lines.end(), map.lines.begin() + point0[c]);
         std::copy(m.layers.begin(), m.layers.end(), map.layers.begin() + layer0[c]);
         const int x0 = int(c) * T;
         for (size_t r = 0; r < rows; ++r) {

@@ -369,6 +369,7 @@ int cmd_render(const RenderArgs& a, scaleout::Group& group) {
         const auto [r0, r1] = band_range(b);
         ViewRequest req{true, !a.depth.empty() || layer_depth, !a.shadow_counts.empty()};
         if (nbands > 1) req.row_begin = r0, req.row_end = r1;
+        req.edge_lines = svg;
         auto view = renderer->render(views[size_t(v)], req);
         if (!view) {  // a shadow error (e.g. too many lights): the input's
             const Error& e = view.error();

@@ -91,6 +91,10 @@ public:
     // renders bands (the z-buffer) returns only those rows (SampleImage::row0 = row_begin), one
     // that does not ignores them and returns the whole grid.
     void set_rows(int begin, int end) { row_begin_ = begin, row_end_ = end; }
+    // Exact producers built on the coverage accumulator keep, per region vertex, the line of its
+    // outgoing edge (VisibleMap::lines) when this is set (for SVG output); off by default.
+    void set_keep_edge_lines(bool on) { keep_lines_ = on; }
+    bool keep_edge_lines() const { return keep_lines_; }
     int row_begin() const { return row_begin_; }
     int row_end() const { return row_end_ < 0 ? cam_.height : row_end_; }
     // The scene projected with this context's camera (project_scene, core/samples.hpp), computed
@@ -125,6 +129,7 @@ private:
     std::vector<UvMap> uvmap_;       // per facet; valid only on textured facets
     Mat4 inv_viewproj_{1.0};
     int row_begin_ = 0, row_end_ = -1;
+    bool keep_lines_ = false;
     mutable std::shared_ptr<const ProjectedScene> projected_;
 };
 

@@ -100,6 +100,7 @@ void CoverageAccumulator::reset() {
     raw_.clear();
     reserve_huge(raw_, open_pixels_ + 16);
     raw_pts_.clear();
+    raw_lines_.clear();
     reserve_huge(raw_pts_, 4 * open_pixels_ + 64);
     tile_open_.assign(size_t(tiles_x_) * tiles_y_, 0);
     for (int j = 0; j < height_; ++j)
@@ -144,6 +145,17 @@ void CoverageAccumulator::close_pixel(size_t pixel) {
 void CoverageAccumulator::record(size_t pixel, const Vtx* v, size_t n, int facet, int id, bool transparent) {
     Raw r{uint32_t(pixel), facet, id, cur_seq_, uint32_t(raw_pts_.size()), uint32_t(n), transparent};
     for (size_t k = 0; k < n; ++k) raw_pts_.push_back(v[k].p);
+    if (keep_lines_)
+        for (size_t k = 0; k < n; ++k) {
+            const int32_t t = v[k].tag;
+            if (t >= 0) {
+                raw_lines_.push_back({lines_[size_t(t)].a, lines_[size_t(t)].b});
+            } else {
+                const int32_t u = -1 - t;
+                const double c = double(u >> 1);
+                raw_lines_.push_back((u & 1) == 0 ? MapLine{{c, 0}, {c, 1}} : MapLine{{0, c}, {1, c}});
+            }
+        }
     raw_.push_back(r);
     any_transparent_ |= transparent;
     ++stats_.regions;
@@ -534,6 +546,8 @@ VisibleMap CoverageAccumulator::finish_opaque() {
     }
     map.points = std::move(raw_pts_);
     raw_pts_ = {};
+    map.lines = std::move(raw_lines_);
+    raw_lines_ = {};
     reset();
     return map;
 }

@@ -77,6 +77,10 @@ public:
     // True when every pixel is closed (nothing added later can be seen).
     bool all_closed() const { return open_pixels_ == 0; }
 
+    // Keep, per recorded vertex, the line of its outgoing edge (VisibleMap::lines); kept across
+    // set_window. A map with transparent overlays gets none.
+    void set_keep_lines(bool on) { keep_lines_ = on; }
+
     double sliver_area() const { return sliver_; }
     const CoverageStats& stats() const { return stats_; }
 
@@ -129,6 +133,8 @@ private:
     std::vector<Line> lines_;
     std::vector<Raw> raw_;
     std::vector<Vec2> raw_pts_;
+    std::vector<MapLine> raw_lines_;
+    bool keep_lines_ = false;
     CoverageStats stats_;
     Scratch scratch_;
 };

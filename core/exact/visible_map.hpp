@@ -33,6 +33,14 @@ struct VisibleRegion {
                           // Shadows::split, which cuts regions at shadow boundaries first
 };
 
+// The line of a region edge, through two points (canonical: a < b lexicographically); a pixel
+// boundary x = k is (k, 0) (k, 1), y = k is (0, k) (1, k). Two edges lie on the same line when
+// their MapLines are equal; NaN points: unknown.
+struct MapLine {
+    Vec2 a, b;
+    bool operator==(const MapLine& o) const { return a == o.a && b == o.b; }
+};
+
 struct VisibleMap {
     int width = 0, height = 0;
     // Regions of pixel p = j * width + i are regions[pixel_first[p] .. pixel_first[p + 1]).
@@ -42,6 +50,10 @@ struct VisibleMap {
     // orient2d > 0 along the ring: every region is stored with orient2d(v[k], v[k+1], inside) > 0).
     std::vector<Vec2> points;
     std::vector<VisibleLayer> layers;
+    // Empty, or one per point: the line of the edge leaving points[k] in its region, as the
+    // producer cut it (the coverage accumulator keeps them when RenderContext::keep_edge_lines()).
+    // SVG output merges the runs of a region boundary along one line with them (core/exact/svg.hpp).
+    std::vector<MapLine> lines;
 
     VisibleMap() = default;
     VisibleMap(int w, int h) : width(w), height(h), pixel_first(size_t(w) * h + 1, 0) {}

@@ -243,7 +243,7 @@ TEST_CASE("SVG: one path per visible facet, its pixel pieces merged into one out
     const VisibleMap m = exact_map(ctx, order);
     const std::string svg = encode_svg(m, ctx);
     size_t paths = 0, pos = 0;
-    while ((pos = svg.find("<path", pos)) != std::string::npos) {
+    while ((pos = svg.find("<path data-facet-id", pos)) != std::string::npos) {
         ++paths;
         const size_t d = svg.find(" d=\"", pos), e = svg.find('"', d + 4);
         const std::string path = svg.substr(d + 4, e - d - 4);
