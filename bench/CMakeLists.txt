@@ -22,3 +22,6 @@ if(AVIS_PEERS_BUILT)
   add_executable(peers_bench peers_bench.cpp)
   target_link_libraries(peers_bench PRIVATE avis_peers avis_bsp avis_core)
 endif()
+
+add_executable(draw_bench draw_bench.cpp)
+target_link_libraries(draw_bench PRIVATE avis_core)

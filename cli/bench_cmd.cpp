@@ -19,6 +19,7 @@
 #include "api/parse.hpp"
 #include "cli/svg_plot.hpp"
 
+#include "core/exact/hidden_lines.hpp"
 #include "core/exact/pipeline.hpp"
 #include "core/generators.hpp"
 #include "core/io/image.hpp"
@@ -54,6 +55,8 @@ struct Row {
     size_t facets = 0;
     int width = 0, height = 0;
     double build_s = 0, render_s = 0, cpu_s = 0;
+    std::optional<size_t> strokes;         // algorithm "draw": the visible strokes
+    std::optional<double> stroke_length;   // and their total length (px)
     double ratio = std::nan("");  // render_s / the z-buffer's at the same scene, aa, size and shadows
     double shadow_ratio = std::nan("");  // render_s / the same run's without shadows
     std::optional<double> err_color, err_alpha;
@@ -315,6 +318,30 @@ int cmd_bench(const BenchArgs& a) {
                     }
             }
         }
+        // The exact hidden-line drawing (`avis draw`, visible lines) at every size: algorithm
+        // "draw", aa "lines".
+        for (const auto& [w, h] : sizes) {
+            auto cam = make_camera(fit_camera(bounds, w, h, 40, false), bounds);
+            if (!cam) continue;
+            LineOptions lo;
+            lo.threads = a.threads;
+            const double c0 = cpu_now();
+            const auto r0 = std::chrono::steady_clock::now();
+            const LineDrawing d = draw_lines(bs.scene, *cam, lo);
+            Row row;
+            row.render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+            row.cpu_s = cpu_now() - c0;
+            row.scene = bs.name;
+            row.source = bs.source;
+            row.algo = "draw";
+            row.aa = "lines";
+            row.facets = bs.scene.facets.size();
+            row.width = w;
+            row.height = h;
+            row.strokes = d.strokes.size();
+            row.stroke_length = d.visible_length;
+            rows.push_back(row);
+        }
     }
     // Ratios within this run: each render against the z-buffer's on the same scene, aa and size.
     std::map<std::tuple<std::string, std::string, int, int, std::string>, double> zb_time;
@@ -360,6 +387,7 @@ int cmd_bench(const BenchArgs& a) {
         e["ratio_to_no_shadows"] = std::isfinite(r.shadow_ratio) ? Stats(r.shadow_ratio) : Stats();
         e["error_color"] = r.err_color ? Stats(*r.err_color) : Stats();
         e["error_alpha"] = r.err_alpha ? Stats(*r.err_alpha) : Stats();
+        if (r.strokes) e["strokes"] = *r.strokes, e["stroke_length_px"] = *r.stroke_length;
         if (a.peers) {
             e["ratio_to_embree"] = std::isfinite(r.ratio_embree) ? Stats(r.ratio_embree) : Stats();
             e["ratio_to_llvmpipe"] = std::isfinite(r.ratio_llvmpipe) ? Stats(r.ratio_llvmpipe) : Stats();

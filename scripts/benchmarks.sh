@@ -30,7 +30,7 @@ install_missing "${packages[@]}"
 [ -f "$DATA/bunny00.off" ] || { echo "benchmarks: no bunny00.off in $DATA" >&2; exit 1; }
 
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DAVIS_BENCH_PEERS=ON -DAVIS_TESTS=OFF >/dev/null
-cmake --build "$BUILD_DIR" -j"$(nproc)" --target avis peers_bench shadow_bench bsp_bench exact_bench texture_bench
+cmake --build "$BUILD_DIR" -j"$(nproc)" --target avis peers_bench shadow_bench bsp_bench exact_bench texture_bench draw_bench
 B=$BUILD_DIR
 mkdir -p "$OUT"
 rm -f "$OUT"/*.json "$OUT"/*.csv "$OUT"/commands.tsv
@@ -114,6 +114,9 @@ for m in $FAMILY_MESHES; do
 done
 
 run texture.json "$B/bench/texture_bench" --size 320x200 --texture 256
+# 8. The exact hidden-line drawing (avis draw): bunny00 and the 1M-facet closed bumpy sphere at
+#    800x600 (the fitted camera), after loading.
+run draw.json "$B/bench/draw_bench" "$DATA/bunny00.off" --gen "$SCALE_1M" --size 800x600 --repeat 3 --threads "$THREADS"
 
 python3 - "$OUT" "$BUILD_DIR" "$DOC" "$QUICK" <<'EOF'
 import csv, json, os, re, sys
@@ -491,6 +494,22 @@ if tx:
     t = tx["texture"]
     md.append(table(["structure", "bytes", "x base"], [[k, t[k + "_bytes"], "%.2f" % (t[k + "_bytes"] / t["base_bytes"])]
                                                        for k in ["base", "mipmap", "ripmap", "sat"]]))
+
+dr = load("draw.json")
+if dr:
+    md.append("## Hidden-line drawing\n")
+    md.append("`draw_bench`: `avis draw`'s exact hidden-line drawing (visible silhouettes, creases over 30 degrees, "
+              "boundaries and intersection lines) at the fitted camera, %s, best of 3 after loading; the pieces are "
+              "the lines cut at their visibility events, the strokes the visible pieces chained.\n" % dr["size"])
+    md.append(about("draw.json", dr.get("machine")))
+    rows = []
+    for r in dr["runs"]:
+        l = r["draw"]["lines"]
+        rows.append([r["input"].split("/")[-1], r["facets"], "%.3f" % r["best_seconds"], "%.3f" % r["best_cpu_seconds"],
+                     sum(l.values()), l["silhouette"], r["draw"]["pieces"], r["visible_strokes"],
+                     "%.0f" % r["visible_length_px"], "%.0f" % r["peak_rss_mib"]])
+    md.append(table(["input", "facets", "draw (s)", "CPU (s)", "lines", "silhouettes", "pieces", "visible strokes",
+                     "visible length (px)", "peak RSS (MiB)"], rows))
 
 history = ""
 if os.path.exists(doc):

@@ -5,7 +5,8 @@
 #                                       `avis` binary only (the README's first command)
 #   bash scripts/bootstrap.sh --tests   everything the test suite needs too (OpenMesh for .om
 #                                       files, Catch2, pybind11, NumPy, pytest, OpenEXR, Open MPI for the
-#                                       scale-out tests), and every target: the tests, the Python
+#                                       scale-out tests, cairo for PDF drawings, rsvg-convert for the SVG
+#                                       tests), and every target: the tests, the Python
 #                                       module, the benchmarks (the README's second command, CI)
 #   BUILD_DIR=dir    build somewhere else          CMAKE_ARGS="..."  extra configure flags
 set -euo pipefail
@@ -21,7 +22,8 @@ esac
 packages=(build-essential cmake libcgal-dev libgmp-dev libmpfr-dev libboost-dev libglm-dev
           libtbb-dev libcli11-dev nlohmann-json3-dev libpng-dev)
 if [ "$tests" = 1 ]; then
-  packages+=(libopenmesh-dev catch2 python3 python3-dev python3-pybind11 python3-numpy python3-pytest libopenexr-dev libopenmpi-dev openmpi-bin)
+  packages+=(libopenmesh-dev catch2 python3 python3-dev python3-pybind11 python3-numpy python3-pytest libopenexr-dev libopenmpi-dev openmpi-bin
+            libcairo2-dev librsvg2-bin)
 fi
 source scripts/install_missing.sh
 install_missing "${packages[@]}"
