@@ -64,6 +64,15 @@ struct PlaneFn {
         const NT dx = NT(x.x) - NT(p0.x), dy = NT(x.y) - NT(p0.y), dz = NT(x.z) - NT(p0.z);
         return ux * (wy * dz - wz * dy) - uy * (wx * dz - wz * dx) + uz * (wx * dy - wy * dx);
     }
+    // o(x) in doubles and a bound on its error (Shewchuk's static bound for orient3d, which also
+    // covers w = q2 exact); false when under- or overflow may void the bound.
+    bool value(const Vec3& x, double& v, double& err) const {
+        const Vec3 w = x - p0;
+        v = w.x * m.x + w.y * m.y + w.z * m.z;
+        const double pm = std::fabs(w.x) * perm.x + std::fabs(w.y) * perm.y + std::fabs(w.z) * perm.z;
+        err = 7.7715611723761060e-16 * pm;
+        return pm > 1e-250 && pm < 1e250;
+    }
     // The exact sign of o(x): Shewchuk's static bound for orient3d (it also covers w = q2 exact),
     // else exact arithmetic.
     int sign(const Vec3& x) const {
@@ -144,6 +153,18 @@ Param root(uint32_t o, int k, const PlaneFn& f, const Vec3& a, const Vec3& b) {
     p.c = 2;
     p.occ = o;
     p.fn = uint8_t(k);
+    // f(a) and f(b) have opposite signs (exact), so t = |f(a)| / (|f(a)| + |f(b)|), increasing in
+    // |f(a)| and decreasing in |f(b)|: their error bounds give an interval of t, widened by a few
+    // ulps for the rounding of the quotient (relative error below 4 * 2^-53).
+    double va, ea, vb, eb;
+    if (f.value(a, va, ea) && f.value(b, vb, eb)) {
+        const double la = std::max(std::fabs(va) - ea, 0.0), ha = std::fabs(va) + ea;
+        const double lb = std::max(std::fabs(vb) - eb, 0.0), hb = std::fabs(vb) + eb;
+        const double lo = la > 0 ? la / (la + hb) * (1 - 1e-15) : 0.0;
+        const double hi = lb > 0 ? std::min(1.0, ha / (ha + lb) * (1 + 1e-15)) : 1.0;
+        p.t = IA(std::max(0.0, lo), hi);
+        return p;
+    }
     const IA fa = f.eval<IA>(a), fb = f.eval<IA>(b);
     IA t = fa / (fa - fb);
     const double lo = std::max(0.0, t.inf()), hi = std::min(1.0, t.sup());
@@ -178,7 +199,6 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
     const size_t F = scene.facets.size();
     tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
     auto view_z = [&](const Vec3& p) { return (cam.view * Vec4(p, 1.0)).z; };
-    auto in_front = [&](const Vec3& p) { return ortho || view_z(p) < -cam.near; };
 
     // 1. Vertex ids by position (bit-equal points share one), half-edges, facet planes.
     auto t0 = clock::now();
@@ -656,8 +676,12 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
                                     if (lc.compare(lo, hi) >= 0) empty = true;
                                 }
                             }
-                            if (!empty) iv.push_back({lo, hi});
+                            if (!empty) {
+                                iv.push_back({lo, hi});
+                                if (lo.c == 0 && hi.c == 1) goto decided;  // hidden whole: no other occluder matters
+                            }
                         }
+            decided:
                 std::sort(iv.begin(), iv.end(), [&](const auto& x, const auto& y) { return lc.compare(x.first, y.first) < 0; });
                 std::vector<LinePiece>& ps = line_pieces[li];
                 auto emit = [&](const Param& s, const Param& e, bool visible) {
