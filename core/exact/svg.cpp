@@ -57,7 +57,7 @@ struct Group {
 
 // The closed loops of a group's boundary after cancelling shared edges, each vertex where the
 // boundary goes on along the same line dropped.
-void group_loops(Group& g, std::vector<Ring2>& loops) {
+void group_loops(Group& g, std::vector<Ring2>& loops, std::vector<Edge>* boundary = nullptr) {
     // Split edges on pixel-boundary lines at the group's vertices lying on them.
     std::map<double, std::vector<double>> on_x, on_y;  // x = k: the y's; y = k: the x's
     for (const Edge& e : g.edges) {
@@ -125,6 +125,8 @@ void group_loops(Group& g, std::vector<Ring2>& loops) {
         if (x.first.first != y.first.first) return less_pt(x.first.first, y.first.first);
         return less_pt(x.first.second, y.first.second);
     });
+    if (boundary)  // what is left of the group's edges, before the chaining
+        for (const auto& [e, l] : left) boundary->push_back({e.first, e.second, l});
     std::unordered_multimap<Vec2, std::pair<Vec2, MapLine>, PtHash> out;
     for (const auto& [e, l] : left) out.emplace(e.first, std::pair{e.second, l});
     std::vector<Vec2> pts;
@@ -188,10 +190,8 @@ std::vector<SvgRegion> svg_regions(const VisibleMap& map, const RenderContext& c
                     l = map.lines[r.first + q];
                 }
                 g.edges.push_back({ring[q], ring[(q + 1) % n], l});
-                if (covered) all.edges.push_back(g.edges.back());
             }
         }
-    if (covered) group_loops(all, *covered);
     std::vector<SvgRegion> res;
     for (auto& [key, g] : groups) {
         SvgRegion s;
@@ -200,10 +200,11 @@ std::vector<SvgRegion> svg_regions(const VisibleMap& map, const RenderContext& c
         s.shadow = key.shadow;
         s.area = g.area;
         s.color = g.area > 0 ? g.color / g.area : Vec3(0);
-        group_loops(g, s.loops);
+        group_loops(g, s.loops, covered ? &all.edges : nullptr);  // the union: the keys' boundaries merged
         g = {};
         if (!s.loops.empty()) res.push_back(std::move(s));
     }
+    if (covered) group_loops(all, *covered);
     return res;
 }
 
