@@ -168,6 +168,26 @@ std::vector<SvgRegion> svg_regions(const VisibleMap& map, const RenderContext& c
     const bool lines = map.lines.size() == map.points.size();
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const MapLine unknown{{nan, nan}, {nan, nan}};
+    // A whole pixel's side q (0: top, 1: right, 2: bottom, 3: left, the ring's order) whose
+    // neighbour across it is a whole pixel of the same key alone in its pixel: both sides would
+    // cancel, so neither is listed.
+    auto same_key = [&](const VisibleRegion& a, const VisibleRegion& b) {
+        if (a.facet != b.facet || a.shadow != b.shadow || a.layer_count != b.layer_count) return false;
+        for (uint32_t l = 0; l < a.layer_count; ++l)
+            if (map.layers[a.layer_first + l].facet != map.layers[b.layer_first + l].facet) return false;
+        return true;
+    };
+    auto whole_twin = [&](size_t p, const VisibleRegion& r, size_t side) {
+        if (map.end(p) - map.begin(p) != 1) return false;
+        const long long i = (long long)(p % size_t(map.width)), j = (long long)(p / size_t(map.width));
+        const long long di[4] = {0, 1, 0, -1}, dj[4] = {-1, 0, 1, 0};
+        const long long ni = i + di[side], nj = j + dj[side];
+        if (ni < 0 || nj < 0 || ni >= map.width || nj >= map.height) return false;
+        const size_t np = size_t(nj) * size_t(map.width) + size_t(ni);
+        if (map.end(np) - map.begin(np) != 1) return false;
+        const VisibleRegion& o = map.regions[map.begin(np)];
+        return o.count == 0 && same_key(r, o);
+    };
     for (size_t p = 0; p < map.pixel_count(); ++p)
         for (uint32_t k = map.begin(p); k < map.end(p); ++k) {
             const VisibleRegion& r = map.regions[k];
@@ -182,6 +202,7 @@ std::vector<SvgRegion> svg_regions(const VisibleMap& map, const RenderContext& c
             map.ring(p, r, ring);
             const size_t n = ring.size();
             for (size_t q = 0; q < n; ++q) {
+                if (r.count == 0 && whole_twin(p, r, q)) continue;  // cancels with the neighbour's side
                 MapLine l = unknown;
                 if (r.count == 0) {  // the whole pixel: its four sides
                     const Vec2 &u = ring[q], &v = ring[(q + 1) % n];
