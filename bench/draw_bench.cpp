@@ -11,7 +11,9 @@
 #include "core/generators.hpp"
 #include "core/io/io.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <ctime>
 #include <iostream>

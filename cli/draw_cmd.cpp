@@ -7,6 +7,7 @@
 #include "core/io/image.hpp"
 #include "core/io/io.hpp"
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
