@@ -3,6 +3,7 @@
 // facet, never from constructed points, oriented like the facet's outer ring.
 #include "bsp/prepare.hpp"
 
+#include "bsp/internal/flat_map.hpp"
 #include "bsp/kernel.hpp"
 #include "core/predicates.hpp"
 
@@ -11,9 +12,11 @@
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
+#include <tbb/parallel_for.h>
+
+#include <array>
 #include <cstring>
 #include <list>
-#include <unordered_map>
 
 namespace avis::bsp {
 namespace {
@@ -103,13 +106,36 @@ public:
         return Ok{};
     }
 
+    void reserve(size_t points) { ids_.reserve(points); }
+
+    // A triangle of three distinct points whose plane is certain (see prepare_pieces): one piece.
+    void triangle(const std::array<int32_t, 3>& v, const PlaneFilter& f, int index) {
+        t_.planes.push_back({v[0], v[1], v[2]});
+        t_.filters.push_back(f);
+        pieces_.push_back({index, int32_t(t_.planes.size() - 1), {v[0], v[1], v[2]}});
+    }
+
+    // The points of f in ring order (the ids facet() gives them), or its first non-finite
+    // coordinate's error.
+    Status points(const Facet& f, std::array<int32_t, 3>* triangle) {
+        size_t k = 0;
+        for (const Ring3& r : f.rings)
+            for (const Vec3& p : r) {
+                if (!finite(p)) return Error{"", 0, "facet " + std::to_string(f.id) + ": non-finite coordinate"};
+                const int32_t id = point(p);
+                if (triangle && k < 3) (*triangle)[k++] = id;
+            }
+        if (t_.points.size() >= (size_t(1) << 31)) return Error{"", 0, "too many points for the BSP"};
+        return Ok{};
+    }
+
 private:
     const Vec3& P(int32_t id) const { return t_.points[id]; }
 
     int32_t point(const Vec3& p) {
-        auto [it, fresh] = ids_.try_emplace(PointKey{bits(p.x), bits(p.y), bits(p.z)}, int32_t(t_.points.size()));
+        const auto [id, fresh] = ids_.try_emplace(PointKey{bits(p.x), bits(p.y), bits(p.z)}, int32_t(t_.points.size()));
         if (fresh) t_.points.push_back(p + Vec3(0.0));
-        return it->second;
+        return id;
     }
 
     int32_t plane(int32_t a, int32_t b, int32_t c) {
@@ -237,7 +263,7 @@ private:
 
     BspTree& t_;
     std::vector<Piece>& pieces_;
-    std::unordered_map<PointKey, int32_t, PointHash> ids_;
+    FlatMap<PointKey, int32_t, PointHash> ids_;
 };
 
 }  // namespace
@@ -246,9 +272,38 @@ Status prepare_pieces(const Scene& scene, BspTree& tree, std::vector<Piece>& pie
     if (scene.facets.size() >= (size_t(1) << 31)) return Error{"", 0, "too many facets for the BSP"};
     Preparer prep(tree, pieces);
     tree.points.reserve(scene.facets.size() + 3);
-    for (size_t i = 0; i < scene.facets.size(); ++i) {
-        Status s = prep.facet(scene.facets[i], int(i));
-        if (!s) return s;
+    tree.planes.reserve(scene.facets.size()), tree.filters.reserve(scene.facets.size()), pieces.reserve(scene.facets.size());
+    prep.reserve(scene.facets.size());
+    // In three passes with the result of one facet after another: the points of every facet in
+    // order (so they get the ids facet() would give them); in parallel, the plane of each
+    // triangle of three distinct points when interval arithmetic shows it is not degenerate;
+    // then the pieces in facet order (the other facets through facet()).
+    const size_t n = scene.facets.size();
+    struct Triangle {
+        std::array<int32_t, 3> v{-1, -1, -1};
+        bool proper = false;
+        PlaneFilter f;
+    };
+    std::vector<Triangle> tri(n);
+    for (size_t i = 0; i < n; ++i) {
+        const Facet& f = scene.facets[i];
+        const bool is_triangle = f.rings.size() == 1 && f.rings[0].size() == 3;
+        if (Status s = prep.points(f, is_triangle ? &tri[i].v : nullptr); !s) return s;
+    }
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i < r.end(); ++i) {
+            Triangle& t = tri[i];
+            const auto& [a, b, c] = t.v;
+            t.proper = a >= 0 && a != b && b != c && c != a &&
+                       proper_plane_filter(tree.points[a], tree.points[b], tree.points[c], t.f);
+        }
+    });
+    for (size_t i = 0; i < n; ++i) {
+        if (tri[i].proper) {
+            prep.triangle(tri[i].v, tri[i].f, int(i));
+            continue;
+        }
+        if (Status s = prep.facet(scene.facets[i], int(i)); !s) return s;
     }
     tree.stats.input_facets = scene.facets.size();
     tree.stats.pieces = pieces.size();
