@@ -20,6 +20,7 @@
 #include "core/memory.hpp"
 #include "machine.hpp"
 #include "peers/peers.hpp"
+#include "scene_arg.hpp"
 
 #include "bsp/bsp.hpp"
 #include "bsp/tiles.hpp"
@@ -95,19 +96,7 @@ int main(int argc, char** argv) {
             return 2;
         }
     }
-    Result<Scene> scene = Error{};
-    if (path.rfind("gen:", 0) == 0) {
-        const size_t colon = path.find(':', 4);
-        const int n = colon == std::string::npos ? -1 : std::atoi(path.c_str() + colon + 1);
-        if (n < 0) {
-            std::fprintf(stderr, "peers_bench: '%s': expected gen:KIND:N\n", path.c_str());
-            return 2;
-        }
-        scene = gen::generate(path.substr(4, colon - 4), n).scene;
-    } else {
-        scene = load_input(path);
-    }
-    if (scene && scene->facets.empty()) scene = Error{path, 0, "no facets"};
+    Result<Scene> scene = bench::scene_arg(path);
     if (!scene) {
         std::fprintf(stderr, "peers_bench: %s\n", scene.error().what().c_str());
         return 1;

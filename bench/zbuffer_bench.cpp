@@ -4,6 +4,7 @@
 // the time of each phase (best of N runs) and the peak resident memory of the process.
 #include "core/memory.hpp"
 #include "machine.hpp"
+#include "scene_arg.hpp"
 
 #include "core/generators.hpp"
 #include "core/io/io.hpp"
@@ -58,13 +59,7 @@ int main(int argc, char** argv) {
         return 2;
     }
     auto t0 = std::chrono::steady_clock::now();
-    Result<Scene> scene = Error{path, 0, "no scene"};
-    if (path.rfind("gen:", 0) == 0) {
-        const size_t colon = path.rfind(':');
-        scene = gen::generate(path.substr(4, colon - 4), std::atoi(path.c_str() + colon + 1)).scene;
-    } else {
-        scene = load_input(path);
-    }
+    Result<Scene> scene = bench::scene_arg(path);
     if (!scene) {
         std::fprintf(stderr, "zbuffer_bench: %s\n", scene.error().what().c_str());
         return 1;

@@ -33,11 +33,6 @@ struct FillEdge : DepthEdge {
     Attr a, da;      // attr/w
 };
 
-// Fill's edge set-up: calls edge(d, a, b, t, dt) for every edge of `f` that covers scanline
-// centres of rows [y0, y1) (horizontal and NaN edges cover none), where a and b are its ends in
-// canonical order (a has the smaller (y, x)), d its DepthEdge clamped to [y0, y1), t the
-// parameter along a -> b of the centre of row d.first and dt that of one row. Callers that
-// interpolate more (fill's 1/w and attributes) use a + (b - a) * t and (b - a) * dt likewise.
 // The DepthEdge of the edge from a to b (canonical order: a has the smaller (y, x)) clamped to rows
 // [y0, y1), with t and dt as for_each_edge gives them; false when it covers no scanline centre there.
 [[gnu::always_inline]] inline bool depth_edge(const Vec3& a, const Vec3& b, int y0, int y1, DepthEdge& d, double& t,
@@ -62,6 +57,11 @@ struct FillEdge : DepthEdge {
     return b.y < a.y || (b.y == a.y && b.x < a.x);
 }
 
+// Fill's edge set-up: calls edge(d, a, b, t, dt) for every edge of `f` that covers scanline
+// centres of rows [y0, y1) (horizontal and NaN edges cover none), where a and b are its ends in
+// canonical order (a has the smaller (y, x)), d its DepthEdge clamped to [y0, y1), t the
+// parameter along a -> b of the centre of row d.first and dt that of one row. Callers that
+// interpolate more (fill's 1/w and attributes) use a + (b - a) * t and (b - a) * dt likewise.
 template <class EdgeFn>
 [[gnu::always_inline]] inline void for_each_edge(const ScreenFacet& f, int y0, int y1, EdgeFn&& edge) {
     for (const ScreenRing& r : f.rings) {

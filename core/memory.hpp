@@ -8,7 +8,9 @@
 #include <cstdint>
 #include <vector>
 
+#if __has_include(<malloc.h>)
 #include <malloc.h>
+#endif
 #include <sys/mman.h>
 
 namespace avis {
@@ -39,13 +41,15 @@ void grow_huge(std::vector<T>& v, size_t extra) {
 }
 
 // Keeps the memory a frame frees for the next one (a process that renders many frames: avis, the
-// benchmarks): large blocks come from the heap instead of fresh mappings, and the heap is never
-// trimmed, so the next frame's buffers reuse pages already faulted in (a first touch costs about
-// 12 us per 4 KiB page on the virtual machines measured) instead of faulting again. The peak memory
-// is the same; the memory is returned at exit. Call once, first thing in main.
+// benchmarks; never called by the library): large blocks of the main heap come from the heap
+// instead of fresh mappings, and the heap is not trimmed, so the next frame's buffers reuse pages
+// already faulted in (a first touch costs about 12 us per 4 KiB page on the virtual machines
+// measured) instead of faulting again. Freed memory stays with the process until it exits, and
+// holes left by grown vectors can raise the peak. glibc before 2.35 refuses an mmap threshold
+// above 32 MiB: then 32 MiB. Call once, first thing in main.
 inline void reuse_freed_memory() {
 #if defined(__GLIBC__)
-    mallopt(M_MMAP_THRESHOLD, 1 << 30);
+    if (mallopt(M_MMAP_THRESHOLD, 1 << 30) == 0) mallopt(M_MMAP_THRESHOLD, 32 << 20);
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
 #endif
 }

@@ -17,7 +17,7 @@ struct ProjectedScene {
     std::vector<int> opaque, transparent;  // facet indices in view, in scene order
     // 3 per facet: the raster points (x, y, z) of a facet projected to one triangle (one ring of 3
     // vertices), in ring order; x is NaN for the other facets. A compact copy for the depth passes
-    // (fill_depth_triangle), which touch nothing else of the facet.
+    // (fill_depth, core/fill's fill_triangle_depth), which touch nothing else of the facet.
     std::vector<Vec3> tri;
 
     bool in_rows(int f, int y0, int y1) const { return yhi[f] >= y0 && ylo[f] < y1; }

@@ -97,9 +97,11 @@ public:
     bool keep_edge_lines() const { return keep_lines_; }
     int row_begin() const { return row_begin_; }
     int row_end() const { return row_end_ < 0 ? cam_.height : row_end_; }
-    // The scene projected with this context's camera (project_scene, core/samples.hpp), computed
-    // on first use and kept while the context lives, so that a renderer called once per band of
-    // rows projects once. Not thread-safe: call it from one thread at a time.
+    // The scene projected with this context's camera (project_scene, core/samples.hpp) in compact
+    // mode: opaque triangles inside the view volume have empty rings and only their points in
+    // ProjectedScene::tri (for the depth passes; project a facet again to shade it). Computed on
+    // first use and kept while the context lives, so that a renderer called once per band of rows
+    // projects once. Not thread-safe: call it from one thread at a time.
     const ProjectedScene& projected() const;
 
     const Scene& scene() const { return scene_; }
