@@ -84,6 +84,11 @@ run shadows.json "$B/bench/shadow_bench" --meshes "$DATA" "${SHADOW_FLAGS[@]}" -
 if [ "$QUICK" = 1 ]; then OBJ_FACETS=1000,10000,100000; else OBJ_FACETS=1000,10000,100000,300000; fi
 run shadows_object.json "$B/bench/shadow_bench" --meshes "$DATA" --only bunny00 --no-samples \
     --exact-sizes 512,2048 --repeat 2 --threads "$THREADS" --light-pass-facets "$OBJ_FACETS" --lights 1,2,4
+#    and every sample algorithm with object-space shadows against none, bunny00 on a floor.
+for n in 512 1024; do
+  run shadows_object_samples_$n.json "$B/bench/shadow_bench" --meshes "$DATA" --only bunny00 --methods none,object \
+      --all-algos --size $n --repeat 3 --threads "$THREADS" --exact-sizes 64 --light-pass-facets 1000 --lights 1
+done
 # 5. The BSP build per heuristic.
 run bsp.json "$B/bench/bsp_bench" --meshes "$DATA" "${BSP_FLAGS[@]}"
 #    and the default heuristic on every libcgal-demo mesh: the distribution of fragments per facet.
@@ -368,6 +373,30 @@ if oj:
                   "same scene:\n\n")
         md.append(table(["facets", "light pass (s)", "light pass CPU (s)", "BSP build (s)", "BSP build CPU (s)",
                          "fragments / piece"], t) + "\n")
+
+# Sample algorithms with object-space shadows.
+rows = []
+for n in (512, 1024):
+    j = load("shadows_object_samples_%d.json" % n)
+    for m in (j or {}).get("meshes", []):
+        runs = m.get("runs", [])
+        for a in dict.fromkeys(r["algorithm"] for r in runs):
+            no = next((r for r in runs if r["algorithm"] == a and r["shadows"] == "none"), None)
+            ob = next((r for r in runs if r["algorithm"] == a and r["shadows"] == "object"), None)
+            if no and ob:
+                st = ob.get("shadow_stats", {})
+                rows.append(["%d^2" % n, a, fmt(no["total_seconds"]), fmt(ob["total_seconds"]),
+                             "x%s" % fmt(ob["ratio_to_no_shadows"], 2), st.get("shadowed_fragments_in_view", ""),
+                             fmt(st.get("projection_seconds")), fmt(st.get("classify_seconds"))])
+if rows:
+    md.append("### Sample algorithms with object-space shadows\n")
+    md.append(about("shadows_object_samples_512.json", first_machine) + "\n")
+    md.append("bunny00 on its floor, one point light, Phong, best of 3: each algorithm with `--shadows object` (a "
+              "sample's state read from the fragments of its facet; the light pass done once, not timed here) "
+              "against the same algorithm without shadows. Only the shadowed fragments of facets partly in shadow "
+              "are projected; a facet in shadow whole needs no geometry.\n\n")
+    md.append(table(["size", "algorithm", "no shadows (s)", "object (s)", "x", "shadowed fragments projected",
+                     "projection (s)", "lookup (s)"], rows) + "\n")
 
 # BSP build.
 bj = load("bsp.json")
