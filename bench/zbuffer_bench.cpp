@@ -72,15 +72,7 @@ int main(int argc, char** argv) {
         return 2;
     }
     const Bounds bounds = scene->bounds();
-    if (!have_eye) {
-        const CameraSpec fit = fit_camera(bounds, W, H, spec.fov_deg, false);
-        spec.eye = fit.eye, spec.up = fit.up;
-        if (!have_target) spec.target = fit.target;
-    } else if (!have_target) {
-        spec.target = (bounds.lo + bounds.hi) * 0.5;
-    }
-    spec.width = W, spec.height = H;
-    auto camera = make_camera(spec, bounds);
+    auto camera = bench::camera_arg(bounds, spec, have_eye, have_target, W, H);
     if (!camera) {
         std::fprintf(stderr, "zbuffer_bench: %s\n", camera.error().what().c_str());
         return 2;
