@@ -61,9 +61,10 @@ fi
 run peers_bunny00.json "$B/bench/peers_bench" "$DATA/bunny00.off" 1024x1024 "${CAMERA[@]}" --ns 2,4 \
     --repeat "$REPEAT" --frames "$FRAMES" --threads "$THREADS"
 # 1b. The z-buffer and its peers on a 1M-facet mesh (bumpy sphere) at 1024^2, without avis's exact
-#     coverage (--no-exact: the BSP build of 1M facets takes long).
+#     coverage (--no-exact: the BSP build of 1M facets takes long); best of 3 even when QUICK: the
+#     first frame of a 1M-facet scene faults its buffers in (4x the later ones).
 run peers_bumpy1M.json "$B/bench/peers_bench" "gen:bumpy:1000000" 1024x1024 --ns 4 --no-exact \
-    --repeat "$REPEAT" --frames "$FRAMES" --threads "$THREADS"
+    --repeat 3 --frames "$FRAMES" --threads "$THREADS"
 # 2. The same on a generated closed sphere (icosphere: 20 * 4^level triangles) at rising facet counts.
 for l in $LEVELS; do
   run "peers_icosphere_$l.json" "$B/bench/peers_bench" "gen:icosphere:$l" 1024x1024 --eye 1.2,0.5,1.6 --target 0,0,0 \
