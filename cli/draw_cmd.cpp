@@ -2,35 +2,39 @@
 // (core/exact/hidden_lines.hpp).
 #include "cli/commands.hpp"
 
+#include "api/parse.hpp"
 #include "core/camera.hpp"
 #include "core/exact/hidden_lines.hpp"
 #include "core/io/image.hpp"
 #include "core/io/io.hpp"
 
-#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <system_error>
 
 namespace avis::cli {
 
 namespace {
-std::string extension(const std::string& path) {
-    const size_t dot = path.find_last_of('.');
-    const size_t slash = path.find_last_of('/');
-    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-    std::string e = path.substr(dot + 1);
-    for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return e;
+// Whether two output paths name the same file (also through different spellings of one path).
+bool same_file(const std::string& x, const std::string& y) {
+    if (x == y) return true;
+    std::error_code ex, ey;
+    const auto cx = std::filesystem::weakly_canonical(x, ex), cy = std::filesystem::weakly_canonical(y, ey);
+    return !ex && !ey && cx == cy;
 }
 }  // namespace
 
 int cmd_draw(const DrawArgs& a) {
     // Every flag checked before any work.
     if (a.input.empty()) return fail("draw: an INPUT mesh or scene file is needed", 2);
+    if (a.output.empty()) return fail("draw: -o out.svg or out.pdf is needed", 2);
+    for (const std::string& e : {check_output("-o", a.output, {"svg", "pdf"}), check_output("--stats", a.stats, {"json"})})
+        if (!e.empty()) return fail(e, 2);
+    if (!a.stats.empty() && same_file(a.output, a.stats))
+        return fail("-o and --stats name the same file '" + a.output + "'", 2);
     const std::string ext = extension(a.output);
-    if (ext != "svg" && ext != "pdf")
-        return fail("-o '" + a.output + "': avis draw writes .svg or .pdf", 2);
     if (ext == "pdf" && !lines_pdf_available())
         return fail("-o '" + a.output + "': PDF output needs cairo: this avis was built without it (install libcairo2-dev and reconfigure)", 2);
     if (!(a.crease_angle >= 0 && a.crease_angle <= 180))
@@ -69,6 +73,8 @@ int cmd_draw(const DrawArgs& a) {
     style.stroke_width = a.stroke_width;
     style.precision = a.precision;
     const auto t2 = std::chrono::steady_clock::now();
+    // Each output written atomically, the drawing first; when the statistics then fail, the drawing
+    // is removed again (no partial output).
     const Status w = ext == "pdf" ? write_lines_pdf(a.output, d, style) : write_lines_svg(a.output, d, style);
     if (!w) return fail(w.error().what());
     stats["time"]["write"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t2).count();
@@ -76,7 +82,11 @@ int cmd_draw(const DrawArgs& a) {
         stats["input"] = a.input;
         stats["facets"] = scene.facets.size();
         stats["camera"] = spec.flags();
-        if (auto st = write_file_atomic(a.stats, stats.dump(2) + "\n"); !st) return fail(st.error().what());
+        if (auto st = write_file_atomic(a.stats, stats.dump(2) + "\n"); !st) {
+            std::error_code ec;
+            std::filesystem::remove(a.output, ec);
+            return fail(st.error().what());
+        }
     }
     if (!a.quiet) {
         size_t nv = 0, nh = 0;

@@ -27,7 +27,13 @@ TEST_CASE("avis draw: an SVG with the visible and hidden layers and its statisti
     const Run r = run_avis("draw " + cube.string() + " -o " + out.string() + kView + " --hidden --stats " + stats.string());
     INFO(r.err);
     REQUIRE(r.code == 0);
-    CHECK(r.out.find("9 visible strokes") == std::string::npos);  // the outline is chained: fewer strokes than edges
+    // "<out>: N visible strokes": the 9 visible edges are chained into fewer strokes.
+    const size_t at = r.out.find(" visible strokes");
+    REQUIRE(at != std::string::npos);
+    const size_t num = r.out.find_last_of(' ', at - 1);
+    const int strokes = std::stoi(r.out.substr(num + 1, at - num - 1));
+    CHECK(strokes >= 1);
+    CHECK(strokes < 9);
     const std::string svg = slurp(out);
     CHECK(svg.find("inkscape:label=\"visible\"") != std::string::npos);
     CHECK(svg.find("inkscape:label=\"hidden\"") != std::string::npos);
@@ -58,6 +64,28 @@ TEST_CASE("avis draw: bad flags and inputs fail with one line and no output", "[
     check_fails("draw " + cube.string() + " -o " + out.string() + " --crease-angle -3", "--crease-angle", out);
     check_fails("draw " + cube.string() + " -o " + out.string() + " --stroke-width 0", "--stroke-width", out);
     check_fails("draw " + cube.string() + " -o " + out.string() + " --precision 40", "--precision", out);
+    // The output flags are checked before any work, and a failed run leaves no file behind.
+    check_fails("draw " + cube.string() + " -o " + out.string() + " --stats " + (tmpdir() / "no-such-dir" / "s.json").string(),
+                "no-such-dir", out);
+    check_fails("draw " + cube.string() + " -o " + out.string() + " --stats " + (tmpdir() / "s.txt").string(), "s.txt", out);
+    check_fails("draw " + cube.string() + " -o " + (tmpdir() / "no-such-dir" / "d.svg").string(), "no-such-dir", out);
+    {
+        const fs::path target = tmpdir() / "same.json", link = tmpdir() / "same.svg";
+        fs::remove(target), fs::remove(link);
+        std::ofstream(target) << "{}\n";
+        fs::create_symlink(target, link);
+        const Run r = run_avis("draw " + cube.string() + " -o " + link.string() + " --stats " + target.string());
+        INFO(r.err);
+        CHECK(r.code != 0);
+        CHECK(r.err.find("same file") != std::string::npos);
+        CHECK(slurp(target) == "{}\n");  // untouched
+        fs::remove(link), fs::remove(target);
+    }
+    {
+        const fs::path dir = tmpdir() / "stats-dir.json";  // a directory: the statistics cannot be written
+        fs::create_directories(dir);
+        check_fails("draw " + cube.string() + " -o " + out.string() + " --stats " + dir.string(), "stats-dir.json", out);
+    }
     check_fails("draw " + write("nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n").string() + " -o " + out.string(),
                 "nan.off", out);
 }
