@@ -93,7 +93,8 @@ int sign_of(const EX& x) { return x.sign(); }
 // An occluder: a convex polygon (a triangle of a facet's triangulation, clipped by the near
 // plane) with the eye strictly on one side of its plane.
 struct Occluder {
-    std::array<Vec3, 4> v;
+    std::array<Vec3, 4> v;      // the polygon (after the near-plane cut: cut points, rounded)
+    std::array<Vec3, 3> plane;  // the input triangle's vertices: its plane, exact
     uint8_t n = 3;
     uint8_t closed = 0;  // bit k: the surface continues across edge v[k] v[k+1] (not a silhouette)
     int8_t eye = 0;      // the eye's side of the plane (v0, v1, v2)
@@ -120,7 +121,7 @@ struct LineContext {
 
     PlaneFn fn(uint32_t o, int k) const {
         const Occluder& q = (*occ)[o];
-        if (k == 0) return PlaneFn(q.v[0], q.v[1], q.v[2], false);
+        if (k == 0) return PlaneFn(q.plane[0], q.plane[1], q.plane[2], false);
         const Vec3& p = q.v[size_t(k - 1)];
         const Vec3& r = q.v[size_t(k) % q.n];
         return ortho ? PlaneFn(p, r, dir, true) : PlaneFn(eye, p, r, false);
@@ -199,6 +200,14 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
     const size_t F = scene.facets.size();
     tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
     auto view_z = [&](const Vec3& p) { return (cam.view * Vec4(p, 1.0)).z; };
+    // The point where segment p q (view z + near: zp, zq of opposite signs) crosses the near plane,
+    // computed from the lexicographically smaller endpoint: one edge gives one point whichever
+    // triangle or line it belongs to and whichever way it runs.
+    auto near_cross = [](const Vec3& p, const Vec3& q, double zp, double zq) {
+        const bool sw = q.x != p.x ? q.x < p.x : q.y != p.y ? q.y < p.y : q.z < p.z;
+        if (sw) return q + (p - q) * (zq / (zq - zp));
+        return p + (q - p) * (zp / (zp - zq));
+    };
 
     // 1. Vertex ids by position (bit-equal points share one), half-edges, facet planes.
     auto t0 = clock::now();
@@ -386,8 +395,10 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
     };
     auto margin = [](double v) { return 1e-6 * (1 + std::fabs(v)); };
     for (const Tri& t : tris) {
+        if (exact::collinear(t.v[0], t.v[1], t.v[2])) continue;
         Occluder o;
         o.facet = t.facet;
+        o.plane = t.v;
         // Clip by the near plane (perspective): Sutherland-Hodgman on view z, the closed bits of
         // the cut edges kept, the clip edge open.
         if (!ortho) {
@@ -407,7 +418,7 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
                         ++n;
                     }
                     if ((zp < 0) != (zq < 0)) {
-                        v[n] = p + (q - p) * (zp / (zp - zq));
+                        v[n] = near_cross(p, q, zp, zq);
                         // The edge leaving a crossing point: along the cut edge when it goes inside.
                         closed |= uint8_t((zq < 0 ? t.closed[size_t(k)] : 0) << n);
                         ++n;
@@ -427,8 +438,9 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
             o.n = 3;
             o.closed = uint8_t(t.closed[0] | t.closed[1] << 1 | t.closed[2] << 2);
         }
-        if (exact::collinear(o.v[0], o.v[1], o.v[2])) continue;
-        o.eye = int8_t(ortho ? -PlaneFn(o.v[0], o.v[1], dir, true).sign(o.v[2]) : PlaneFn(o.v[0], o.v[1], o.v[2], false).sign(eye));
+        if (exact::collinear(o.v[0], o.v[1], o.v[2])) continue;  // a cut sliver, degenerate once rounded
+        o.eye = int8_t(ortho ? -PlaneFn(o.plane[0], o.plane[1], dir, true).sign(o.plane[2])
+                             : PlaneFn(o.plane[0], o.plane[1], o.plane[2], false).sign(eye));
         if (o.eye == 0) continue;  // seen edge-on: hides nothing
         o.x0 = o.y0 = std::numeric_limits<double>::infinity();
         o.x1 = o.y1 = -std::numeric_limits<double>::infinity();
@@ -585,8 +597,8 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
             FeatureLine& l = out.lines[i];
             const double za = view_z(l.a) + cam.near, zb = view_z(l.b) + cam.near;
             if (za >= 0 && zb >= 0) line_live[i] = 0;
-            else if (za >= 0) l.a = l.a + (l.b - l.a) * (za / (za - zb)), l.node_a = -1;
-            else if (zb >= 0) l.b = l.b + (l.a - l.b) * (zb / (zb - za)), l.node_b = -1;
+            else if (za >= 0) l.a = near_cross(l.a, l.b, za, zb), l.node_a = -1;
+            else if (zb >= 0) l.b = near_cross(l.a, l.b, za, zb), l.node_b = -1;
             if (line_live[i] && l.a == l.b) line_live[i] = 0;
         }
     for (size_t i = 0; i < out.lines.size(); ++i)

@@ -53,8 +53,7 @@ int oracle(const Scene& sc, const Camera& cam, const LineDrawing& d, const Featu
 }
 
 // Checks a drawing made with hidden pieces: per line, pieces cover [0, 1] in order, alternate,
-// and agree with the oracle at their midpoints and on both sides of every event. `skip`: lines
-// whose facets lie in one plane with an occluder (the oracle calls those ties; checked apart).
+// and agree with the oracle at their midpoints and on both sides of every event.
 void check_against_oracle(const Scene& sc, const Camera& cam, const LineDrawing& d) {
     std::map<uint32_t, std::vector<LinePiece>> by_line;
     for (const LinePiece& p : d.pieces) by_line[p.line].push_back(p);
@@ -280,4 +279,44 @@ TEST_CASE("the SVG: a visible layer, a dashed hidden layer, facet ids, no fills"
     const std::string num = s.substr(m + 5, s.find(' ', m + 5) - m - 5);
     const size_t dot = num.find('.');
     CHECK((dot == std::string::npos || num.size() - dot - 1 <= 2));
+}
+
+TEST_CASE("an occluder cut by the near plane keeps its exact plane: a line lying on it stays visible", "[hidden_lines]") {
+    // A large tilted floor z = (x + 2y) / 16 (exact in doubles at these points) around the eye, so
+    // the near plane cuts its triangles, and an open box standing on it: its walls' bottom edges
+    // lie exactly in the floor's plane and the floor, not coplanar with the walls, hides none of them.
+    auto fz = [](double x, double y) { return (x + 2 * y) / 16; };
+    auto at = [&](double x, double y, double h) { return Vec3(x, y, fz(x, y) + h); };
+    Scene sc;
+    const double S = 64;
+    sc.facets.push_back(quad(0, at(-S, -S, 0), at(S, -S, 0), at(S, S, 0), at(-S, S, 0)));
+    const Vec3 c[4] = {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}};
+    for (int k = 0; k < 4; ++k) {
+        const Vec3 &p = c[k], &q = c[(k + 1) % 4];
+        sc.facets.push_back(quad(k + 1, at(p.x, p.y, 0), at(q.x, q.y, 0), at(q.x, q.y, 1), at(p.x, p.y, 1)));
+    }
+    size_t checked = 0;
+    for (int v = 0; v < 40; ++v) {
+        const double a = 2 * M_PI * v / 40;
+        const Vec3 eye = at(1 + 5 * std::cos(a), 1 + 5 * std::sin(a), 2.5);
+        const Camera cam = view(sc, eye, at(1, 1, 0.5));
+        INFO("view " << v << " eye " << to_string(eye));
+        const LineDrawing d = draw(sc, cam);
+        for (const LinePiece& p : d.pieces) {
+            const FeatureLine& l = d.lines[p.line];
+            if (l.a.z != fz(l.a.x, l.a.y) || l.b.z != fz(l.b.x, l.b.y)) continue;  // not on the floor
+            if (std::fabs(l.a.x) > 2 || std::fabs(l.a.y) > 2) continue;            // the floor's own boundary
+            // A bottom edge of a wall: hidden only behind another wall, never by the floor. The
+            // oracle decides the walls; the floor is left out of it (the line lies on it).
+            Scene walls = sc;
+            walls.facets.erase(walls.facets.begin());
+            LineDrawing dw = d;
+            for (int32_t& o : dw.owners) --o;
+            const int want = oracle(walls, cam, dw, l, 0.5 * (p.t0 + p.t1));
+            INFO("line " << to_string(l.a) << " " << to_string(l.b) << " piece [" << p.t0 << ", " << p.t1 << "]");
+            CHECK(want == int(p.visible));
+            ++checked;
+        }
+    }
+    CHECK(checked >= 160);
 }
