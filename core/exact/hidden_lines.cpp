@@ -232,8 +232,11 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
             vid[pts[i].second] = id;
         }
     }
-    // The eye's side of each facet's plane (through three non-collinear vertices of its outer
-    // ring) and its Newell normal.
+    // The eye's side of each facet's plane, exact: the orientation of a convex corner of its outer
+    // ring (the lexicographically smallest vertex, an extreme point, and its nearest distinct
+    // neighbours, in ring order) against the eye, or in a parallel view against the view
+    // direction: det(b - a, c - a, to_eye). 0 when the corner is degenerate (seen as edge-on).
+    // The Newell normal only measures crease angles.
     std::vector<int8_t> facet_eye(F, 0);
     std::vector<Vec3> facet_normal(F, Vec3(0));
     arena.execute([&] {
@@ -244,18 +247,20 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
                 const Ring3& r = fc.rings[0];
                 facet_normal[f] = newell_normal(r);
                 const size_t n = r.size();
-                bool done = false;
-                for (size_t j = 1; j + 1 < n && !done; ++j)
-                    for (size_t k = j + 1; k < n && !done; ++k) {
-                        if (exact::collinear(r[0], r[j], r[k])) continue;
-                        const PlaneFn p(r[0], r[j], r[k], false);
-                        int s = ortho ? PlaneFn(r[0], r[j], dir, true).sign(r[k]) * -1 : p.sign(eye);
-                        // Orient the triple like the Newell normal (the facet's winding).
-                        const Vec3 nt = glm::cross(r[j] - r[0], r[k] - r[0]);
-                        if (glm::dot(nt, facet_normal[f]) < 0) s = -s;
-                        facet_eye[f] = int8_t(s);
-                        done = true;
-                    }
+                if (n < 3) continue;
+                auto lexless = [](const Vec3& p, const Vec3& q) {
+                    return p.x != q.x ? p.x < q.x : p.y != q.y ? p.y < q.y : p.z < q.z;
+                };
+                size_t m = 0;
+                for (size_t k = 1; k < n; ++k)
+                    if (lexless(r[k], r[m])) m = k;
+                size_t ia = (m + n - 1) % n, ic = (m + 1) % n;
+                for (size_t s = 0; s < n && r[ia] == r[m]; ++s) ia = (ia + n - 1) % n;
+                for (size_t s = 0; s < n && r[ic] == r[m]; ++s) ic = (ic + 1) % n;
+                const Vec3 &a = r[ia], &b = r[m], &c = r[ic];
+                if (a == b || c == b || a == c) continue;
+                // Both signs are that of ((c - b) x (a - b)) . (eye - b), the ring's winding at b.
+                facet_eye[f] = int8_t(ortho ? PlaneFn(b, c, dir, true).sign(a) * -1 : exact::orient3d(b, c, a, eye));
             }
         });
     });

@@ -320,3 +320,23 @@ TEST_CASE("an occluder cut by the near plane keeps its exact plane: a line lying
     }
     CHECK(checked >= 160);
 }
+
+TEST_CASE("which side of a facet the eye is on is exact: far from the origin, where the Newell normal rounds badly",
+          "[hidden_lines]") {
+    // Two coplanar triangles of one consistently wound surface at z near 2^52, both facing the eye:
+    // their shared edge is no silhouette. The first triangle's Newell normal
+    // in doubles points against its exact normal (the sums of z round), so a facing corrected by it
+    // would call the edge a silhouette.
+    const double Z = 4503599627370496.0;  // 2^52
+    const std::vector<Vec3> v = {{0, 2, Z + 18}, {1, 3, Z + 19}, {-2, 0, Z + 15}, {-6, -4, Z + 14}};
+    const Scene sc = *mesh_from_arrays("far", v, {0, 1, 2, 1, 0, 3}, {0, 3, 6});
+    const Vec3 n = newell_normal(sc.facets[0].rings[0]);
+    REQUIRE(glm::dot(glm::cross(v[1] - v[0], v[2] - v[0]), n) < 0);  // the rounding this test is about
+    for (bool ortho : {false, true}) {
+        INFO("ortho " << ortho);
+        const Camera cam = view(sc, {-1000, 1000, Z + 17}, {-1, 1.5, Z + 16}, ortho);
+        const LineDrawing d = draw(sc, cam);
+        CHECK(d.count[size_t(LineKind::silhouette)] == 0);
+        CHECK(d.count[size_t(LineKind::boundary)] == 4);
+    }
+}
