@@ -459,8 +459,13 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
     out.occluders = occ.size();
     const double time_occluders = seconds_since(t0);
 
-    // 3. Intersection lines of piercing triangles (of different facets sharing no vertex): a 3D
-    // grid of triangle boxes, each pair tested once (in the cell of its boxes' common corner).
+    // 3. Intersection lines of piercing triangles (of different facets sharing no vertex): grids of
+    // triangle boxes at a few levels (cells 4x larger from one level to the next, the finest twice
+    // the mean triangle size). A triangle enters the finest level where its box meets at most 27
+    // cells, so the work and memory stay linear in the triangles whatever their sizes. A pair of
+    // one level is tested once, in the cell of its boxes' common corner; a triangle meets the
+    // triangles of every coarser level in the (at most 8) cells its box meets there, each pair
+    // again tested in the cell of the common corner.
     t0 = clock::now();
     if (opt.intersections && tris.size() > 1) {
         Bounds all;
@@ -477,28 +482,46 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
         const double big = std::max({sz.x, sz.y, sz.z});
         if (!(cs > 0)) cs = big > 0 ? big : 1;
         cs = std::max(cs, big / 1024);  // at most 1024 cells a side
-        using Cell = std::array<int32_t, 3>;
-        auto cell_of = [&](const Vec3& p) {
-            return Cell{int32_t(std::floor((p.x - all.lo.x) / cs)), int32_t(std::floor((p.y - all.lo.y) / cs)),
-                        int32_t(std::floor((p.z - all.lo.z) / cs))};
+        constexpr int64_t kBudget = 27;  // cells per triangle box
+        int levels = 1;
+        while (cs * std::pow(4.0, levels - 1) < big && levels < 8) ++levels;  // the last: 2 cells a side at most
+        std::vector<double> lcs(static_cast<size_t>(levels));
+        for (int l = 0; l < levels; ++l) lcs[size_t(l)] = cs * std::pow(4.0, l);
+        using Cell = std::array<int32_t, 4>;  // level, x, y, z
+        auto coord = [&](double v, double lo, int l) {  // clamped in double before the conversion
+            const double c = std::floor((v - lo) / lcs[size_t(l)]);
+            return c > 0 ? int32_t(std::min(c, 1e9)) : int32_t(0);
         };
+        auto cell_of = [&](int l, const Vec3& p) {
+            return Cell{l, coord(p.x, all.lo.x, l), coord(p.y, all.lo.y, l), coord(p.z, all.lo.z, l)};
+        };
+        std::vector<int8_t> level(tris.size(), 0);
         std::vector<std::pair<Cell, uint32_t>> entries;
         for (size_t i = 0; i < tris.size(); ++i) {
-            const Cell a = cell_of(box[i].lo), b = cell_of(box[i].hi);
-            for (int32_t x = a[0]; x <= b[0]; ++x)
-                for (int32_t y = a[1]; y <= b[1]; ++y)
-                    for (int32_t z = a[2]; z <= b[2]; ++z) entries.push_back({Cell{x, y, z}, uint32_t(i)});
+            int l = 0;
+            Cell a, b;
+            for (;; ++l) {
+                a = cell_of(l, box[i].lo), b = cell_of(l, box[i].hi);
+                const int64_t n = int64_t(b[1] - a[1] + 1) * int64_t(b[2] - a[2] + 1) * int64_t(b[3] - a[3] + 1);
+                if (n <= kBudget || l + 1 == levels) break;
+            }
+            level[i] = int8_t(l);
+            for (int32_t x = a[1]; x <= b[1]; ++x)
+                for (int32_t y = a[2]; y <= b[2]; ++y)
+                    for (int32_t z = a[3]; z <= b[3]; ++z) entries.push_back({Cell{l, x, y, z}, uint32_t(i)});
         }
         std::sort(entries.begin(), entries.end());
+        out.intersection_cells = entries.size();
         std::vector<size_t> starts;
         for (size_t i = 0; i < entries.size(); ++i)
             if (i == 0 || entries[i].first != entries[i - 1].first) starts.push_back(i);
         starts.push_back(entries.size());
+        std::vector<uint8_t> level_used(size_t(levels), 0);
+        for (const auto& e : entries) level_used[size_t(e.first[0])] = 1;
         struct Seg {
             Vec3 a, b;
             int32_t f, g;
         };
-        std::vector<std::vector<Seg>> found(starts.size());
         // The point where edge p q crosses the plane (canonical: from the smaller endpoint).
         auto cross_at = [](const Vec3& p, const Vec3& q, const PlaneFn& pl) {
             const bool sw = q.x != p.x ? q.x < p.x : q.y != p.y ? q.y < p.y : q.z < p.z;
@@ -516,47 +539,80 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
             }
             return n == 2;
         };
+        // Triangles a < b: their intersection segment, if they pierce each other.
+        auto test_pair = [&](uint32_t a, uint32_t b, std::vector<Seg>& out) {
+            const Tri &ta = tris[a], &tb = tris[b];
+            if (ta.facet == tb.facet) return;
+            const Bounds &ba = box[a], &bb = box[b];
+            if (ba.hi.x < bb.lo.x || bb.hi.x < ba.lo.x || ba.hi.y < bb.lo.y || bb.hi.y < ba.lo.y ||
+                ba.hi.z < bb.lo.z || bb.hi.z < ba.lo.z)
+                return;
+            bool shared = false;
+            for (const Vec3& p : ta.v)
+                for (const Vec3& q : tb.v) shared |= p == q;
+            if (shared) return;
+            if (exact::collinear(ta.v[0], ta.v[1], ta.v[2]) || exact::collinear(tb.v[0], tb.v[1], tb.v[2]))
+                return;
+            const PlaneFn pa(ta.v[0], ta.v[1], ta.v[2], false), pb(tb.v[0], tb.v[1], tb.v[2], false);
+            int sb[3], sa[3];
+            int lo = 1, hi = -1;
+            for (int k = 0; k < 3; ++k) sb[k] = pa.sign(tb.v[size_t(k)]), lo = std::min(lo, sb[k]), hi = std::max(hi, sb[k]);
+            if (!(lo < 0 && hi > 0)) return;
+            lo = 1, hi = -1;
+            for (int k = 0; k < 3; ++k) sa[k] = pb.sign(ta.v[size_t(k)]), lo = std::min(lo, sa[k]), hi = std::max(hi, sa[k]);
+            if (!(lo < 0 && hi > 0)) return;
+            Vec3 s1[2], s2[2];
+            if (!segment(ta, pb, sa, s1) || !segment(tb, pa, sb, s2)) return;
+            const Vec3 d = glm::cross(glm::cross(ta.v[1] - ta.v[0], ta.v[2] - ta.v[0]),
+                                      glm::cross(tb.v[1] - tb.v[0], tb.v[2] - tb.v[0]));
+            auto par = [&](const Vec3& p) { return glm::dot(p, d); };
+            if (par(s1[0]) > par(s1[1])) std::swap(s1[0], s1[1]);
+            if (par(s2[0]) > par(s2[1])) std::swap(s2[0], s2[1]);
+            const Vec3 p = par(s1[0]) >= par(s2[0]) ? s1[0] : s2[0];
+            const Vec3 q = par(s1[1]) <= par(s2[1]) ? s1[1] : s2[1];
+            if (!(par(p) < par(q))) return;
+            const int32_t f = std::min(ta.facet, tb.facet), g = std::max(ta.facet, tb.facet);
+            out.push_back({p, q, f, g});
+        };
+        auto overlap = [&](uint32_t a, uint32_t b) {
+            const Bounds &ba = box[a], &bb = box[b];
+            return !(ba.hi.x < bb.lo.x || bb.hi.x < ba.lo.x || ba.hi.y < bb.lo.y || bb.hi.y < ba.lo.y ||
+                     ba.hi.z < bb.lo.z || bb.hi.z < ba.lo.z);
+        };
+        tbb::enumerable_thread_specific<std::vector<Seg>> found;
         arena.execute([&] {
+            // Pairs of one level.
             tbb::parallel_for(size_t(0), starts.size() - 1, [&](size_t c) {
+                std::vector<Seg>& fs = found.local();
                 const Cell cell = entries[starts[c]].first;
                 for (size_t i = starts[c]; i < starts[c + 1]; ++i)
                     for (size_t j = i + 1; j < starts[c + 1]; ++j) {
                         const uint32_t a = entries[i].second, b = entries[j].second;
-                        const Tri &ta = tris[a], &tb = tris[b];
-                        if (ta.facet == tb.facet) continue;
-                        const Bounds &ba = box[a], &bb = box[b];
-                        if (ba.hi.x < bb.lo.x || bb.hi.x < ba.lo.x || ba.hi.y < bb.lo.y || bb.hi.y < ba.lo.y ||
-                            ba.hi.z < bb.lo.z || bb.hi.z < ba.lo.z)
-                            continue;
-                        if (cell_of(glm::max(ba.lo, bb.lo)) != cell) continue;
-                        bool shared = false;
-                        for (const Vec3& p : ta.v)
-                            for (const Vec3& q : tb.v) shared |= p == q;
-                        if (shared) continue;
-                        if (exact::collinear(ta.v[0], ta.v[1], ta.v[2]) || exact::collinear(tb.v[0], tb.v[1], tb.v[2]))
-                            continue;
-                        const PlaneFn pa(ta.v[0], ta.v[1], ta.v[2], false), pb(tb.v[0], tb.v[1], tb.v[2], false);
-                        int sb[3], sa[3];
-                        int lo = 1, hi = -1;
-                        for (int k = 0; k < 3; ++k) sb[k] = pa.sign(tb.v[size_t(k)]), lo = std::min(lo, sb[k]), hi = std::max(hi, sb[k]);
-                        if (!(lo < 0 && hi > 0)) continue;
-                        lo = 1, hi = -1;
-                        for (int k = 0; k < 3; ++k) sa[k] = pb.sign(ta.v[size_t(k)]), lo = std::min(lo, sa[k]), hi = std::max(hi, sa[k]);
-                        if (!(lo < 0 && hi > 0)) continue;
-                        Vec3 s1[2], s2[2];
-                        if (!segment(ta, pb, sa, s1) || !segment(tb, pa, sb, s2)) continue;
-                        const Vec3 d = glm::cross(glm::cross(ta.v[1] - ta.v[0], ta.v[2] - ta.v[0]),
-                                                  glm::cross(tb.v[1] - tb.v[0], tb.v[2] - tb.v[0]));
-                        auto par = [&](const Vec3& p) { return glm::dot(p, d); };
-                        if (par(s1[0]) > par(s1[1])) std::swap(s1[0], s1[1]);
-                        if (par(s2[0]) > par(s2[1])) std::swap(s2[0], s2[1]);
-                        const Vec3 p = par(s1[0]) >= par(s2[0]) ? s1[0] : s2[0];
-                        const Vec3 q = par(s1[1]) <= par(s2[1]) ? s1[1] : s2[1];
-                        if (!(par(p) < par(q))) continue;
-                        const int32_t f = std::min(ta.facet, tb.facet), g = std::max(ta.facet, tb.facet);
-                        found[c].push_back({p, q, f, g});
+                        if (!overlap(a, b) || cell_of(cell[0], glm::max(box[a].lo, box[b].lo)) != cell) continue;
+                        test_pair(a, b, fs);
                     }
             });
+            // A triangle against the triangles of the coarser levels.
+            if (levels > 1)
+                tbb::parallel_for(size_t(0), tris.size(), [&](size_t i) {
+                    std::vector<Seg>& fs = found.local();
+                    const uint32_t a = uint32_t(i);
+                    for (int l = level[i] + 1; l < levels; ++l) {
+                        if (!level_used[size_t(l)]) continue;
+                        const Cell lo = cell_of(l, box[i].lo), hi = cell_of(l, box[i].hi);
+                        for (int32_t x = lo[1]; x <= hi[1]; ++x)
+                            for (int32_t y = lo[2]; y <= hi[2]; ++y)
+                                for (int32_t z = lo[3]; z <= hi[3]; ++z) {
+                                    const Cell cell{l, x, y, z};
+                                    auto it = std::lower_bound(entries.begin(), entries.end(), std::pair(cell, uint32_t(0)));
+                                    for (; it != entries.end() && it->first == cell; ++it) {
+                                        const uint32_t b = it->second;
+                                        if (!overlap(a, b) || cell_of(l, glm::max(box[a].lo, box[b].lo)) != cell) continue;
+                                        test_pair(std::min(a, b), std::max(a, b), fs);
+                                    }
+                                }
+                    }
+                });
         });
         std::vector<Seg> segs;
         for (auto& v : found) segs.insert(segs.end(), v.begin(), v.end());
@@ -615,16 +671,23 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
     const double W = std::max(1, cam.width), H = std::max(1, cam.height);
     const int gx = std::clamp(int(std::sqrt(double(occ.size()) * W / H / 4)), 1, 2048);
     const int gy = std::clamp(int(std::sqrt(double(occ.size()) * H / W / 4)), 1, 2048);
-    auto cx = [&](double x) { return std::clamp(int(std::floor(x / W * gx)), 0, gx - 1); };
-    auto cy = [&](double y) { return std::clamp(int(std::floor(y / H * gy)), 0, gy - 1); };
-    std::vector<uint32_t> cell_first(size_t(gx) * gy + 1, 0), cell_occ;
+    // Clamped in double before the conversion to int (a raster coordinate may be huge or infinite;
+    // NaN goes to cell 0).
+    auto cell_index = [](double v, int n) {
+        const double c = std::floor(v * n);
+        return c > 0 ? int(std::min(c, double(n - 1))) : 0;
+    };
+    auto cx = [&](double x) { return cell_index(x / W, gx); };
+    auto cy = [&](double y) { return cell_index(y / H, gy); };
+    std::vector<size_t> cell_first(size_t(gx) * gy + 1, 0);  // 64-bit: an occluder may fill every cell
+    std::vector<uint32_t> cell_occ;
     {
         for (const Occluder& o : occ)
             for (int y = cy(o.y0); y <= cy(o.y1); ++y)
                 for (int x = cx(o.x0); x <= cx(o.x1); ++x) ++cell_first[size_t(y) * gx + x + 1];
         for (size_t c = 0; c < size_t(gx) * gy; ++c) cell_first[c + 1] += cell_first[c];
         cell_occ.resize(cell_first.back());
-        std::vector<uint32_t> fill(cell_first.begin(), cell_first.end() - 1);
+        std::vector<size_t> fill(cell_first.begin(), cell_first.end() - 1);
         for (size_t i = 0; i < occ.size(); ++i) {
             const Occluder& o = occ[i];
             for (int y = cy(o.y0); y <= cy(o.y1); ++y)
@@ -652,7 +715,7 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
                 iv.clear();
                 for (int y = cy(y0 - margin(y0)); y <= cy(y1 + margin(y1)); ++y)
                     for (int x = cx(x0 - margin(x0)); x <= cx(x1 + margin(x1)); ++x)
-                        for (uint32_t k = cell_first[size_t(y) * gx + x]; k < cell_first[size_t(y) * gx + x + 1]; ++k) {
+                        for (size_t k = cell_first[size_t(y) * gx + x]; k < cell_first[size_t(y) * gx + x + 1]; ++k) {
                             const uint32_t oi = cell_occ[k];
                             if (stamp[oi] == li) continue;
                             stamp[oi] = uint32_t(li);
@@ -900,6 +963,7 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
         s["draw"] = {{"lines", lines},
                      {"occluders", out.occluders},
                      {"pair_tests", out.pair_tests},
+                     {"intersection_cells", out.intersection_cells},
                      {"exact_compares", out.exact_compares},
                      {"pieces", out.pieces.size()},
                      {"strokes_visible", std::count_if(out.strokes.begin(), out.strokes.end(), [](const Stroke& k) { return k.visible; })},

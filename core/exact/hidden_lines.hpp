@@ -84,6 +84,7 @@ struct LineDrawing {
     std::vector<Stroke> strokes;    // the visible strokes in pen order, then the hidden ones
     size_t count[5] = {0, 0, 0, 0, 0};  // lines per LineKind
     size_t occluders = 0, pair_tests = 0, exact_compares = 0;
+    size_t intersection_cells = 0;  // grid cell entries of the intersection search (linear in the triangles)
     double visible_length = 0, hidden_length = 0;  // px, of the strokes
     double travel = 0;                             // pen-up travel between the visible strokes (px)
 };

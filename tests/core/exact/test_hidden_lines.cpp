@@ -8,6 +8,7 @@
 #include "core/camera.hpp"
 #include "core/generators.hpp"
 #include "core/io/io.hpp"
+#include "core/predicates.hpp"
 #include "occlusion_oracle.hpp"
 #include "support.hpp"
 
@@ -339,4 +340,46 @@ TEST_CASE("which side of a facet the eye is on is exact: far from the origin, wh
         CHECK(d.count[size_t(LineKind::silhouette)] == 0);
         CHECK(d.count[size_t(LineKind::boundary)] == 4);
     }
+}
+
+TEST_CASE("the intersection search stays linear: one large slanted triangle over a fine grid", "[hidden_lines]") {
+    // A 20 x 20 grid of unit quads (800 triangles) and one slanted triangle 8 times the grid's size
+    // that pierces it: with cells of the mean triangle size, its box alone would meet ~10^5 cells.
+    std::vector<Vec3> v;
+    std::vector<int> idx;
+    std::vector<size_t> first{0};
+    const int N = 20;
+    for (int y = 0; y <= N; ++y)
+        for (int x = 0; x <= N; ++x) v.push_back({x, y, 0.25 * ((x * 7 + y * 3) % 5) / 4});
+    for (int y = 0; y < N; ++y)
+        for (int x = 0; x < N; ++x) {
+            const int a = y * (N + 1) + x;
+            for (int k : {a, a + 1, a + N + 2, a, a + N + 2, a + N + 1}) idx.push_back(k);
+        }
+    const int b = int(v.size());
+    v.push_back({-70, -60, 60.05}), v.push_back({110, -50, 135.05}), v.push_back({-60, 110, -189.95});
+    for (int k : {b, b + 1, b + 2}) idx.push_back(k);
+    for (size_t k = 3; k <= idx.size(); k += 3) first.push_back(k);
+    const Scene sc = *mesh_from_arrays("grid", v, idx, first);
+    const Camera cam = view(sc, {10, -30, 40}, {10, 10, 0});
+    LineOptions o;
+    const LineDrawing d = draw_lines(sc, cam, o);
+    const size_t tris = sc.facets.size();
+    CHECK(d.count[size_t(LineKind::intersection)] > 0);
+    CHECK(d.intersection_cells <= 27 * tris);
+    // The lines found: one per grid triangle the slanted triangle's plane crosses strictly (the
+    // slanted triangle covers the grid and crosses every grid triangle's plane).
+    size_t pierced = 0;
+    const Vec3 &p = v[size_t(b)], &q = v[size_t(b + 1)], &r = v[size_t(b + 2)];
+    for (size_t f = 0; f + 1 < tris; ++f) {
+        const Ring3& t = sc.facets[f].rings[0];
+        int lo = 1, hi = -1;
+        for (const Vec3& x : t) {
+            const int s = exact::orient3d(p, q, r, x);
+            lo = std::min(lo, s), hi = std::max(hi, s);
+        }
+        pierced += lo < 0 && hi > 0;
+    }
+    CHECK(pierced > 0);
+    CHECK(d.count[size_t(LineKind::intersection)] == pierced);
 }
