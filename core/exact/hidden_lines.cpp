@@ -539,6 +539,33 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
             }
             return n == 2;
         };
+        // Whether ta's segment in tb's plane (ta's vertices strictly on both sides of it, signs sa)
+        // meets tb's interior, exactly from input points: that is whether the two triangles'
+        // segments on their planes' common line overlap with a positive length. In tb's plane, the
+        // side of a point X of ta's segment with respect to the line of tb's edge w z is the sign
+        // of orient3d(w, z, X, E) for a vertex E of ta off the plane; with E the vertex alone on
+        // its side, X is either a vertex of ta in the plane or on an edge E v, where that sign is
+        // orient3d(w, z, v, E). The segment misses the open triangle iff both its ends lie on the
+        // closed outer side of one edge line (tb's interior meets the common line, which therefore
+        // separates nothing).
+        auto pierce_overlap = [](const Tri& ta, const int* sa, const Tri& tb) {
+            int plus = 0, minus = 0;
+            for (int k = 0; k < 3; ++k) plus += sa[k] > 0, minus += sa[k] < 0;
+            const int lone = plus == 1 ? 1 : -1;
+            int e = 0;
+            while (sa[e] != lone) ++e;
+            const Vec3& E = ta.v[size_t(e)];
+            Vec3 r[2];
+            int n = 0;
+            for (int k = 0; k < 3; ++k)
+                if (k != e && n < 2) r[n++] = ta.v[size_t(k)];  // a vertex in the plane, or the far end of E's edge
+            for (int k = 0; k < 3; ++k) {
+                const Vec3 &w = tb.v[size_t(k)], &z = tb.v[size_t(k + 1) % 3], &o = tb.v[size_t(k + 2) % 3];
+                const int in = exact::orient3d(w, z, o, E);
+                if (in * exact::orient3d(w, z, r[0], E) <= 0 && in * exact::orient3d(w, z, r[1], E) <= 0) return false;
+            }
+            return true;
+        };
         // Triangles a < b: their intersection segment, if they pierce each other.
         auto test_pair = [&](uint32_t a, uint32_t b, std::vector<Seg>& out) {
             const Tri &ta = tris[a], &tb = tris[b];
@@ -563,14 +590,16 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
             if (!(lo < 0 && hi > 0)) return;
             Vec3 s1[2], s2[2];
             if (!segment(ta, pb, sa, s1) || !segment(tb, pa, sb, s2)) return;
+            if (!pierce_overlap(ta, sa, tb)) return;
             const Vec3 d = glm::cross(glm::cross(ta.v[1] - ta.v[0], ta.v[2] - ta.v[0]),
                                       glm::cross(tb.v[1] - tb.v[0], tb.v[2] - tb.v[0]));
             auto par = [&](const Vec3& p) { return glm::dot(p, d); };
             if (par(s1[0]) > par(s1[1])) std::swap(s1[0], s1[1]);
             if (par(s2[0]) > par(s2[1])) std::swap(s2[0], s2[1]);
+            // The ends: the inner two of the four rounded points (a choice: the overlap is decided).
             const Vec3 p = par(s1[0]) >= par(s2[0]) ? s1[0] : s2[0];
             const Vec3 q = par(s1[1]) <= par(s2[1]) ? s1[1] : s2[1];
-            if (!(par(p) < par(q))) return;
+            if (p == q) return;  // rounded to one point: nothing to draw
             const int32_t f = std::min(ta.facet, tb.facet), g = std::max(ta.facet, tb.facet);
             out.push_back({p, q, f, g});
         };
