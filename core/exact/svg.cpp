@@ -250,11 +250,12 @@ std::string encode_svg(const VisibleMap& map, const RenderContext& ctx) {
          std::to_string(map.height) + "\">\n";
     s += "<rect width=\"100%\" height=\"100%\" fill=\"" + hex_color(ctx.scene().background) + "\"/>\n";
     // Abutting paths antialiased one by one let the background through along their common edges
-    // (conflation). Each path is also stroked with its own colour, so that neighbours overlap by
-    // a fraction of a device pixel, and everything is clipped by the covered area (the union of
+    // (conflation). Each path is also stroked with its own colour, 0.7 user units wide (0.7 px at
+    // the file's own size: the viewBox is the image), so that neighbours overlap by a fraction of a
+    // pixel, and everything is clipped by the covered area (the union of
     // the regions as one path, antialiased once): the outline against the background stays exact.
     s += "<clipPath id=\"covered\"><path d=\"" + path_data(covered) + "\"/></clipPath>\n";
-    s += "<g clip-path=\"url(#covered)\" stroke-width=\"0.7\" stroke-linejoin=\"round\" vector-effect=\"non-scaling-stroke\">\n";
+    s += "<g clip-path=\"url(#covered)\" stroke-width=\"0.7\" stroke-linejoin=\"round\">\n";
     for (const SvgRegion& r : regions) {
         const std::string c = hex_color(r.color);
         s += "<path";
