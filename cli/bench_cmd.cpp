@@ -106,9 +106,17 @@ int cmd_bench(const BenchArgs& a) {
         if (!v) return fail(v.error().what(), 2);
         aas.push_back(*v);
     }
-    auto algo_list = parse_algorithm_list(a.algos);
+    // "draw" in --algos: the exact hidden-line drawing (avis draw) beside the renderers; run by
+    // default (no --algos) and otherwise only when listed.
+    bool run_draw = a.algos.empty();
+    std::string render_algos;
+    for (const std::string& n : split_list(a.algos)) {
+        if (n == "draw") run_draw = true;
+        else render_algos += (render_algos.empty() ? "" : ",") + n;
+    }
+    auto algo_list = render_algos.empty() ? parse_algorithm_list("zbuffer") : parse_algorithm_list(render_algos);
     if (!algo_list) return fail(algo_list.error().what(), 2);
-    std::vector<std::string> algos = std::move(*algo_list);
+    std::vector<std::string> algos = a.algos.empty() ? algorithm_names() : std::move(*algo_list);
     if (std::find(algos.begin(), algos.end(), "zbuffer") == algos.end()) algos.insert(algos.begin(), "zbuffer");
     std::vector<std::pair<std::string, ShadowOptions>> shadow_modes;
     auto shadow_error = std::make_shared<std::optional<Error>>();
@@ -321,6 +329,7 @@ int cmd_bench(const BenchArgs& a) {
         // The exact hidden-line drawing (`avis draw`, visible lines) at every size: algorithm
         // "draw", aa "lines".
         for (const auto& [w, h] : sizes) {
+            if (!run_draw) break;
             auto cam = make_camera(fit_camera(bounds, w, h, 40, false), bounds);
             if (!cam) continue;
             LineOptions lo;

@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
     bench->add_option("--data", bn.data, "Directory of meshes (default: libcgal-demo's, unpacked once into $XDG_CACHE_HOME/avis/cgal-data)");
     bench->add_option("--out", bn.out, "Output directory")->capture_default_str();
     bench->add_flag("--quick", bn.quick, "A small matrix that runs in about a minute");
-    bench->add_option("--algos", bn.algos, "Comma-separated algorithms (default: all; zbuffer always runs)");
+    bench->add_option("--algos", bn.algos, "Comma-separated algorithms, and draw for avis draw's hidden lines (default: all and draw; zbuffer always runs)");
     bench->add_option("--shadows", bn.shadows, "Comma-separated shadow methods none|volume|map|object (default: none,volume,object)");
     bench->add_option("--aa", bn.aa, "Comma-separated aa modes, exact included (default: none,ssaa:2,ssaa:4,bartlett:3,bartlett:5)");
     bench->add_option("--sizes", bn.sizes, "Comma-separated image sizes WxH (default: 320x240,640x480,1280x960)");

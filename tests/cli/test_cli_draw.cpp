@@ -137,3 +137,22 @@ TEST_CASE("the exact map's SVG rasterized by rsvg-convert: the exact PNG inside 
     CHECK(inside > 1000);
     CHECK(edge > 50);
 }
+
+TEST_CASE("avis bench: the hidden-line rows only when draw is asked for (or no --algos is given)", "[cli][draw]") {
+    const std::string base = "bench --scenes sphere:16 --sizes 32x24 --aa none --shadows none -q --out ";
+    auto draw_rows = [&](const std::string& algos, const std::string& dir) {
+        const fs::path out = tmpdir() / dir;
+        fs::remove_all(out);
+        const Run r = run_avis(base + out.string() + " --algos " + algos);
+        INFO(r.err);
+        REQUIRE(r.code == 0);
+        const std::string csv = slurp(out / "bench.csv");
+        size_t n = 0;
+        for (size_t at = csv.find(",draw,lines,"); at != std::string::npos; at = csv.find(",draw,lines,", at + 1)) ++n;
+        CHECK(csv.find(",zbuffer,none,") != std::string::npos);
+        return n;
+    };
+    CHECK(draw_rows("zbuffer", "bench-no-draw") == 0);
+    CHECK(draw_rows("zbuffer,draw", "bench-draw") == 1);
+    CHECK(draw_rows("draw", "bench-draw-only") == 1);
+}
