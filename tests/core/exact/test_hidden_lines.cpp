@@ -383,3 +383,30 @@ TEST_CASE("the intersection search stays linear: one large slanted triangle over
     CHECK(pierced > 0);
     CHECK(d.count[size_t(LineKind::intersection)] == pierced);
 }
+
+TEST_CASE("two triangles whose segments on the common line only touch: no intersection line", "[hidden_lines]") {
+    // Each pair: an edge of one triangle crosses an edge of the other exactly, at the point where
+    // the two triangles' segments on their planes' common line meet end to end (found by a
+    // rational search). The rounded crossing points differ by an ulp, which compared in doubles
+    // made a spurious sliver of line.
+    const std::vector<std::array<Vec3, 6>> pairs = {
+        {Vec3{-10.140897750854492, -13.26547908782959, -3.141179084777832}, Vec3{9.172735214233398, 12.328479766845703, 9.705294609069824},
+         Vec3{-8.983691215515137, 3.9692935943603516, 4.1095991134643555}, Vec3{-8.173254013061523, 8.671293258666992, 3.920769691467285},
+         Vec3{-1.4679031372070312, -11.436885833740234, -0.2489166259765625}, Vec3{8.50072956085205, -7.858786582946777, -5.968173980712891}},
+        {Vec3{4.10931396484375, 4.453009605407715, -0.20311641693115234}, Vec3{1.205495834350586, -20.670122146606445, 2.284139633178711},
+         Vec3{-1.1556777954101562, -7.734108924865723, 3.546900749206543}, Vec3{2.8283157348632812, -16.421459197998047, 10.842987060546875},
+         Vec3{3.2979040145874023, 2.3286781311035156, -4.482540130615234}, Vec3{6.3599090576171875, -1.2178239822387695, -7.827645301818848}},
+        {Vec3{-4.811925888061523, 11.265149116516113, -10.062553405761719}, Vec3{-10.81127643585205, -2.8425121307373047, 4.938322067260742},
+         Vec3{-7.609164237976074, 3.1251401901245117, -0.04676342010498047}, Vec3{-0.49993228912353516, -1.9067840576171875, 8.655656814575195},
+         Vec3{-9.967597961425781, 10.797285079956055, -11.921220779418945}, Vec3{-5.2179718017578125, -4.703105926513672, 4.812678337097168}}};
+    for (size_t k = 0; k < pairs.size(); ++k) {
+        INFO("pair " << k);
+        const auto& p = pairs[k];
+        const std::vector<Vec3> v(p.begin(), p.end());
+        const Scene sc = *mesh_from_arrays("touch", v, {0, 1, 2, 3, 4, 5}, {0, 3, 6});
+        const Camera cam = view(sc, {40, 30, 50}, {0, 0, 0});
+        const LineDrawing d = draw(sc, cam);
+        CHECK(d.count[size_t(LineKind::intersection)] == 0);
+        CHECK(d.count[size_t(LineKind::boundary)] == 6);
+    }
+}
