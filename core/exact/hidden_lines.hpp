@@ -21,7 +21,8 @@
 // that edge in projection); a line lying in an occluder's plane is hidden only by a coplanar
 // facet earlier in the scene than every facet owning the line (core/depth_tie.hpp's rule for
 // equal depths). Facets are occluders through their triangulation (core/triangulate.hpp),
-// clipped by the near plane in a perspective view (the lines too).
+// clipped by the near plane in a perspective view (the lines too): a clipped occluder keeps its
+// input triangle's plane, the rounded cut points only bound its side wedges.
 //
 // Only the construction of points is rounded: a piece's ends are the roots rounded to doubles,
 // intersection lines end at edge-plane crossings rounded to doubles (and are then lines between
