@@ -93,7 +93,8 @@ int sign_of(const EX& x) { return x.sign(); }
 // An occluder: a convex polygon (a triangle of a facet's triangulation, clipped by the near
 // plane) with the eye strictly on one side of its plane.
 struct Occluder {
-    std::array<Vec3, 4> v;
+    std::array<Vec3, 4> v;      // the polygon (after the near-plane cut: cut points, rounded)
+    std::array<Vec3, 3> plane;  // the input triangle's vertices: its plane, exact
     uint8_t n = 3;
     uint8_t closed = 0;  // bit k: the surface continues across edge v[k] v[k+1] (not a silhouette)
     int8_t eye = 0;      // the eye's side of the plane (v0, v1, v2)
@@ -120,7 +121,7 @@ struct LineContext {
 
     PlaneFn fn(uint32_t o, int k) const {
         const Occluder& q = (*occ)[o];
-        if (k == 0) return PlaneFn(q.v[0], q.v[1], q.v[2], false);
+        if (k == 0) return PlaneFn(q.plane[0], q.plane[1], q.plane[2], false);
         const Vec3& p = q.v[size_t(k - 1)];
         const Vec3& r = q.v[size_t(k) % q.n];
         return ortho ? PlaneFn(p, r, dir, true) : PlaneFn(eye, p, r, false);
@@ -199,6 +200,14 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
     const size_t F = scene.facets.size();
     tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
     auto view_z = [&](const Vec3& p) { return (cam.view * Vec4(p, 1.0)).z; };
+    // The point where segment p q (view z + near: zp, zq of opposite signs) crosses the near plane,
+    // computed from the lexicographically smaller endpoint: one edge gives one point whichever
+    // triangle or line it belongs to and whichever way it runs.
+    auto near_cross = [](const Vec3& p, const Vec3& q, double zp, double zq) {
+        const bool sw = q.x != p.x ? q.x < p.x : q.y != p.y ? q.y < p.y : q.z < p.z;
+        if (sw) return q + (p - q) * (zq / (zq - zp));
+        return p + (q - p) * (zp / (zp - zq));
+    };
 
     // 1. Vertex ids by position (bit-equal points share one), half-edges, facet planes.
     auto t0 = clock::now();
@@ -223,8 +232,11 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
             vid[pts[i].second] = id;
         }
     }
-    // The eye's side of each facet's plane (through three non-collinear vertices of its outer
-    // ring) and its Newell normal.
+    // The eye's side of each facet's plane, exact: the orientation of a convex corner of its outer
+    // ring (the lexicographically smallest vertex, an extreme point, and its nearest distinct
+    // neighbours, in ring order) against the eye, or in a parallel view against the view
+    // direction: det(b - a, c - a, to_eye). 0 when the corner is degenerate (seen as edge-on).
+    // The Newell normal only measures crease angles.
     std::vector<int8_t> facet_eye(F, 0);
     std::vector<Vec3> facet_normal(F, Vec3(0));
     arena.execute([&] {
@@ -235,18 +247,20 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
                 const Ring3& r = fc.rings[0];
                 facet_normal[f] = newell_normal(r);
                 const size_t n = r.size();
-                bool done = false;
-                for (size_t j = 1; j + 1 < n && !done; ++j)
-                    for (size_t k = j + 1; k < n && !done; ++k) {
-                        if (exact::collinear(r[0], r[j], r[k])) continue;
-                        const PlaneFn p(r[0], r[j], r[k], false);
-                        int s = ortho ? PlaneFn(r[0], r[j], dir, true).sign(r[k]) * -1 : p.sign(eye);
-                        // Orient the triple like the Newell normal (the facet's winding).
-                        const Vec3 nt = glm::cross(r[j] - r[0], r[k] - r[0]);
-                        if (glm::dot(nt, facet_normal[f]) < 0) s = -s;
-                        facet_eye[f] = int8_t(s);
-                        done = true;
-                    }
+                if (n < 3) continue;
+                auto lexless = [](const Vec3& p, const Vec3& q) {
+                    return p.x != q.x ? p.x < q.x : p.y != q.y ? p.y < q.y : p.z < q.z;
+                };
+                size_t m = 0;
+                for (size_t k = 1; k < n; ++k)
+                    if (lexless(r[k], r[m])) m = k;
+                size_t ia = (m + n - 1) % n, ic = (m + 1) % n;
+                for (size_t s = 0; s < n && r[ia] == r[m]; ++s) ia = (ia + n - 1) % n;
+                for (size_t s = 0; s < n && r[ic] == r[m]; ++s) ic = (ic + 1) % n;
+                const Vec3 &a = r[ia], &b = r[m], &c = r[ic];
+                if (a == b || c == b || a == c) continue;
+                // Both signs are that of ((c - b) x (a - b)) . (eye - b), the ring's winding at b.
+                facet_eye[f] = int8_t(ortho ? PlaneFn(b, c, dir, true).sign(a) * -1 : exact::orient3d(b, c, a, eye));
             }
         });
     });
@@ -386,8 +400,10 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
     };
     auto margin = [](double v) { return 1e-6 * (1 + std::fabs(v)); };
     for (const Tri& t : tris) {
+        if (exact::collinear(t.v[0], t.v[1], t.v[2])) continue;
         Occluder o;
         o.facet = t.facet;
+        o.plane = t.v;
         // Clip by the near plane (perspective): Sutherland-Hodgman on view z, the closed bits of
         // the cut edges kept, the clip edge open.
         if (!ortho) {
@@ -407,7 +423,7 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
                         ++n;
                     }
                     if ((zp < 0) != (zq < 0)) {
-                        v[n] = p + (q - p) * (zp / (zp - zq));
+                        v[n] = near_cross(p, q, zp, zq);
                         // The edge leaving a crossing point: along the cut edge when it goes inside.
                         closed |= uint8_t((zq < 0 ? t.closed[size_t(k)] : 0) << n);
                         ++n;
@@ -427,8 +443,9 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
             o.n = 3;
             o.closed = uint8_t(t.closed[0] | t.closed[1] << 1 | t.closed[2] << 2);
         }
-        if (exact::collinear(o.v[0], o.v[1], o.v[2])) continue;
-        o.eye = int8_t(ortho ? -PlaneFn(o.v[0], o.v[1], dir, true).sign(o.v[2]) : PlaneFn(o.v[0], o.v[1], o.v[2], false).sign(eye));
+        if (exact::collinear(o.v[0], o.v[1], o.v[2])) continue;  // a cut sliver, degenerate once rounded
+        o.eye = int8_t(ortho ? -PlaneFn(o.plane[0], o.plane[1], dir, true).sign(o.plane[2])
+                             : PlaneFn(o.plane[0], o.plane[1], o.plane[2], false).sign(eye));
         if (o.eye == 0) continue;  // seen edge-on: hides nothing
         o.x0 = o.y0 = std::numeric_limits<double>::infinity();
         o.x1 = o.y1 = -std::numeric_limits<double>::infinity();
@@ -442,8 +459,13 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
     out.occluders = occ.size();
     const double time_occluders = seconds_since(t0);
 
-    // 3. Intersection lines of piercing triangles (of different facets sharing no vertex): a 3D
-    // grid of triangle boxes, each pair tested once (in the cell of its boxes' common corner).
+    // 3. Intersection lines of piercing triangles (of different facets sharing no vertex): grids of
+    // triangle boxes at a few levels (cells 4x larger from one level to the next, the finest twice
+    // the mean triangle size). A triangle enters the finest level where its box meets at most 27
+    // cells, so the work and memory stay linear in the triangles whatever their sizes. A pair of
+    // one level is tested once, in the cell of its boxes' common corner; a triangle meets the
+    // triangles of every coarser level in the (at most 8) cells its box meets there, each pair
+    // again tested in the cell of the common corner.
     t0 = clock::now();
     if (opt.intersections && tris.size() > 1) {
         Bounds all;
@@ -460,28 +482,46 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
         const double big = std::max({sz.x, sz.y, sz.z});
         if (!(cs > 0)) cs = big > 0 ? big : 1;
         cs = std::max(cs, big / 1024);  // at most 1024 cells a side
-        using Cell = std::array<int32_t, 3>;
-        auto cell_of = [&](const Vec3& p) {
-            return Cell{int32_t(std::floor((p.x - all.lo.x) / cs)), int32_t(std::floor((p.y - all.lo.y) / cs)),
-                        int32_t(std::floor((p.z - all.lo.z) / cs))};
+        constexpr int64_t kBudget = 27;  // cells per triangle box
+        int levels = 1;
+        while (cs * std::pow(4.0, levels - 1) < big && levels < 8) ++levels;  // the last: 2 cells a side at most
+        std::vector<double> lcs(static_cast<size_t>(levels));
+        for (int l = 0; l < levels; ++l) lcs[size_t(l)] = cs * std::pow(4.0, l);
+        using Cell = std::array<int32_t, 4>;  // level, x, y, z
+        auto coord = [&](double v, double lo, int l) {  // clamped in double before the conversion
+            const double c = std::floor((v - lo) / lcs[size_t(l)]);
+            return c > 0 ? int32_t(std::min(c, 1e9)) : int32_t(0);
         };
+        auto cell_of = [&](int l, const Vec3& p) {
+            return Cell{l, coord(p.x, all.lo.x, l), coord(p.y, all.lo.y, l), coord(p.z, all.lo.z, l)};
+        };
+        std::vector<int8_t> level(tris.size(), 0);
         std::vector<std::pair<Cell, uint32_t>> entries;
         for (size_t i = 0; i < tris.size(); ++i) {
-            const Cell a = cell_of(box[i].lo), b = cell_of(box[i].hi);
-            for (int32_t x = a[0]; x <= b[0]; ++x)
-                for (int32_t y = a[1]; y <= b[1]; ++y)
-                    for (int32_t z = a[2]; z <= b[2]; ++z) entries.push_back({Cell{x, y, z}, uint32_t(i)});
+            int l = 0;
+            Cell a, b;
+            for (;; ++l) {
+                a = cell_of(l, box[i].lo), b = cell_of(l, box[i].hi);
+                const int64_t n = int64_t(b[1] - a[1] + 1) * int64_t(b[2] - a[2] + 1) * int64_t(b[3] - a[3] + 1);
+                if (n <= kBudget || l + 1 == levels) break;
+            }
+            level[i] = int8_t(l);
+            for (int32_t x = a[1]; x <= b[1]; ++x)
+                for (int32_t y = a[2]; y <= b[2]; ++y)
+                    for (int32_t z = a[3]; z <= b[3]; ++z) entries.push_back({Cell{l, x, y, z}, uint32_t(i)});
         }
         std::sort(entries.begin(), entries.end());
+        out.intersection_cells = entries.size();
         std::vector<size_t> starts;
         for (size_t i = 0; i < entries.size(); ++i)
             if (i == 0 || entries[i].first != entries[i - 1].first) starts.push_back(i);
         starts.push_back(entries.size());
+        std::vector<uint8_t> level_used(size_t(levels), 0);
+        for (const auto& e : entries) level_used[size_t(e.first[0])] = 1;
         struct Seg {
             Vec3 a, b;
             int32_t f, g;
         };
-        std::vector<std::vector<Seg>> found(starts.size());
         // The point where edge p q crosses the plane (canonical: from the smaller endpoint).
         auto cross_at = [](const Vec3& p, const Vec3& q, const PlaneFn& pl) {
             const bool sw = q.x != p.x ? q.x < p.x : q.y != p.y ? q.y < p.y : q.z < p.z;
@@ -499,47 +539,109 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
             }
             return n == 2;
         };
+        // Whether ta's segment in tb's plane (ta's vertices strictly on both sides of it, signs sa)
+        // meets tb's interior, exactly from input points: that is whether the two triangles'
+        // segments on their planes' common line overlap with a positive length. In tb's plane, the
+        // side of a point X of ta's segment with respect to the line of tb's edge w z is the sign
+        // of orient3d(w, z, X, E) for a vertex E of ta off the plane; with E the vertex alone on
+        // its side, X is either a vertex of ta in the plane or on an edge E v, where that sign is
+        // orient3d(w, z, v, E). The segment misses the open triangle iff both its ends lie on the
+        // closed outer side of one edge line (tb's interior meets the common line, which therefore
+        // separates nothing).
+        auto pierce_overlap = [](const Tri& ta, const int* sa, const Tri& tb) {
+            int plus = 0, minus = 0;
+            for (int k = 0; k < 3; ++k) plus += sa[k] > 0, minus += sa[k] < 0;
+            const int lone = plus == 1 ? 1 : -1;
+            int e = 0;
+            while (sa[e] != lone) ++e;
+            const Vec3& E = ta.v[size_t(e)];
+            Vec3 r[2];
+            int n = 0;
+            for (int k = 0; k < 3; ++k)
+                if (k != e && n < 2) r[n++] = ta.v[size_t(k)];  // a vertex in the plane, or the far end of E's edge
+            for (int k = 0; k < 3; ++k) {
+                const Vec3 &w = tb.v[size_t(k)], &z = tb.v[size_t(k + 1) % 3], &o = tb.v[size_t(k + 2) % 3];
+                const int in = exact::orient3d(w, z, o, E);
+                if (in * exact::orient3d(w, z, r[0], E) <= 0 && in * exact::orient3d(w, z, r[1], E) <= 0) return false;
+            }
+            return true;
+        };
+        // Triangles a < b: their intersection segment, if they pierce each other.
+        auto test_pair = [&](uint32_t a, uint32_t b, std::vector<Seg>& out) {
+            const Tri &ta = tris[a], &tb = tris[b];
+            if (ta.facet == tb.facet) return;
+            const Bounds &ba = box[a], &bb = box[b];
+            if (ba.hi.x < bb.lo.x || bb.hi.x < ba.lo.x || ba.hi.y < bb.lo.y || bb.hi.y < ba.lo.y ||
+                ba.hi.z < bb.lo.z || bb.hi.z < ba.lo.z)
+                return;
+            bool shared = false;
+            for (const Vec3& p : ta.v)
+                for (const Vec3& q : tb.v) shared |= p == q;
+            if (shared) return;
+            if (exact::collinear(ta.v[0], ta.v[1], ta.v[2]) || exact::collinear(tb.v[0], tb.v[1], tb.v[2]))
+                return;
+            const PlaneFn pa(ta.v[0], ta.v[1], ta.v[2], false), pb(tb.v[0], tb.v[1], tb.v[2], false);
+            int sb[3], sa[3];
+            int lo = 1, hi = -1;
+            for (int k = 0; k < 3; ++k) sb[k] = pa.sign(tb.v[size_t(k)]), lo = std::min(lo, sb[k]), hi = std::max(hi, sb[k]);
+            if (!(lo < 0 && hi > 0)) return;
+            lo = 1, hi = -1;
+            for (int k = 0; k < 3; ++k) sa[k] = pb.sign(ta.v[size_t(k)]), lo = std::min(lo, sa[k]), hi = std::max(hi, sa[k]);
+            if (!(lo < 0 && hi > 0)) return;
+            Vec3 s1[2], s2[2];
+            if (!segment(ta, pb, sa, s1) || !segment(tb, pa, sb, s2)) return;
+            if (!pierce_overlap(ta, sa, tb)) return;
+            const Vec3 d = glm::cross(glm::cross(ta.v[1] - ta.v[0], ta.v[2] - ta.v[0]),
+                                      glm::cross(tb.v[1] - tb.v[0], tb.v[2] - tb.v[0]));
+            auto par = [&](const Vec3& p) { return glm::dot(p, d); };
+            if (par(s1[0]) > par(s1[1])) std::swap(s1[0], s1[1]);
+            if (par(s2[0]) > par(s2[1])) std::swap(s2[0], s2[1]);
+            // The ends: the inner two of the four rounded points (a choice: the overlap is decided).
+            const Vec3 p = par(s1[0]) >= par(s2[0]) ? s1[0] : s2[0];
+            const Vec3 q = par(s1[1]) <= par(s2[1]) ? s1[1] : s2[1];
+            if (p == q) return;  // rounded to one point: nothing to draw
+            const int32_t f = std::min(ta.facet, tb.facet), g = std::max(ta.facet, tb.facet);
+            out.push_back({p, q, f, g});
+        };
+        auto overlap = [&](uint32_t a, uint32_t b) {
+            const Bounds &ba = box[a], &bb = box[b];
+            return !(ba.hi.x < bb.lo.x || bb.hi.x < ba.lo.x || ba.hi.y < bb.lo.y || bb.hi.y < ba.lo.y ||
+                     ba.hi.z < bb.lo.z || bb.hi.z < ba.lo.z);
+        };
+        tbb::enumerable_thread_specific<std::vector<Seg>> found;
         arena.execute([&] {
+            // Pairs of one level.
             tbb::parallel_for(size_t(0), starts.size() - 1, [&](size_t c) {
+                std::vector<Seg>& fs = found.local();
                 const Cell cell = entries[starts[c]].first;
                 for (size_t i = starts[c]; i < starts[c + 1]; ++i)
                     for (size_t j = i + 1; j < starts[c + 1]; ++j) {
                         const uint32_t a = entries[i].second, b = entries[j].second;
-                        const Tri &ta = tris[a], &tb = tris[b];
-                        if (ta.facet == tb.facet) continue;
-                        const Bounds &ba = box[a], &bb = box[b];
-                        if (ba.hi.x < bb.lo.x || bb.hi.x < ba.lo.x || ba.hi.y < bb.lo.y || bb.hi.y < ba.lo.y ||
-                            ba.hi.z < bb.lo.z || bb.hi.z < ba.lo.z)
-                            continue;
-                        if (cell_of(glm::max(ba.lo, bb.lo)) != cell) continue;
-                        bool shared = false;
-                        for (const Vec3& p : ta.v)
-                            for (const Vec3& q : tb.v) shared |= p == q;
-                        if (shared) continue;
-                        if (exact::collinear(ta.v[0], ta.v[1], ta.v[2]) || exact::collinear(tb.v[0], tb.v[1], tb.v[2]))
-                            continue;
-                        const PlaneFn pa(ta.v[0], ta.v[1], ta.v[2], false), pb(tb.v[0], tb.v[1], tb.v[2], false);
-                        int sb[3], sa[3];
-                        int lo = 1, hi = -1;
-                        for (int k = 0; k < 3; ++k) sb[k] = pa.sign(tb.v[size_t(k)]), lo = std::min(lo, sb[k]), hi = std::max(hi, sb[k]);
-                        if (!(lo < 0 && hi > 0)) continue;
-                        lo = 1, hi = -1;
-                        for (int k = 0; k < 3; ++k) sa[k] = pb.sign(ta.v[size_t(k)]), lo = std::min(lo, sa[k]), hi = std::max(hi, sa[k]);
-                        if (!(lo < 0 && hi > 0)) continue;
-                        Vec3 s1[2], s2[2];
-                        if (!segment(ta, pb, sa, s1) || !segment(tb, pa, sb, s2)) continue;
-                        const Vec3 d = glm::cross(glm::cross(ta.v[1] - ta.v[0], ta.v[2] - ta.v[0]),
-                                                  glm::cross(tb.v[1] - tb.v[0], tb.v[2] - tb.v[0]));
-                        auto par = [&](const Vec3& p) { return glm::dot(p, d); };
-                        if (par(s1[0]) > par(s1[1])) std::swap(s1[0], s1[1]);
-                        if (par(s2[0]) > par(s2[1])) std::swap(s2[0], s2[1]);
-                        const Vec3 p = par(s1[0]) >= par(s2[0]) ? s1[0] : s2[0];
-                        const Vec3 q = par(s1[1]) <= par(s2[1]) ? s1[1] : s2[1];
-                        if (!(par(p) < par(q))) continue;
-                        const int32_t f = std::min(ta.facet, tb.facet), g = std::max(ta.facet, tb.facet);
-                        found[c].push_back({p, q, f, g});
+                        if (!overlap(a, b) || cell_of(cell[0], glm::max(box[a].lo, box[b].lo)) != cell) continue;
+                        test_pair(a, b, fs);
                     }
             });
+            // A triangle against the triangles of the coarser levels.
+            if (levels > 1)
+                tbb::parallel_for(size_t(0), tris.size(), [&](size_t i) {
+                    std::vector<Seg>& fs = found.local();
+                    const uint32_t a = uint32_t(i);
+                    for (int l = level[i] + 1; l < levels; ++l) {
+                        if (!level_used[size_t(l)]) continue;
+                        const Cell lo = cell_of(l, box[i].lo), hi = cell_of(l, box[i].hi);
+                        for (int32_t x = lo[1]; x <= hi[1]; ++x)
+                            for (int32_t y = lo[2]; y <= hi[2]; ++y)
+                                for (int32_t z = lo[3]; z <= hi[3]; ++z) {
+                                    const Cell cell{l, x, y, z};
+                                    auto it = std::lower_bound(entries.begin(), entries.end(), std::pair(cell, uint32_t(0)));
+                                    for (; it != entries.end() && it->first == cell; ++it) {
+                                        const uint32_t b = it->second;
+                                        if (!overlap(a, b) || cell_of(l, glm::max(box[a].lo, box[b].lo)) != cell) continue;
+                                        test_pair(std::min(a, b), std::max(a, b), fs);
+                                    }
+                                }
+                    }
+                });
         });
         std::vector<Seg> segs;
         for (auto& v : found) segs.insert(segs.end(), v.begin(), v.end());
@@ -585,8 +687,8 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
             FeatureLine& l = out.lines[i];
             const double za = view_z(l.a) + cam.near, zb = view_z(l.b) + cam.near;
             if (za >= 0 && zb >= 0) line_live[i] = 0;
-            else if (za >= 0) l.a = l.a + (l.b - l.a) * (za / (za - zb)), l.node_a = -1;
-            else if (zb >= 0) l.b = l.b + (l.a - l.b) * (zb / (zb - za)), l.node_b = -1;
+            else if (za >= 0) l.a = near_cross(l.a, l.b, za, zb), l.node_a = -1;
+            else if (zb >= 0) l.b = near_cross(l.a, l.b, za, zb), l.node_b = -1;
             if (line_live[i] && l.a == l.b) line_live[i] = 0;
         }
     for (size_t i = 0; i < out.lines.size(); ++i)
@@ -598,16 +700,23 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
     const double W = std::max(1, cam.width), H = std::max(1, cam.height);
     const int gx = std::clamp(int(std::sqrt(double(occ.size()) * W / H / 4)), 1, 2048);
     const int gy = std::clamp(int(std::sqrt(double(occ.size()) * H / W / 4)), 1, 2048);
-    auto cx = [&](double x) { return std::clamp(int(std::floor(x / W * gx)), 0, gx - 1); };
-    auto cy = [&](double y) { return std::clamp(int(std::floor(y / H * gy)), 0, gy - 1); };
-    std::vector<uint32_t> cell_first(size_t(gx) * gy + 1, 0), cell_occ;
+    // Clamped in double before the conversion to int (a raster coordinate may be huge or infinite;
+    // NaN goes to cell 0).
+    auto cell_index = [](double v, int n) {
+        const double c = std::floor(v * n);
+        return c > 0 ? int(std::min(c, double(n - 1))) : 0;
+    };
+    auto cx = [&](double x) { return cell_index(x / W, gx); };
+    auto cy = [&](double y) { return cell_index(y / H, gy); };
+    std::vector<size_t> cell_first(size_t(gx) * gy + 1, 0);  // 64-bit: an occluder may fill every cell
+    std::vector<uint32_t> cell_occ;
     {
         for (const Occluder& o : occ)
             for (int y = cy(o.y0); y <= cy(o.y1); ++y)
                 for (int x = cx(o.x0); x <= cx(o.x1); ++x) ++cell_first[size_t(y) * gx + x + 1];
         for (size_t c = 0; c < size_t(gx) * gy; ++c) cell_first[c + 1] += cell_first[c];
         cell_occ.resize(cell_first.back());
-        std::vector<uint32_t> fill(cell_first.begin(), cell_first.end() - 1);
+        std::vector<size_t> fill(cell_first.begin(), cell_first.end() - 1);
         for (size_t i = 0; i < occ.size(); ++i) {
             const Occluder& o = occ[i];
             for (int y = cy(o.y0); y <= cy(o.y1); ++y)
@@ -635,7 +744,7 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
                 iv.clear();
                 for (int y = cy(y0 - margin(y0)); y <= cy(y1 + margin(y1)); ++y)
                     for (int x = cx(x0 - margin(x0)); x <= cx(x1 + margin(x1)); ++x)
-                        for (uint32_t k = cell_first[size_t(y) * gx + x]; k < cell_first[size_t(y) * gx + x + 1]; ++k) {
+                        for (size_t k = cell_first[size_t(y) * gx + x]; k < cell_first[size_t(y) * gx + x + 1]; ++k) {
                             const uint32_t oi = cell_occ[k];
                             if (stamp[oi] == li) continue;
                             stamp[oi] = uint32_t(li);
@@ -883,6 +992,7 @@ LineDrawing draw_lines(const Scene& scene, const Camera& cam, const LineOptions&
         s["draw"] = {{"lines", lines},
                      {"occluders", out.occluders},
                      {"pair_tests", out.pair_tests},
+                     {"intersection_cells", out.intersection_cells},
                      {"exact_compares", out.exact_compares},
                      {"pieces", out.pieces.size()},
                      {"strokes_visible", std::count_if(out.strokes.begin(), out.strokes.end(), [](const Stroke& k) { return k.visible; })},

@@ -21,7 +21,8 @@
 // that edge in projection); a line lying in an occluder's plane is hidden only by a coplanar
 // facet earlier in the scene than every facet owning the line (core/depth_tie.hpp's rule for
 // equal depths). Facets are occluders through their triangulation (core/triangulate.hpp),
-// clipped by the near plane in a perspective view (the lines too).
+// clipped by the near plane in a perspective view (the lines too): a clipped occluder keeps its
+// input triangle's plane, the rounded cut points only bound its side wedges.
 //
 // Only the construction of points is rounded: a piece's ends are the roots rounded to doubles,
 // intersection lines end at edge-plane crossings rounded to doubles (and are then lines between
@@ -84,6 +85,7 @@ struct LineDrawing {
     std::vector<Stroke> strokes;    // the visible strokes in pen order, then the hidden ones
     size_t count[5] = {0, 0, 0, 0, 0};  // lines per LineKind
     size_t occluders = 0, pair_tests = 0, exact_compares = 0;
+    size_t intersection_cells = 0;  // grid cell entries of the intersection search (linear in the triangles)
     double visible_length = 0, hidden_length = 0;  // px, of the strokes
     double travel = 0;                             // pen-up travel between the visible strokes (px)
 };

@@ -8,6 +8,7 @@
 #include "core/camera.hpp"
 #include "core/generators.hpp"
 #include "core/io/io.hpp"
+#include "core/predicates.hpp"
 #include "occlusion_oracle.hpp"
 #include "support.hpp"
 
@@ -53,8 +54,7 @@ int oracle(const Scene& sc, const Camera& cam, const LineDrawing& d, const Featu
 }
 
 // Checks a drawing made with hidden pieces: per line, pieces cover [0, 1] in order, alternate,
-// and agree with the oracle at their midpoints and on both sides of every event. `skip`: lines
-// whose facets lie in one plane with an occluder (the oracle calls those ties; checked apart).
+// and agree with the oracle at their midpoints and on both sides of every event.
 void check_against_oracle(const Scene& sc, const Camera& cam, const LineDrawing& d) {
     std::map<uint32_t, std::vector<LinePiece>> by_line;
     for (const LinePiece& p : d.pieces) by_line[p.line].push_back(p);
@@ -280,4 +280,133 @@ TEST_CASE("the SVG: a visible layer, a dashed hidden layer, facet ids, no fills"
     const std::string num = s.substr(m + 5, s.find(' ', m + 5) - m - 5);
     const size_t dot = num.find('.');
     CHECK((dot == std::string::npos || num.size() - dot - 1 <= 2));
+}
+
+TEST_CASE("an occluder cut by the near plane keeps its exact plane: a line lying on it stays visible", "[hidden_lines]") {
+    // A large tilted floor z = (x + 2y) / 16 (exact in doubles at these points) around the eye, so
+    // the near plane cuts its triangles, and an open box standing on it: its walls' bottom edges
+    // lie exactly in the floor's plane and the floor, not coplanar with the walls, hides none of them.
+    auto fz = [](double x, double y) { return (x + 2 * y) / 16; };
+    auto at = [&](double x, double y, double h) { return Vec3(x, y, fz(x, y) + h); };
+    Scene sc;
+    const double S = 64;
+    sc.facets.push_back(quad(0, at(-S, -S, 0), at(S, -S, 0), at(S, S, 0), at(-S, S, 0)));
+    const Vec3 c[4] = {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}};
+    for (int k = 0; k < 4; ++k) {
+        const Vec3 &p = c[k], &q = c[(k + 1) % 4];
+        sc.facets.push_back(quad(k + 1, at(p.x, p.y, 0), at(q.x, q.y, 0), at(q.x, q.y, 1), at(p.x, p.y, 1)));
+    }
+    size_t checked = 0;
+    for (int v = 0; v < 40; ++v) {
+        const double a = 2 * M_PI * v / 40;
+        const Vec3 eye = at(1 + 5 * std::cos(a), 1 + 5 * std::sin(a), 2.5);
+        const Camera cam = view(sc, eye, at(1, 1, 0.5));
+        INFO("view " << v << " eye " << to_string(eye));
+        const LineDrawing d = draw(sc, cam);
+        for (const LinePiece& p : d.pieces) {
+            const FeatureLine& l = d.lines[p.line];
+            if (l.a.z != fz(l.a.x, l.a.y) || l.b.z != fz(l.b.x, l.b.y)) continue;  // not on the floor
+            if (std::fabs(l.a.x) > 2 || std::fabs(l.a.y) > 2) continue;            // the floor's own boundary
+            // A bottom edge of a wall: hidden only behind another wall, never by the floor. The
+            // oracle decides the walls; the floor is left out of it (the line lies on it).
+            Scene walls = sc;
+            walls.facets.erase(walls.facets.begin());
+            LineDrawing dw = d;
+            for (int32_t& o : dw.owners) --o;
+            const int want = oracle(walls, cam, dw, l, 0.5 * (p.t0 + p.t1));
+            INFO("line " << to_string(l.a) << " " << to_string(l.b) << " piece [" << p.t0 << ", " << p.t1 << "]");
+            CHECK(want == int(p.visible));
+            ++checked;
+        }
+    }
+    CHECK(checked >= 160);
+}
+
+TEST_CASE("which side of a facet the eye is on is exact: far from the origin, where the Newell normal rounds badly",
+          "[hidden_lines]") {
+    // Two coplanar triangles of one consistently wound surface at z near 2^52, both facing the eye:
+    // their shared edge is no silhouette. The first triangle's Newell normal
+    // in doubles points against its exact normal (the sums of z round), so a facing corrected by it
+    // would call the edge a silhouette.
+    const double Z = 4503599627370496.0;  // 2^52
+    const std::vector<Vec3> v = {{0, 2, Z + 18}, {1, 3, Z + 19}, {-2, 0, Z + 15}, {-6, -4, Z + 14}};
+    const Scene sc = *mesh_from_arrays("far", v, {0, 1, 2, 1, 0, 3}, {0, 3, 6});
+    const Vec3 n = newell_normal(sc.facets[0].rings[0]);
+    REQUIRE(glm::dot(glm::cross(v[1] - v[0], v[2] - v[0]), n) < 0);  // the rounding this test is about
+    for (bool ortho : {false, true}) {
+        INFO("ortho " << ortho);
+        const Camera cam = view(sc, {-1000, 1000, Z + 17}, {-1, 1.5, Z + 16}, ortho);
+        const LineDrawing d = draw(sc, cam);
+        CHECK(d.count[size_t(LineKind::silhouette)] == 0);
+        CHECK(d.count[size_t(LineKind::boundary)] == 4);
+    }
+}
+
+TEST_CASE("the intersection search stays linear: one large slanted triangle over a fine grid", "[hidden_lines]") {
+    // A 20 x 20 grid of unit quads (800 triangles) and one slanted triangle 8 times the grid's size
+    // that pierces it: with cells of the mean triangle size, its box alone would meet ~10^5 cells.
+    std::vector<Vec3> v;
+    std::vector<int> idx;
+    std::vector<size_t> first{0};
+    const int N = 20;
+    for (int y = 0; y <= N; ++y)
+        for (int x = 0; x <= N; ++x) v.push_back({x, y, 0.25 * ((x * 7 + y * 3) % 5) / 4});
+    for (int y = 0; y < N; ++y)
+        for (int x = 0; x < N; ++x) {
+            const int a = y * (N + 1) + x;
+            for (int k : {a, a + 1, a + N + 2, a, a + N + 2, a + N + 1}) idx.push_back(k);
+        }
+    const int b = int(v.size());
+    v.push_back({-70, -60, 60.05}), v.push_back({110, -50, 135.05}), v.push_back({-60, 110, -189.95});
+    for (int k : {b, b + 1, b + 2}) idx.push_back(k);
+    for (size_t k = 3; k <= idx.size(); k += 3) first.push_back(k);
+    const Scene sc = *mesh_from_arrays("grid", v, idx, first);
+    const Camera cam = view(sc, {10, -30, 40}, {10, 10, 0});
+    LineOptions o;
+    const LineDrawing d = draw_lines(sc, cam, o);
+    const size_t tris = sc.facets.size();
+    CHECK(d.count[size_t(LineKind::intersection)] > 0);
+    CHECK(d.intersection_cells <= 27 * tris);
+    // The lines found: one per grid triangle the slanted triangle's plane crosses strictly (the
+    // slanted triangle covers the grid and crosses every grid triangle's plane).
+    size_t pierced = 0;
+    const Vec3 &p = v[size_t(b)], &q = v[size_t(b + 1)], &r = v[size_t(b + 2)];
+    for (size_t f = 0; f + 1 < tris; ++f) {
+        const Ring3& t = sc.facets[f].rings[0];
+        int lo = 1, hi = -1;
+        for (const Vec3& x : t) {
+            const int s = exact::orient3d(p, q, r, x);
+            lo = std::min(lo, s), hi = std::max(hi, s);
+        }
+        pierced += lo < 0 && hi > 0;
+    }
+    CHECK(pierced > 0);
+    CHECK(d.count[size_t(LineKind::intersection)] == pierced);
+}
+
+TEST_CASE("two triangles whose segments on the common line only touch: no intersection line", "[hidden_lines]") {
+    // Each pair: an edge of one triangle crosses an edge of the other exactly, at the point where
+    // the two triangles' segments on their planes' common line meet end to end (found by a
+    // rational search). The rounded crossing points differ by an ulp, which compared in doubles
+    // made a spurious sliver of line.
+    const std::vector<std::array<Vec3, 6>> pairs = {
+        {Vec3{-10.140897750854492, -13.26547908782959, -3.141179084777832}, Vec3{9.172735214233398, 12.328479766845703, 9.705294609069824},
+         Vec3{-8.983691215515137, 3.9692935943603516, 4.1095991134643555}, Vec3{-8.173254013061523, 8.671293258666992, 3.920769691467285},
+         Vec3{-1.4679031372070312, -11.436885833740234, -0.2489166259765625}, Vec3{8.50072956085205, -7.858786582946777, -5.968173980712891}},
+        {Vec3{4.10931396484375, 4.453009605407715, -0.20311641693115234}, Vec3{1.205495834350586, -20.670122146606445, 2.284139633178711},
+         Vec3{-1.1556777954101562, -7.734108924865723, 3.546900749206543}, Vec3{2.8283157348632812, -16.421459197998047, 10.842987060546875},
+         Vec3{3.2979040145874023, 2.3286781311035156, -4.482540130615234}, Vec3{6.3599090576171875, -1.2178239822387695, -7.827645301818848}},
+        {Vec3{-4.811925888061523, 11.265149116516113, -10.062553405761719}, Vec3{-10.81127643585205, -2.8425121307373047, 4.938322067260742},
+         Vec3{-7.609164237976074, 3.1251401901245117, -0.04676342010498047}, Vec3{-0.49993228912353516, -1.9067840576171875, 8.655656814575195},
+         Vec3{-9.967597961425781, 10.797285079956055, -11.921220779418945}, Vec3{-5.2179718017578125, -4.703105926513672, 4.812678337097168}}};
+    for (size_t k = 0; k < pairs.size(); ++k) {
+        INFO("pair " << k);
+        const auto& p = pairs[k];
+        const std::vector<Vec3> v(p.begin(), p.end());
+        const Scene sc = *mesh_from_arrays("touch", v, {0, 1, 2, 3, 4, 5}, {0, 3, 6});
+        const Camera cam = view(sc, {40, 30, 50}, {0, 0, 0});
+        const LineDrawing d = draw(sc, cam);
+        CHECK(d.count[size_t(LineKind::intersection)] == 0);
+        CHECK(d.count[size_t(LineKind::boundary)] == 6);
+    }
 }
