@@ -137,7 +137,9 @@ public:
             Task task = std::move(stack.back());
             stack.pop_back();
             if (defer_ > 0 && task.node != 0 && task.list.size() <= defer_) {
-                deferred_.push_back(Subtree{task.node, std::move(task.list)});
+                Subtree& s = deferred_.emplace_back();
+                s.node = task.node;
+                s.list = std::move(task.list);
                 continue;
             }
             using H = BspOptions::Heuristic;
